@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.20)
+project(kspin VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Header-only C++20 engine for the K-spin Hamiltonian")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# Options default to ON only when kspin is the top-level project, so that a
+# parent project using add_subdirectory() builds nothing but the library target.
+option(KSPIN_BUILD_TESTS "Build the kspin unit tests" ${PROJECT_IS_TOP_LEVEL})
+option(KSPIN_BUILD_EXAMPLES "Build the kspin example programs" ${PROJECT_IS_TOP_LEVEL})
+option(KSPIN_BUILD_BENCHMARKS "Build the kspin benchmarks" ${PROJECT_IS_TOP_LEVEL})
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# ---------------------------------------------------------------- library
+add_library(kspin INTERFACE)
+add_library(kspin::kspin ALIAS kspin)
+target_compile_features(kspin INTERFACE cxx_std_20)
+target_include_directories(kspin INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(kspin INTERFACE Eigen3::Eigen)
+
+# Warnings for the project's own targets only (never in the INTERFACE flags).
+add_library(kspin_warnings INTERFACE)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(kspin_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+    -Wno-sign-conversion)
+endif()
+
+# ---------------------------------------------------------------- install + export
+install(TARGETS kspin EXPORT kspinTargets)
+install(DIRECTORY include/kspin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(KSPIN_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/kspin)
+install(EXPORT kspinTargets NAMESPACE kspin:: DESTINATION ${KSPIN_CMAKE_DIR})
+configure_package_config_file(cmake/kspinConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/kspinConfig.cmake INSTALL_DESTINATION ${KSPIN_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/kspinConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+install(FILES ${PROJECT_BINARY_DIR}/kspinConfig.cmake ${PROJECT_BINARY_DIR}/kspinConfigVersion.cmake
+  DESTINATION ${KSPIN_CMAKE_DIR})
+install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# ---------------------------------------------------------------- project targets
+if(KSPIN_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(KSPIN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(KSPIN_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

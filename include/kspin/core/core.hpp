@@ -1,0 +1,17 @@
+// kspin/core/core.hpp - the core engine: spin domains, transfer operators, path-reward tensors,
+// local terms, the energy/gradient engine, the Eq. 5 estimator and the optimizers.
+#pragma once
+
+#include "kspin/core/types.hpp"
+#include "kspin/core/error.hpp"
+#include "kspin/core/transfer.hpp"
+#include "kspin/core/graph.hpp"
+#include "kspin/core/tensor.hpp"
+#include "kspin/core/local_terms.hpp"
+#include "kspin/core/hamiltonian.hpp"
+#include "kspin/core/domains.hpp"
+#include "kspin/core/flips.hpp"
+#include "kspin/core/problem.hpp"
+#include "kspin/core/estimator.hpp"
+#include "kspin/core/optimize.hpp"
+#include "kspin/core/finite_difference.hpp"

@@ -1,0 +1,108 @@
+// kspin/core/graph.hpp - weighted undirected graphs as symmetric sparse matrices, and the
+// spectral radius used to normalize the replica coupling.
+#pragma once
+
+#include "kspin/core/error.hpp"
+#include "kspin/core/transfer.hpp"
+#include "kspin/core/types.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace kspin {
+
+// One undirected edge {u, v} with weight w; vertex ids are 0-based.
+struct WeightedEdge {
+  Index u = 0;
+  Index v = 0;
+  double weight = 1.0;
+};
+
+// The symmetric adjacency W with W(u,v) = W(v,u) = w for every edge: the w(i, j) of Eq. 11-12.
+// Throws std::invalid_argument for vertex_count < 1, an id outside [0, vertex_count), a
+// self-loop, a duplicate edge (in either orientation) or a NaN/Inf weight; the message names the
+// offending edge by its position in `edges`.
+template <RealSpinScalar S = double>
+SparseMatrix<S> symmetric_adjacency(Index vertex_count, const std::vector<WeightedEdge>& edges) {
+  constexpr const char* where = "symmetric_adjacency";
+  detail::require(vertex_count >= 1, where, "vertex_count must be >= 1 (the graph is empty)");
+  std::vector<Eigen::Triplet<S>> triplets;
+  triplets.reserve(2 * edges.size());
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const WeightedEdge& edge = edges[e];
+    const std::string name = "edges[" + std::to_string(e) + "]";
+    detail::require(edge.u >= 0 && edge.u < vertex_count && edge.v >= 0 && edge.v < vertex_count,
+                    where, name + " has a vertex id outside [0, vertex_count)");
+    detail::require(edge.u != edge.v, where, name + " is a self-loop");
+    detail::require(std::isfinite(edge.weight), where, name + " has a NaN or Inf weight");
+    triplets.emplace_back(static_cast<int>(edge.u), static_cast<int>(edge.v), static_cast<S>(edge.weight));
+    triplets.emplace_back(static_cast<int>(edge.v), static_cast<int>(edge.u), static_cast<S>(edge.weight));
+  }
+  // Detect duplicates before Eigen would silently sum them.
+  std::vector<std::pair<Index, Index>> keys;
+  keys.reserve(edges.size());
+  for (const WeightedEdge& edge : edges) keys.emplace_back(std::min(edge.u, edge.v), std::max(edge.u, edge.v));
+  std::vector<std::size_t> order(edges.size());
+  for (std::size_t e = 0; e < order.size(); ++e) order[e] = e;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return keys[a] != keys[b] ? keys[a] < keys[b] : a < b;
+  });
+  for (std::size_t r = 1; r < order.size(); ++r) {
+    if (keys[order[r]] == keys[order[r - 1]]) {
+      detail::fail(where, "edges[" + std::to_string(order[r]) + "] duplicates edges[" +
+                              std::to_string(order[r - 1]) + "]");
+    }
+  }
+  SparseMatrix<S> adjacency(vertex_count, vertex_count);
+  adjacency.setFromTriplets(triplets.begin(), triplets.end());
+  adjacency.makeCompressed();
+  return adjacency;
+}
+
+// Settings of the power iteration that estimates the spectral radius.
+struct PowerIterationParameters {
+  int max_iterations = 1000;       // hard cap on matrix-vector products
+  double relative_tolerance = 1e-10;  // stop when successive estimates agree to this
+
+  void validate() const {
+    constexpr const char* where = "PowerIterationParameters";
+    detail::require(max_iterations >= 1, where, "max_iterations must be >= 1");
+    detail::require(relative_tolerance > 0 && std::isfinite(relative_tolerance), where,
+                    "relative_tolerance must be finite and > 0");
+  }
+};
+
+// Spectral radius rho(T) = max |lambda| of a symmetric operator by power iteration:
+// v <- T v / |T v|, and rho ~ |T v| for unit v (this converges also when -rho is an
+// eigenvalue, as on bipartite graphs). The start vector is deterministic, so the result is the
+// same on every run. For a non-symmetric operator the estimate is not guaranteed; use
+// CouplingNormalization::max_degree or a custom scale there.
+template <class Op>
+RealOf<typename Op::Scalar> spectral_radius(const Op& op, PowerIterationParameters parameters = {}) {
+  static_assert(check_transfer_operator<Op>());
+  parameters.validate();
+  using S = typename Op::Scalar;
+  using Real = RealOf<S>;
+  const Index n = op.size();
+  Vector<S> v(n), w(n);
+  // A fixed, non-constant start so that it is not orthogonal to the leading eigenvector of
+  // signed matrices either; deterministic across platforms.
+  for (Index i = 0; i < n; ++i) v[i] = S(Real(1) + Real(0.25) * static_cast<Real>((i * 7919) % 13) / Real(13));
+  v.normalize();
+  Real estimate = 0;
+  for (int iteration = 0; iteration < parameters.max_iterations; ++iteration) {
+    op.apply(v, w);
+    const Real norm = w.norm();
+    if (norm == Real(0)) return Real(0);
+    const Real previous = estimate;
+    estimate = norm;
+    v = w / norm;
+    if (iteration > 0 && std::abs(estimate - previous) <= static_cast<Real>(parameters.relative_tolerance) * estimate) break;
+  }
+  return estimate;
+}
+
+}  // namespace kspin

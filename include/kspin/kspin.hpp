@@ -1,0 +1,4 @@
+// kspin/kspin.hpp - the whole library: #include <kspin/kspin.hpp>.
+#pragma once
+
+#include "kspin/core/core.hpp"

@@ -1,0 +1,34 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# One executable per include/ folder; its sources mirror include/kspin/<folder>/.
+add_executable(kspin_core_tests
+  main.cpp
+  core/test_transfer.cpp
+  core/test_tensor.cpp
+  core/test_hamiltonian.cpp
+  core/test_domains.cpp
+  core/test_estimator.cpp
+  core/test_optimize.cpp
+  core/test_paper_example.cpp)
+target_include_directories(kspin_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kspin_core_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
+catch_discover_tests(kspin_core_tests TEST_PREFIX "core: ")
+
+# Compile-fail tests: misuse must be rejected with the library's own message.
+function(kspin_compile_fail_test name source message)
+  add_test(NAME "compile-fail: ${name}"
+    COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only
+            -I${PROJECT_SOURCE_DIR}/include -I${EIGEN3_INCLUDE_DIR}
+            ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/${source})
+  set_tests_properties("compile-fail: ${name}" PROPERTIES PASS_REGULAR_EXPRESSION "${message}")
+endfunction()
+get_target_property(EIGEN3_INCLUDE_DIR Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+kspin_compile_fail_test(transfer_without_transpose transfer_without_transpose.cpp
+  "a transfer operator needs .void apply_transpose")
+kspin_compile_fail_test(tensor_without_coefficient tensor_without_coefficient.cpp
+  "a path-reward tensor needs .Scalar coefficient")
+kspin_compile_fail_test(flip_deltas_need_multilinear flip_deltas_need_multilinear.cpp
+  "exact only for multilinear local terms")
+kspin_compile_fail_test(problem_without_gradient problem_without_gradient.cpp
+  "an optimizer problem needs")

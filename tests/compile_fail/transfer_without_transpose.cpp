@@ -1,0 +1,13 @@
+// Must not compile: a transfer operator without apply_transpose.
+#include <kspin/kspin.hpp>
+
+struct HalfOperator {
+  using Scalar = double;
+  kspin::Index size() const { return 3; }
+  void apply(kspin::ConstVectorRef<double> x, kspin::VectorRef<double> y) const { y = x; }
+};
+
+int main() {
+  kspin::GraphReplicaTensor<HalfOperator> tensor(HalfOperator{});
+  return static_cast<int>(tensor.size());
+}

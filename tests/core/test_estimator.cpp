@@ -1,0 +1,195 @@
+// The Monte Carlo Hamiltonian policy gradient (kspin/core/estimator.hpp, Theorem 1, Eq. 5).
+#include "support/helpers.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <array>
+
+using namespace kspin;
+using namespace kspin::testing;
+
+TEST_CASE("the reward-to-go estimator equals the literal Eq. 5", "[estimator]") {
+  std::mt19937_64 rng(1);
+  for (Index steps = 1; steps <= 8; ++steps) {
+    for (Index segments : {1, 3, 20}) {
+      for (Index dimension : {1, 5}) {
+        const double gamma = std::uniform_real_distribution<double>(0.3, 1.0)(rng);
+        const Matrix<double> rewards = random_matrix<double>(steps, segments, rng, -1.0, 2.0);
+        const Matrix<double> scores = random_matrix<double>(dimension, steps * segments, rng);
+        const Vector<double> fast = hamiltonian_policy_gradient(rewards, scores, gamma);
+        const Vector<double> literal = hamiltonian_policy_gradient_literal(rewards, scores, gamma);
+        INFO("K = " << steps << ", N' = " << segments << ", d = " << dimension);
+        CHECK((fast - literal).norm() <= 1e-12 * std::max(literal.norm(), 1e-3));
+      }
+    }
+  }
+  // float works too
+  const Matrix<float> rewards = Matrix<float>::Ones(4, 2);
+  const Matrix<float> scores = Matrix<float>::Ones(3, 8);
+  CHECK((hamiltonian_policy_gradient(rewards, scores, 0.5) - hamiltonian_policy_gradient_literal(rewards, scores, 0.5))
+            .norm() <= 1e-5f);
+}
+
+TEST_CASE("step weights are the discounted reward-to-go from the segment start - over N'", "[estimator]") {
+  std::mt19937_64 rng(2);
+  const Index steps = 5, segments = 3;
+  const double gamma = 0.8;
+  const Matrix<double> rewards = random_matrix<double>(steps, segments, rng);
+  const Matrix<double> weights = hamiltonian_step_weights(rewards, gamma);
+  for (Index i = 0; i < segments; ++i) {
+    for (Index j = 0; j < steps; ++j) {
+      double to_go = 0;
+      for (Index k = j; k < steps; ++k) to_go += std::pow(gamma, static_cast<double>(k)) * rewards(k, i);
+      CHECK(weights(j, i) == Approx(to_go / segments).epsilon(1e-14));
+    }
+  }
+}
+
+namespace {
+
+// A small tabular MDP: 2 states, 2 actions, random transitions, rewards and start distribution,
+// with a softmax policy pi(a|s) = exp(theta_{s,a}) / sum_b exp(theta_{s,b}); theta has 4 entries,
+// index s * 2 + a.
+struct TabularMdp {
+  static constexpr int states = 2, actions = 2;
+  std::array<double, states> start{};
+  std::array<std::array<std::array<double, states>, actions>, states> transition{};  // P(s'|s,a)
+  std::array<std::array<std::array<double, states>, actions>, states> reward{};      // R(s,a,s')
+
+  explicit TabularMdp(std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> u(0.1, 1.0), r(-1.0, 2.0);
+    const double p0 = u(rng);
+    start = {p0 / (p0 + 0.5), 0.5 / (p0 + 0.5)};
+    for (int s = 0; s < states; ++s) {
+      for (int a = 0; a < actions; ++a) {
+        const double q = u(rng), w = u(rng);
+        transition[s][a] = {q / (q + w), w / (q + w)};
+        for (int t = 0; t < states; ++t) reward[s][a][t] = r(rng);
+      }
+    }
+  }
+
+  static double policy(const Vector<double>& theta, int s, int a) {
+    const double z = std::exp(theta[s * 2]) + std::exp(theta[s * 2 + 1]);
+    return std::exp(theta[s * 2 + a]) / z;
+  }
+
+  // H(theta) = -E[ sum_{k<K} gamma^k R(s_k, a_k, s_{k+1}) ], by enumerating every trajectory.
+  double exact_hamiltonian(const Vector<double>& theta, int steps, double gamma) const {
+    double total = 0;
+    std::function<void(int, int, double, double)> walk = [&](int k, int s, double probability, double value) {
+      if (k == steps) {
+        total += probability * value;
+        return;
+      }
+      for (int a = 0; a < actions; ++a) {
+        for (int t = 0; t < states; ++t) {
+          const double p = probability * policy(theta, s, a) * transition[s][a][t];
+          walk(k + 1, t, p, value + std::pow(gamma, k) * reward[s][a][t]);
+        }
+      }
+    };
+    for (int s = 0; s < states; ++s) walk(0, s, start[s], 0.0);
+    return -total;
+  }
+
+  // One segment: per-step rewards (K) and scores grad log pi(a_k|s_k) (4 x K).
+  void sample(const Vector<double>& theta, int steps, std::mt19937_64& rng, Matrix<double>& rewards,
+              Matrix<double>& scores) const {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int s = u(rng) < start[0] ? 0 : 1;
+    for (int k = 0; k < steps; ++k) {
+      const int a = u(rng) < policy(theta, s, 0) ? 0 : 1;
+      const int t = u(rng) < transition[s][a][0] ? 0 : 1;
+      rewards(k, 0) = reward[s][a][t];
+      scores.col(k).setZero();
+      for (int b = 0; b < actions; ++b) scores(s * 2 + b, k) = (a == b ? 1.0 : 0.0) - policy(theta, s, b);
+      s = t;
+    }
+  }
+};
+
+}  // namespace
+
+TEST_CASE("the estimator is unbiased: 1e5 samples within 4 standard errors of the exact gradient", "[estimator]") {
+  std::mt19937_64 rng(3);
+  const TabularMdp mdp(rng);
+  const int steps = 3;
+  const double gamma = 0.9;
+  Vector<double> theta(4);
+  theta << 0.3, -0.4, 1.1, 0.2;
+  const Vector<double> exact = central_difference_gradient(
+      [&](const Vector<double>& t) { return mdp.exact_hamiltonian(t, steps, gamma); }, theta, 1e-5);
+
+  const Index samples = 100000;
+  Vector<double> sum = Vector<double>::Zero(4), sum_squares = Vector<double>::Zero(4);
+  Matrix<double> rewards(steps, 1), scores(4, steps);
+  Matrix<double> all_rewards(steps, samples), all_scores(4, steps * samples);
+  for (Index i = 0; i < samples; ++i) {
+    mdp.sample(theta, steps, rng, rewards, scores);
+    all_rewards.col(i) = rewards.col(0);
+    all_scores.middleCols(i * steps, steps) = scores;
+    const Vector<double> estimate = hamiltonian_policy_gradient(rewards, scores, gamma);
+    sum += estimate;
+    sum_squares += estimate.cwiseAbs2();
+  }
+  const Vector<double> mean = sum / static_cast<double>(samples);
+  const Vector<double> variance = (sum_squares / static_cast<double>(samples) - mean.cwiseAbs2()) *
+                                  (static_cast<double>(samples) / static_cast<double>(samples - 1));
+  const Vector<double> standard_error = (variance / static_cast<double>(samples)).cwiseSqrt();
+  for (Index p = 0; p < 4; ++p) {
+    INFO("parameter " << p << ": mean " << mean[p] << ", exact " << exact[p] << ", s.e. " << standard_error[p]);
+    CHECK(standard_error[p] > 0.0);
+    CHECK(std::abs(mean[p] - exact[p]) <= 4.0 * standard_error[p]);
+  }
+  // The batched estimator over all N' segments is the mean of the per-segment ones.
+  CHECK((hamiltonian_policy_gradient(all_rewards, all_scores, gamma) - mean).norm() <= 1e-10);
+}
+
+TEST_CASE("the surrogate loss -sum w log pi has the estimator as its gradient", "[estimator]") {
+  // Segments of a 3-action bandit-like softmax policy with fixed (state, action) samples.
+  std::mt19937_64 rng(4);
+  const Index steps = 4, segments = 6, actions = 3;
+  const double gamma = 0.95;
+  const Vector<double> theta = random_vector<double>(actions, rng);
+  std::uniform_int_distribution<int> pick(0, actions - 1);
+  std::vector<int> chosen(static_cast<std::size_t>(steps * segments));
+  for (int& a : chosen) a = pick(rng);
+  const Matrix<double> rewards = random_matrix<double>(steps, segments, rng);
+  auto log_pi = [&](const Vector<double>& t, int a) {
+    return t[a] - std::log(t.array().exp().sum());
+  };
+  Matrix<double> scores(actions, steps * segments);
+  const Vector<double> pi = theta.array().exp() / theta.array().exp().sum();
+  for (Index c = 0; c < steps * segments; ++c) {
+    scores.col(c) = -pi;
+    scores(chosen[static_cast<std::size_t>(c)], c) += 1.0;
+  }
+  const Matrix<double> weights = hamiltonian_step_weights(rewards, gamma);
+  auto surrogate = [&](const Vector<double>& t) {
+    double loss = 0;
+    for (Index i = 0; i < segments; ++i)
+      for (Index j = 0; j < steps; ++j) loss -= weights(j, i) * log_pi(t, chosen[static_cast<std::size_t>(i * steps + j)]);
+    return loss;
+  };
+  const Vector<double> numeric = central_difference_gradient(surrogate, theta);
+  CHECK((numeric - hamiltonian_policy_gradient(rewards, scores, gamma)).norm() <= 1e-8);
+}
+
+TEST_CASE("bad estimator input throws std::invalid_argument naming the parameter", "[estimator][errors]") {
+  const Matrix<double> rewards = Matrix<double>::Ones(3, 2);
+  const Matrix<double> scores = Matrix<double>::Ones(4, 6);
+  REQUIRE_INVALID(hamiltonian_policy_gradient(Matrix<double>(0, 2), Matrix<double>(4, 0), 0.9), "K >= 1");
+  REQUIRE_INVALID(hamiltonian_policy_gradient(Matrix<double>(3, 0), Matrix<double>(4, 0), 0.9), "N' >= 1");
+  REQUIRE_INVALID(hamiltonian_policy_gradient(rewards, scores, 0.0), "gamma", "(0, 1]");
+  REQUIRE_INVALID(hamiltonian_policy_gradient_literal(rewards, scores, 1.01), "gamma");
+  REQUIRE_INVALID(hamiltonian_step_weights(rewards, -1.0), "hamiltonian_step_weights", "gamma");
+  REQUIRE_INVALID(hamiltonian_policy_gradient(rewards, Matrix<double>::Ones(4, 5), 0.9), "scores", "6 columns");
+  REQUIRE_INVALID(hamiltonian_policy_gradient(rewards, Matrix<double>(0, 6), 0.9), "scores", "d >= 1");
+  Matrix<double> nan_rewards = rewards;
+  nan_rewards(1, 1) = std::nan("");
+  REQUIRE_INVALID(hamiltonian_policy_gradient(nan_rewards, scores, 0.9), "rewards", "NaN");
+  Matrix<double> inf_scores = scores;
+  inf_scores(0, 0) = -std::numeric_limits<double>::infinity();
+  REQUIRE_INVALID(hamiltonian_policy_gradient_literal(rewards, inf_scores, 0.9), "scores", "Inf");
+}
