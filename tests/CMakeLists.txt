@@ -32,3 +32,20 @@ kspin_compile_fail_test(flip_deltas_need_multilinear flip_deltas_need_multilinea
   "exact only for multilinear local terms")
 kspin_compile_fail_test(problem_without_gradient problem_without_gradient.cpp
   "an optimizer problem needs")
+
+# The demo program on its embedded default, and its handling of bad arguments.
+if(KSPIN_BUILD_EXAMPLES)
+  add_test(NAME "demo: runs on the embedded default" COMMAND kspin-demo)
+  set_tests_properties("demo: runs on the embedded default" PROPERTIES
+    PASS_REGULAR_EXPRESSION "ground state by enumeration: H = -4 .*the replica minimization found the maximum cut")
+  add_test(NAME "demo: rejects a bad argument" COMMAND kspin-demo --replicas 0)
+  set_tests_properties("demo: rejects a bad argument" PROPERTIES
+    PASS_REGULAR_EXPRESSION "kspin-demo: --replicas must lie in \\[1, 64\\], got 0")
+  add_test(NAME "quickstart: the README example runs" COMMAND kspin-quickstart)
+  set_tests_properties("quickstart: the README example runs" PROPERTIES
+    PASS_REGULAR_EXPRESSION "replica 0 spins: +(1 +-1 +1 +-1|-1 +1 +-1 +1)\n")
+  add_test(NAME "quickstart: README shows examples/quickstart/quickstart.cpp verbatim"
+    COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
+            -DSOURCE=${PROJECT_SOURCE_DIR}/examples/quickstart/quickstart.cpp
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_matches.cmake)
+endif()

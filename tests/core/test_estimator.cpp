@@ -193,3 +193,32 @@ TEST_CASE("bad estimator input throws std::invalid_argument naming the parameter
   inf_scores(0, 0) = -std::numeric_limits<double>::infinity();
   REQUIRE_INVALID(hamiltonian_policy_gradient_literal(rewards, inf_scores, 0.9), "scores", "Inf");
 }
+
+TEST_CASE("scores computed on demand: the same estimate with N'K instead of N'K(K+1)/2 evaluations", "[estimator]") {
+  std::mt19937_64 rng(5);
+  const Index steps = 6, segments = 4, dimension = 3;
+  const double gamma = 0.9;
+  const Matrix<double> rewards = random_matrix<double>(steps, segments, rng);
+  const Matrix<double> scores = random_matrix<double>(dimension, steps * segments, rng);
+  Index calls = 0;
+  auto score = [&](Index i, Index j, VectorRef<double> out) {
+    ++calls;
+    out = scores.col(i * steps + j);
+  };
+  const Vector<double> stored = hamiltonian_policy_gradient(rewards, scores, gamma);
+  const Vector<double> fast = hamiltonian_policy_gradient(rewards, score, dimension, gamma);
+  CHECK(calls == segments * steps);
+  calls = 0;
+  const Vector<double> literal = hamiltonian_policy_gradient_literal(rewards, score, dimension, gamma);
+  CHECK(calls == segments * steps * (steps + 1) / 2);
+  CHECK((fast - stored).norm() <= 1e-13);
+  CHECK((literal - stored).norm() <= 1e-13);
+
+  auto poisoned = [&](Index i, Index j, VectorRef<double> out) {
+    out = scores.col(i * steps + j);
+    if (i == 2 && j == 3) out[1] = std::nan("");
+  };
+  REQUIRE_INVALID(hamiltonian_policy_gradient(rewards, poisoned, dimension, gamma), "score function", "NaN");
+  REQUIRE_INVALID(hamiltonian_policy_gradient_literal(rewards, poisoned, dimension, gamma), "score function");
+  REQUIRE_INVALID(hamiltonian_policy_gradient(rewards, score, 0, gamma), "dimension");
+}

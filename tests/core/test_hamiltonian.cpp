@@ -312,3 +312,33 @@ TEST_CASE("bad input to the engine throws std::invalid_argument naming the param
     REQUIRE_INVALID(energy(short_chain, Matrix<double>::Ones(3, 3)), "K = 3", "2 coefficients");
   }
 }
+
+TEST_CASE("energy equals the literal sum on spins from every domain", "[hamiltonian][domains]") {
+  std::mt19937_64 rng(61);
+  auto check_domain = [&](auto domain, auto make_parameters) {
+    using D = decltype(domain);
+    using S = typename D::Scalar;
+    for (Index n = 1; n <= 5; ++n) {
+      for (Index replicas = 1; replicas <= 4; ++replicas) {
+        const Matrix<S> parameters = make_parameters(n, replicas);
+        Matrix<S> spins(n, replicas);
+        domain.to_spins(parameters, spins);
+        const Matrix<S> t = random_matrix<S>(n, n, rng);
+        const Vector<S> c = random_vector<S>(replicas, rng);
+        const Vector<S> a = random_vector<S>(n, rng);
+        const Matrix<S> b = random_matrix<S>(n, replicas, rng);
+        const auto hamiltonian = make_hamiltonian(FactoredPathTensor<DenseTransfer<S>>(DenseTransfer<S>(t), c, a, b));
+        const LiteralSum<S> literal = literal_factored<S>(t, c, a, b, spins);
+        INFO("N = " << n << ", K = " << replicas);
+        CHECK(std::abs(energy(hamiltonian, spins) - real_part(literal.value)) <=
+              1e-12 * std::max(std::abs(real_part(literal.value)), 1e-3 * literal.magnitude));
+      }
+    }
+  };
+  check_domain(Ising<double>{}, [&](Index n, Index k) { return random_ising(n, k, rng); });
+  check_domain(Binary<double>{}, [&](Index n, Index k) { return Matrix<double>((random_ising(n, k, rng).array() + 1.0) / 2.0); });
+  check_domain(Box<double>{}, [&](Index n, Index k) { return random_matrix<double>(n, k, rng, -2.0, 2.0); });
+  check_domain(Simplex<double>{}, [&](Index n, Index k) { return random_matrix<double>(n, k, rng, -2.0, 2.0); });
+  using C = std::complex<double>;
+  check_domain(ComplexPowerBall<C>(0.5), [&](Index n, Index k) { return random_matrix<C>(n, k, rng); });
+}

@@ -195,26 +195,18 @@ TEST_CASE("callbacks: keep best - early stop - step log - progress line and a us
 }
 
 TEST_CASE("a diverging run stops with Status::non_finite", "[optimize]") {
+  // f(x) = -exp(x): descending it runs x off to +infinity until exp overflows.
   struct Exploding {
     double evaluate_with_gradient(const Vector<double>& x, Vector<double>& g) {
-      g = x.array().exp().matrix();
-      return x.array().exp().sum();
+      g = -x.array().exp().matrix();
+      return -x.array().exp().sum();
     }
-  } problem;
+  } exploding;
   SgdParameters parameters;
   parameters.learning_rate = 0.9;
   parameters.momentum = 0.0;
-  Vector<double> x = Vector<double>::Constant(1, -50.0);
-  // Gradient descent on exp(x) walks to -infinity slowly; make it blow up instead by ascending.
-  struct Ascend : Exploding {
-    double evaluate_with_gradient(const Vector<double>& x, Vector<double>& g) {
-      const double v = Exploding::evaluate_with_gradient(x, g);
-      g = -g;
-      return -v;
-    }
-  } ascend;
-  x.setConstant(1.0);
-  const OptimizationResult result = MomentumSgd(parameters).optimize(ascend, x);
+  Vector<double> x = Vector<double>::Constant(1, 1.0);
+  const OptimizationResult result = MomentumSgd(parameters).optimize(exploding, x);
   CHECK(result.status == Status::non_finite);
   CHECK(result.iterations < 1000);
 }

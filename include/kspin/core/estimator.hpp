@@ -30,6 +30,7 @@ namespace kspin {
 namespace detail {
 template <class R>
 void validate_segment_rewards(const Eigen::MatrixBase<R>& rewards, double gamma, const char* where) {
+  static_assert(RealSpinScalar<typename R::Scalar>, "kspin: rewards must be float or double");
   require(rewards.rows() >= 1, where, "rewards must have K >= 1 rows (steps per segment)");
   require(rewards.cols() >= 1, where, "rewards must have N' >= 1 columns (segments)");
   require_finite(rewards, where, "rewards");
@@ -74,17 +75,17 @@ template <class R> Matrix<typename R::Scalar> step_weights(const Eigen::MatrixBa
 // is exactly the estimate of hamiltonian_policy_gradient().
 template <class R>
 Matrix<typename R::Scalar> hamiltonian_step_weights(const Eigen::MatrixBase<R>& rewards, double gamma) {
-  static_assert(RealSpinScalar<typename R::Scalar>, "kspin: rewards must be float or double");
   detail::validate_segment_rewards(rewards, gamma, "hamiltonian_step_weights");
   return detail::step_weights(rewards, gamma);
 }
 
-// The estimate of Eq. 5 by reward-to-go: -scores * vec(weights), O(N' K d).
+// ---------------------------------------------------------------- stored scores
+// The estimate of Eq. 5 by reward-to-go with stored scores: -scores * vec(weights), one
+// matrix-vector product that reads every score once.
 template <class R, class G>
 Vector<typename R::Scalar> hamiltonian_policy_gradient(const Eigen::MatrixBase<R>& rewards,
                                                        const Eigen::MatrixBase<G>& scores, double gamma) {
   using S = typename R::Scalar;
-  static_assert(RealSpinScalar<S>, "kspin: rewards must be float or double");
   detail::validate_segment_rewards(rewards, gamma, "hamiltonian_policy_gradient");
   detail::validate_segment_scores(rewards, scores, "hamiltonian_policy_gradient");
   const Matrix<S> weights = detail::step_weights(rewards, gamma);
@@ -94,27 +95,91 @@ Vector<typename R::Scalar> hamiltonian_policy_gradient(const Eigen::MatrixBase<R
   return result;
 }
 
-// Eq. 5 exactly as written, with the nested sum over j <= k: the O(N' K (K+1)/2 d) reference.
-template <class R, class G>
-Vector<typename R::Scalar> hamiltonian_policy_gradient_literal(const Eigen::MatrixBase<R>& rewards,
-                                                               const Eigen::MatrixBase<G>& scores, double gamma) {
+// ---------------------------------------------------------------- scores computed on demand
+// A score function writes s^i_j = grad_theta log pi_theta(mu^i_j) into `out` (size d):
+//     void score(Index segment, Index step, VectorRef<S> out);
+// This is the form in which Eq. 5's complexity is counted: the reward-to-go estimator calls it
+// N' K times, the literal Eq. 5 N' K (K+1) / 2 times (once per factor of every
+// grad log [pi(mu_0) ... pi(mu_k)]).
+template <class F, class S>
+concept ScoreFunction = requires(F& score, Index segment, Index step, VectorRef<S> out) { score(segment, step, out); };
+
+namespace detail {
+template <class R>
+void validate_score_function_input(const Eigen::MatrixBase<R>& rewards, Index dimension, double gamma,
+                                   const char* where) {
+  validate_segment_rewards(rewards, gamma, where);
+  require(dimension >= 1, where, "dimension must be >= 1 (the size d of a score vector)");
+}
+
+// A NaN or Inf from any score call propagates into the estimate (0 * Inf is NaN too), so one
+// check of the result catches it without a per-call cost.
+template <class S> void require_finite_estimate(const Vector<S>& estimate, const char* where) {
+  require(estimate.allFinite(), where, "the score function returned NaN or Inf (the estimate is not finite)");
+}
+}  // namespace detail
+
+// Eq. 5 by reward-to-go with scores from `score(i, j, out)`: N' K score evaluations.
+template <class R, class F>
+  requires ScoreFunction<F, typename R::Scalar>
+Vector<typename R::Scalar> hamiltonian_policy_gradient(const Eigen::MatrixBase<R>& rewards, F&& score,
+                                                       Index dimension, double gamma) {
   using S = typename R::Scalar;
-  static_assert(RealSpinScalar<S>, "kspin: rewards must be float or double");
-  detail::validate_segment_rewards(rewards, gamma, "hamiltonian_policy_gradient_literal");
-  detail::validate_segment_scores(rewards, scores, "hamiltonian_policy_gradient_literal");
+  constexpr const char* where = "hamiltonian_policy_gradient";
+  detail::validate_score_function_input(rewards, dimension, gamma, where);
+  const Matrix<S> weights = detail::step_weights(rewards, gamma);
+  Vector<S> result = Vector<S>::Zero(dimension);
+  Vector<S> step_score(dimension);
+  for (Index i = 0; i < rewards.cols(); ++i) {
+    for (Index j = 0; j < rewards.rows(); ++j) {
+      score(i, j, VectorRef<S>(step_score));
+      result.noalias() -= weights(j, i) * step_score;
+    }
+  }
+  detail::require_finite_estimate(result, where);
+  return result;
+}
+
+// Eq. 5 exactly as written, with the nested sum over j <= k: the O(N' K (K+1)/2) reference.
+template <class R, class F>
+  requires ScoreFunction<F, typename R::Scalar>
+Vector<typename R::Scalar> hamiltonian_policy_gradient_literal(const Eigen::MatrixBase<R>& rewards, F&& score,
+                                                               Index dimension, double gamma) {
+  using S = typename R::Scalar;
+  constexpr const char* where = "hamiltonian_policy_gradient_literal";
+  detail::validate_score_function_input(rewards, dimension, gamma, where);
   const Index steps = rewards.rows();
   const Index segments = rewards.cols();
-  Vector<S> result = Vector<S>::Zero(scores.rows());
-  Vector<S> log_path_score(scores.rows());  // grad log [pi(mu_0) ... pi(mu_k)]
+  Vector<S> result = Vector<S>::Zero(dimension);
+  Vector<S> log_path_score(dimension);  // grad log [pi(mu_0) ... pi(mu_k)]
+  Vector<S> step_score(dimension);
   for (Index i = 0; i < segments; ++i) {
     for (Index k = 0; k < steps; ++k) {
       log_path_score.setZero();
-      for (Index j = 0; j <= k; ++j) log_path_score += scores.col(i * steps + j);
+      for (Index j = 0; j <= k; ++j) {
+        score(i, j, VectorRef<S>(step_score));
+        log_path_score += step_score;
+      }
       result += static_cast<S>(std::pow(gamma, static_cast<double>(k))) * rewards(k, i) * log_path_score;
     }
   }
   result *= -S(1) / static_cast<S>(segments);
+  detail::require_finite_estimate(result, where);
   return result;
+}
+
+// The literal Eq. 5 with stored scores (d x K N', column i*K + j = s^i_j).
+template <class R, class G>
+Vector<typename R::Scalar> hamiltonian_policy_gradient_literal(const Eigen::MatrixBase<R>& rewards,
+                                                               const Eigen::MatrixBase<G>& scores, double gamma) {
+  constexpr const char* where = "hamiltonian_policy_gradient_literal";
+  detail::validate_segment_rewards(rewards, gamma, where);
+  detail::validate_segment_scores(rewards, scores, where);
+  const Index steps = rewards.rows();
+  auto stored = [&](Index segment, Index step, VectorRef<typename R::Scalar> out) {
+    out = scores.col(segment * steps + step);
+  };
+  return hamiltonian_policy_gradient_literal(rewards, stored, scores.rows(), gamma);
 }
 
 }  // namespace kspin

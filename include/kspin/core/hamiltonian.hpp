@@ -91,7 +91,7 @@ void validate_hamiltonian_spins(const H& hamiltonian, ConstMatrixRef<typename H:
   }
   std::apply(
       [&](const auto&... term) {
-        auto check = [&](const auto& one) {
+        [[maybe_unused]] auto check = [&](const auto& one) {
           if constexpr (HasLocalSize<std::decay_t<decltype(one)>>) {
             require(one.size() == spins.rows(), where,
                     "a local term has size " + std::to_string(one.size()) + " but N = " +

@@ -140,7 +140,7 @@ OptimizationResult first_order_loop(P& problem, X& x, Index max_iterations, doub
   static_assert((check_callback<Callbacks, X>() && ...));
   detail::require(x.size() >= 1, "optimize", "x must not be empty");
   X gradient(x.rows(), x.cols());
-  auto begin = [&](auto& callback) {
+  [[maybe_unused]] auto begin = [&](auto& callback) {
     if constexpr (HasOnBegin<std::decay_t<decltype(callback)>, X>) callback.on_begin(x);
   };
   (begin(callbacks), ...);
@@ -155,7 +155,7 @@ OptimizationResult first_order_loop(P& problem, X& x, Index max_iterations, doub
       result.status = Status::non_finite;
       break;
     }
-    const StepInfo<X> info{iteration, result.value, result.gradient_norm, x, gradient};
+    [[maybe_unused]] const StepInfo<X> info{iteration, result.value, result.gradient_norm, x, gradient};
     bool stop = false;
     ((stop = call_on_step(callbacks, info) || stop), ...);
     if (stop) {
@@ -175,7 +175,7 @@ OptimizationResult first_order_loop(P& problem, X& x, Index max_iterations, doub
     step(x_real, g_real, iteration + 1);
     if constexpr (HasProject<P, X>) problem.project(x);
   }
-  auto end = [&](auto& callback) {
+  [[maybe_unused]] auto end = [&](auto& callback) {
     if constexpr (HasOnEnd<std::decay_t<decltype(callback)>, X>) callback.on_end(result, x);
   };
   (end(callbacks), ...);

@@ -1,0 +1,4 @@
+find_package(benchmark 1.7 REQUIRED)
+
+add_executable(kspin_bench kspin_bench.cpp)
+target_link_libraries(kspin_bench PRIVATE kspin::kspin kspin_warnings benchmark::benchmark)

@@ -1,0 +1,6 @@
+add_executable(kspin-demo demo/kspin_demo.cpp)
+target_link_libraries(kspin-demo PRIVATE kspin::kspin kspin_warnings)
+install(TARGETS kspin-demo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_executable(kspin-quickstart quickstart/quickstart.cpp)
+target_link_libraries(kspin-quickstart PRIVATE kspin::kspin kspin_warnings)
