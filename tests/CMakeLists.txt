@@ -4,12 +4,18 @@ include(Catch)
 # One executable per include/ folder; its sources mirror include/kspin/<folder>/.
 add_executable(kspin_core_tests
   main.cpp
+  core/test_error.cpp
   core/test_transfer.cpp
+  core/test_graph.cpp
   core/test_tensor.cpp
+  core/test_local_terms.cpp
   core/test_hamiltonian.cpp
   core/test_domains.cpp
+  core/test_flips.cpp
+  core/test_problem.cpp
   core/test_estimator.cpp
   core/test_optimize.cpp
+  core/test_finite_difference.cpp
   core/test_paper_example.cpp)
 target_include_directories(kspin_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kspin_core_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)

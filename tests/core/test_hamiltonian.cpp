@@ -220,38 +220,6 @@ TEST_CASE("Eq. 15: graph replica coupling plus per-replica Ising energies - agai
   }
 }
 
-TEST_CASE("local terms: linear fields - user energies and replica weights", "[hamiltonian]") {
-  std::mt19937_64 rng(41);
-  const Index n = 4, replicas = 3;
-  const Vector<double> field = random_vector<double>(n, rng);
-  auto quartic = make_local_energy<double>(n, [](ConstVectorRef<double> x, VectorRef<double> g) {
-    g = 4.0 * x.array().cube().matrix();
-    return x.array().pow(4).sum();
-  });
-  auto hamiltonian = make_hamiltonian(NoCoupling<double>(n), LinearField<double>(field), quartic);
-  hamiltonian.replica_weights = Vector<double>::LinSpaced(replicas, 1.0, 0.25);
-  const Matrix<double> x = random_matrix<double>(n, replicas, rng);
-  double expected = 0;
-  for (Index k = 0; k < replicas; ++k) {
-    expected += hamiltonian.replica_weights[k] * (field.dot(x.col(k)) + x.col(k).array().pow(4).sum());
-  }
-  CHECK(energy(hamiltonian, x) == Approx(expected).epsilon(1e-14));
-  const Matrix<double> numeric =
-      central_difference_gradient([&](const Matrix<double>& p) { return energy(hamiltonian, p); }, x);
-  CHECK((gradient(hamiltonian, x) - numeric).norm() <= 1e-8);
-
-  SECTION("complex linear field: Re(h^T x), gradient conj(h)") {
-    using C = std::complex<double>;
-    const Vector<C> h = random_vector<C>(n, rng);
-    const auto complex_h = make_hamiltonian(NoCoupling<C>(n), LinearField<C>(h));
-    const Matrix<C> z = random_matrix<C>(n, 2, rng);
-    CHECK(energy(complex_h, z) == Approx((h.transpose() * z).sum().real()).epsilon(1e-14));
-    const Matrix<C> numeric_c =
-        central_difference_gradient([&](const Matrix<C>& p) { return energy(complex_h, p); }, z);
-    CHECK((gradient(complex_h, z) - numeric_c).norm() <= 1e-8);
-  }
-}
-
 TEST_CASE("the engine skips chain steps whose coefficient is zero but stays exact", "[hamiltonian]") {
   std::mt19937_64 rng(51);
   const Index n = 4, replicas = 4;

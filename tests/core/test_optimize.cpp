@@ -133,7 +133,7 @@ TEST_CASE("callbacks: keep best - early stop - step log - progress line and a us
   parameters.learning_rate = 0.5;  // large: the value oscillates, so the best is not the last
   parameters.max_iterations = 200;
   Vector<double> x = Vector<double>::Zero(4);
-  KeepBest<Vector<double>> best;
+  KeepBest<> best;  // a Matrix<double> keeps the best Vector<double> too
   StepLog log;
   std::ostringstream progress;
   ProgressLine line(progress, 50);
@@ -152,7 +152,8 @@ TEST_CASE("callbacks: keep best - early stop - step log - progress line and a us
   CHECK(best.best_value == lowest);
   CHECK(best.best_iteration == lowest_at);
   Vector<double> g(4);
-  CHECK(problem.evaluate_with_gradient(best.best_x, g) == best.best_value);
+  REQUIRE(best.best_x.cols() == 1);
+  CHECK(problem.evaluate_with_gradient(best.best_x.col(0), g) == best.best_value);
   CHECK(log.records.back().value == result.value);
   std::ostringstream csv;
   log.write_csv(csv);

@@ -328,13 +328,14 @@ struct EarlyStopAtMinLoss {
   }
 };
 
-// Keeps the lowest value seen and the coordinates where it was reached.
+// Keeps the lowest value seen and the coordinates where it was reached (X: a matrix type that
+// the optimized coordinates assign to, e.g. Matrix<double> for a Vector<double> too).
 template <class X = Matrix<double>> struct KeepBest {
   X best_x;
   double best_value = std::numeric_limits<double>::infinity();
   Index best_iteration = -1;
 
-  void on_step(const StepInfo<X>& step) {
+  template <class Y> void on_step(const StepInfo<Y>& step) {
     if (step.value < best_value) {
       best_value = step.value;
       best_x = step.x;

@@ -1,0 +1,26 @@
+// Graphs (kspin/core/graph.hpp): symmetric adjacency from edges and its validation.
+#include "support/helpers.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace kspin;
+using namespace kspin::testing;
+
+TEST_CASE("symmetric_adjacency builds W(u v) = W(v u) = w", "[graph]") {
+  const auto w = symmetric_adjacency(4, {{0, 1, 2.0}, {3, 1, -0.5}});
+  CHECK(w.nonZeros() == 4);
+  CHECK(w.coeff(0, 1) == 2.0);
+  CHECK(w.coeff(1, 0) == 2.0);
+  CHECK(w.coeff(1, 3) == -0.5);
+  CHECK(w.coeff(2, 2) == 0.0);
+  CHECK(symmetric_adjacency(3, {}).nonZeros() == 0);  // isolated vertices only
+}
+
+TEST_CASE("bad graphs throw std::invalid_argument naming the edge", "[graph][errors]") {
+  REQUIRE_INVALID(symmetric_adjacency(0, {}), "vertex_count", "empty");
+  REQUIRE_INVALID(symmetric_adjacency(3, {{0, 3, 1.0}}), "edges[0]", "vertex id");
+  REQUIRE_INVALID(symmetric_adjacency(3, {{0, 1, 1.0}, {-1, 1, 1.0}}), "edges[1]", "vertex id");
+  REQUIRE_INVALID(symmetric_adjacency(3, {{2, 2, 1.0}}), "edges[0]", "self-loop");
+  REQUIRE_INVALID(symmetric_adjacency(3, {{0, 1, 1.0}, {1, 2, 1.0}, {1, 0, 1.0}}), "edges[2]", "duplicates edges[0]");
+  REQUIRE_INVALID(symmetric_adjacency(3, {{0, 1, std::nan("")}}), "edges[0]", "NaN");
+}
