@@ -171,9 +171,9 @@ template <RealSpinScalar S = double> class Simplex {
     detail::require_same_shape<S>(parameters, spins, "Simplex::to_spins", "parameters", "spins");
     for_each_block(parameters.rows(), "Simplex::to_spins", [&](Index start, Index size) {
       for (Index k = 0; k < parameters.cols(); ++k) {
-        const auto logits = parameters.col(k).segment(start, size);
+        const ConstVectorRef<S> logits = parameters.col(k).segment(start, size);
         const S shift = logits.maxCoeff();  // subtracting the max keeps exp() from overflowing
-        auto out = spins.col(k).segment(start, size);
+        VectorRef<S> out = spins.col(k).segment(start, size);
         out = (logits.array() - shift).exp().matrix();
         out /= out.sum();
       }
@@ -187,8 +187,8 @@ template <RealSpinScalar S = double> class Simplex {
     detail::require_same_shape<S>(parameters, parameter_gradient, where, "parameters", "parameter_gradient");
     for_each_block(parameters.rows(), where, [&](Index start, Index size) {
       for (Index k = 0; k < parameters.cols(); ++k) {
-        const auto x = spins.col(k).segment(start, size);
-        const auto g = spin_gradient.col(k).segment(start, size);
+        const ConstVectorRef<S> x = spins.col(k).segment(start, size);
+        const ConstVectorRef<S> g = spin_gradient.col(k).segment(start, size);
         const S mean = x.dot(g);
         parameter_gradient.col(k).segment(start, size) = (x.array() * (g.array() - mean)).matrix();
       }

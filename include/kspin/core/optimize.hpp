@@ -125,7 +125,7 @@ template <class C, class X> bool call_on_step(C& callback, const StepInfo<X>& st
 
 // The coordinates of x as a real vector (complex entries as (Re, Im) pairs, which std::complex
 // guarantees is their layout).
-template <class X> auto real_view(X& x) {
+template <class X> Eigen::Map<Vector<RealOf<typename X::Scalar>>> real_view(X& x) {
   using S = typename X::Scalar;
   using Real = RealOf<S>;
   constexpr Index factor = is_complex_v<S> ? 2 : 1;
@@ -170,8 +170,8 @@ OptimizationResult first_order_loop(P& problem, X& x, Index max_iterations, doub
       result.status = Status::iteration_limit;
       break;
     }
-    auto x_real = real_view(x);
-    auto g_real = real_view(gradient);
+    Eigen::Map<Vector<RealOf<typename X::Scalar>>> x_real = real_view(x);
+    Eigen::Map<Vector<RealOf<typename X::Scalar>>> g_real = real_view(gradient);
     step(x_real, g_real, iteration + 1);
     if constexpr (HasProject<P, X>) problem.project(x);
   }
