@@ -10,6 +10,7 @@ include(CMakePackageConfigHelpers)
 option(KSPIN_BUILD_TESTS "Build the kspin unit tests" ${PROJECT_IS_TOP_LEVEL})
 option(KSPIN_BUILD_EXAMPLES "Build the kspin example programs" ${PROJECT_IS_TOP_LEVEL})
 option(KSPIN_BUILD_BENCHMARKS "Build the kspin benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(KSPIN_INSTALL "Generate kspin's install and export rules" ${PROJECT_IS_TOP_LEVEL})
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -30,6 +31,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 # ---------------------------------------------------------------- install + export
+if(KSPIN_INSTALL)
 install(TARGETS kspin EXPORT kspinTargets)
 install(DIRECTORY include/kspin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(KSPIN_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/kspin)
@@ -41,6 +43,7 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/kspinConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/kspinConfig.cmake ${PROJECT_BINARY_DIR}/kspinConfigVersion.cmake
   DESTINATION ${KSPIN_CMAKE_DIR})
 install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+endif()
 
 # ---------------------------------------------------------------- project targets
 if(KSPIN_BUILD_EXAMPLES)

@@ -70,7 +70,7 @@ Matrix<double> relaxed_spins(Index n, Index replicas) {
 
 void set_graph_counters(benchmark::State& state, Index n) {
   state.counters["N"] = static_cast<double>(n);
-  state.counters["nnz"] = static_cast<double>(replica_tensor(n).transfer().matrix().nonZeros());
+  state.counters["nnz"] = static_cast<double>(replica_tensor(n).adjacency().matrix().nonZeros());
 }
 
 template <class H> void time_energy_gradient(benchmark::State& state, const H& hamiltonian) {
@@ -87,7 +87,7 @@ template <class H> void time_energy_gradient(benchmark::State& state, const H& h
 
 void replica_energy_gradient(benchmark::State& state) {
   const Tensor& tensor = replica_tensor(state.range(0));
-  time_energy_gradient(state, kspin::make_hamiltonian(tensor, kspin::IsingQuadratic<double>(tensor.transfer())));
+  time_energy_gradient(state, kspin::make_hamiltonian(tensor, kspin::IsingQuadratic<double>(tensor.adjacency())));
 }
 
 void replica_chain_energy_gradient(benchmark::State& state) {
@@ -96,7 +96,7 @@ void replica_chain_energy_gradient(benchmark::State& state) {
 
 void spmv_reference(benchmark::State& state) {
   const Index n = state.range(0), replicas = state.range(1);
-  const kspin::SparseMatrix<double>& matrix = replica_tensor(n).transfer().matrix();
+  const kspin::SparseMatrix<double>& matrix = replica_tensor(n).adjacency().matrix();
   kspin::Vector<double> x = relaxed_spins(n, 1).col(0);
   kspin::Vector<double> y(n);
   for (auto _ : state) {

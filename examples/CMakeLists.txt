@@ -1,6 +1,8 @@
 add_executable(kspin-demo demo/kspin_demo.cpp)
 target_link_libraries(kspin-demo PRIVATE kspin::kspin kspin_warnings)
-install(TARGETS kspin-demo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(KSPIN_INSTALL)
+  install(TARGETS kspin-demo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 
 add_executable(kspin-quickstart quickstart/quickstart.cpp)
 target_link_libraries(kspin-quickstart PRIVATE kspin::kspin kspin_warnings)

@@ -1,9 +1,16 @@
 #!/usr/bin/env bash
 # Installs the Debian packages kspin needs to build, test and benchmark (Debian 12).
+# Run it as root, or as a user who may use sudo.
 set -euo pipefail
 packages=(cmake g++ make libeigen3-dev catch2 libbenchmark-dev)
 sudo=""
-if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+if [ "$(id -u)" -ne 0 ]; then
+  if ! command -v sudo >/dev/null 2>&1; then
+    echo "install-deps.sh: not root and sudo is not installed; run it as root: su -c 'bash scripts/install-deps.sh'" >&2
+    exit 1
+  fi
+  sudo="sudo"
+fi
 export DEBIAN_FRONTEND=noninteractive
 $sudo apt-get update
 $sudo apt-get install -y --no-install-recommends "${packages[@]}"

@@ -21,6 +21,12 @@ target_include_directories(kspin_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kspin_core_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
 catch_discover_tests(kspin_core_tests TEST_PREFIX "core: ")
 
+# Replaces global operator new and makes Eigen throw on heap allocation: its own executable.
+add_executable(kspin_core_allocation_tests main.cpp core/test_allocations.cpp)
+target_include_directories(kspin_core_allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kspin_core_allocation_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
+catch_discover_tests(kspin_core_allocation_tests TEST_PREFIX "core: ")
+
 # Compile-fail tests: misuse must be rejected with the library's own message.
 function(kspin_compile_fail_test name source message)
   add_test(NAME "compile-fail: ${name}"
@@ -55,3 +61,17 @@ if(KSPIN_BUILD_EXAMPLES)
             -DSOURCE=${PROJECT_SOURCE_DIR}/examples/quickstart/quickstart.cpp
             -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_matches.cmake)
 endif()
+
+# Packaging: install this build into a scratch prefix, then configure, build and run a project
+# outside the tree that finds it with find_package(kspin).
+if(KSPIN_INSTALL)
+  add_test(NAME "package: find_package(kspin) from an installed prefix"
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package-check -DCXX=${CMAKE_CXX_COMPILER}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check.cmake)
+endif()
+add_test(NAME "package: add_subdirectory(kspin) in a parent project"
+  COMMAND ${CMAKE_COMMAND} -DKSPIN_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/subdirectory
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/subdirectory-check -DCXX=${CMAKE_CXX_COMPILER}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check.cmake)

@@ -120,7 +120,7 @@ void fig7_section() {
   // Fig. 7 / Eq. 13: E = {(1,2), (1,4), (2,3), (2,4), (3,5), (4,5)}, written 0-based.
   const std::vector<WeightedEdge> edges{{0, 1, 1.0}, {0, 3, 1.0}, {1, 2, 1.0}, {1, 3, 1.0}, {2, 4, 1.0}, {3, 4, 1.0}};
   const auto tensor = kspin::graph_replica_tensor(5, edges);
-  const auto hamiltonian = kspin::make_hamiltonian(tensor, kspin::IsingQuadratic<double>(tensor.transfer()));
+  const auto hamiltonian = kspin::make_hamiltonian(tensor, kspin::IsingQuadratic<double>(tensor.adjacency()));
 
   std::cout << "== Fig. 7 graph (App. D): 5 vertices, 6 edges\n";
   const Matrix<double> ones = Matrix<double>::Ones(5, 1);
@@ -151,7 +151,7 @@ int minimization_section(const Options& options) {
   coupling.normalization = kspin::CouplingNormalization::spectral_radius;
   const auto tensor = kspin::graph_replica_tensor(n, edges, coupling);
   auto problem = kspin::make_problem(
-      kspin::make_hamiltonian(tensor, kspin::IsingQuadratic<double>(tensor.transfer())), kspin::Box<double>{});
+      kspin::make_hamiltonian(tensor, kspin::IsingQuadratic<double>(tensor.adjacency())), kspin::Box<double>{});
 
   std::cout << "== Replica minimization of Eq. 15: " << n << " vertices, " << edges.size() << " edges, K = "
             << options.replicas << " replicas, gamma = " << coupling.gamma << ", coupling scaled by 1/rho(W) = 1/"

@@ -10,7 +10,7 @@ int main() {
   coupling.gamma = 0.9;
   coupling.normalization = kspin::CouplingNormalization::spectral_radius;
   const auto tensor = kspin::graph_replica_tensor(4, edges, coupling);  // J of Eq. 15
-  const auto hamiltonian = kspin::make_hamiltonian(tensor, kspin::IsingQuadratic<double>(tensor.transfer()));
+  const auto hamiltonian = kspin::make_hamiltonian(tensor, kspin::IsingQuadratic<double>(tensor.adjacency()));
 
   // K = 3 replicas of relaxed spins x = tanh(theta), minimized with Adam.
   auto problem = kspin::make_problem(hamiltonian, kspin::Box<double>{});

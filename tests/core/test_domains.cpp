@@ -23,7 +23,7 @@ TEST_CASE("Box: x = tanh(theta) - gradient pulled back through (1 - x^2) - round
   std::mt19937_64 rng(1);
   const auto edges = random_edges(6, 0.6, rng, true);
   const auto tensor = graph_replica_tensor(6, edges, {0.9});
-  auto problem = make_problem(make_hamiltonian(tensor, IsingQuadratic<double>(tensor.transfer())), Box<double>{});
+  auto problem = make_problem(make_hamiltonian(tensor, IsingQuadratic<double>(tensor.adjacency())), Box<double>{});
   const Matrix<double> theta = random_matrix<double>(6, 3, rng, -2.0, 2.0);
   problem.evaluate(theta);
   CHECK((problem.spins() - theta.array().tanh().matrix()).norm() == 0.0);
@@ -102,7 +102,7 @@ TEST_CASE("ComplexPowerBall: feasibility - Wirtinger pull-back - projection", "[
     check_problem_gradient(problem, v);
 
     Matrix<C> projected = v;
-    problem.project(projected);
+    problem.domain().project(projected);
     CHECK(projected.col(1).squaredNorm() == Approx(power));
     CHECK(projected.col(1).normalized().isApprox(v.col(1).normalized()));
   }
@@ -124,3 +124,17 @@ TEST_CASE("Ising and Binary reject spins outside their set - naming the entry", 
   REQUIRE_INVALID(Box<double>{}.to_spins(spins, small), "Box", "shape");
 }
 
+
+TEST_CASE("rounding and projection reject NaN and wrong shapes", "[domains][errors]") {
+  Matrix<double> with_nan = Matrix<double>::Zero(3, 1);
+  with_nan(1, 0) = std::nan("");
+  REQUIRE_INVALID(round_spins(Box<double>{}, with_nan), "Box::round", "NaN");
+  REQUIRE_INVALID(round_spins(Simplex<double>{}, with_nan), "Simplex::round", "NaN");
+  using C = std::complex<double>;
+  Matrix<C> complex_nan = Matrix<C>::Ones(2, 1);
+  complex_nan(0, 0) = C(std::nan(""), 0.0);
+  REQUIRE_INVALID(ComplexPowerBall<C>(1.0).project(complex_nan), "ComplexPowerBall", "NaN or Inf");
+  Matrix<double> g = Matrix<double>::Ones(2, 2), wrong(2, 3);
+  REQUIRE_INVALID(Ising<double>{}.pull_back(g, g, g, wrong), "Ising::pull_back", "shape");
+  REQUIRE_INVALID(Binary<double>{}.pull_back(g, g, g, wrong), "Binary::pull_back", "shape");
+}

@@ -146,6 +146,57 @@ TEST_CASE("the estimator is unbiased: 1e5 samples within 4 standard errors of th
   CHECK((hamiltonian_policy_gradient(all_rewards, all_scores, gamma) - mean).norm() <= 1e-10);
 }
 
+TEST_CASE("the connected segment tensor gives exactly the objective that Eq. 5 estimates", "[estimator][tensor]") {
+  // Transitions mu = (s, a, t) of the tabular MDP, spins s^k_mu = pi(a|s) P(t|s,a) at every step k:
+  // the engine's chain energy with sign -1 is H(theta) = -E[sum_k gamma^k R_k] over 3-step
+  // trajectories, and its gradient through the policy is the exact gradient the estimator is
+  // unbiased for.
+  std::mt19937_64 rng(3);
+  const TabularMdp mdp(rng);
+  const int steps = 3;
+  const double gamma = 0.9;
+  Vector<double> theta(4);
+  theta << 0.3, -0.4, 1.1, 0.2;
+  std::vector<Transition> transitions;
+  Vector<double> rewards(8);
+  for (int s = 0; s < 2; ++s)
+    for (int a = 0; a < 2; ++a)
+      for (int t = 0; t < 2; ++t) {
+        rewards[static_cast<Index>(transitions.size())] = mdp.reward[s][a][t];
+        transitions.push_back({s, t});
+      }
+  const Vector<double> start = Eigen::Map<const Vector<double>>(mdp.start.data(), 2);
+  const auto hamiltonian = make_hamiltonian(connected_segment_tensor(transitions, start, rewards, gamma, -1.0));
+  auto spins_of = [&](const Vector<double>& t) {
+    Matrix<double> spins(8, steps);
+    for (int s = 0; s < 2; ++s)
+      for (int a = 0; a < 2; ++a)
+        for (int u = 0; u < 2; ++u) spins.row((s * 2 + a) * 2 + u).setConstant(TabularMdp::policy(t, s, a) * mdp.transition[s][a][u]);
+    return spins;
+  };
+  CHECK(energy(hamiltonian, spins_of(theta)) == Approx(mdp.exact_hamiltonian(theta, steps, gamma)).epsilon(1e-13));
+  // Chain rule through the softmax: d s_mu / d theta_{s,b} = P(t|s,a) pi(a|s) (delta_ab - pi(b|s)).
+  const Matrix<double> spin_gradient = gradient(hamiltonian, spins_of(theta));
+  Vector<double> through_spins = Vector<double>::Zero(4);
+  for (int s = 0; s < 2; ++s)
+    for (int a = 0; a < 2; ++a)
+      for (int u = 0; u < 2; ++u)
+        for (int b = 0; b < 2; ++b) {
+          const double d = mdp.transition[s][a][u] * TabularMdp::policy(theta, s, a) *
+                           ((a == b ? 1.0 : 0.0) - TabularMdp::policy(theta, s, b));
+          through_spins[s * 2 + b] += d * spin_gradient.row((s * 2 + a) * 2 + u).sum();
+        }
+  const Vector<double> exact = central_difference_gradient(
+      [&](const Vector<double>& t) { return mdp.exact_hamiltonian(t, steps, gamma); }, theta, 1e-5);
+  CHECK((through_spins - exact).norm() <= 1e-8);
+
+  REQUIRE_INVALID(connected_segment_tensor({{0, 2}}, start, Vector<double>::Ones(1), gamma), "transitions[0]", "state");
+  REQUIRE_INVALID(connected_segment_tensor(transitions, start, Vector<double>::Ones(3), gamma), "rewards", "8");
+  REQUIRE_INVALID(connected_segment_tensor(transitions, Vector<double>::Constant(2, -0.5), rewards, gamma), "start",
+                  "non-negative");
+  REQUIRE_INVALID(connected_segment_tensor({}, start, Vector<double>(0), gamma), "transitions", "empty");
+}
+
 TEST_CASE("the surrogate loss -sum w log pi has the estimator as its gradient", "[estimator]") {
   // Segments of a 3-action bandit-like softmax policy with fixed (state, action) samples.
   std::mt19937_64 rng(4);
@@ -221,4 +272,13 @@ TEST_CASE("scores computed on demand: the same estimate with N'K instead of N'K(
   REQUIRE_INVALID(hamiltonian_policy_gradient(rewards, poisoned, dimension, gamma), "score function", "NaN");
   REQUIRE_INVALID(hamiltonian_policy_gradient_literal(rewards, poisoned, dimension, gamma), "score function");
   REQUIRE_INVALID(hamiltonian_policy_gradient(rewards, score, 0, gamma), "dimension");
+}
+
+TEST_CASE("finite input whose estimate overflows throws in every form", "[estimator][errors]") {
+  const Matrix<double> rewards = Matrix<double>::Constant(2, 1, 1e300);
+  const Matrix<double> scores = Matrix<double>::Constant(1, 2, 1e300);
+  REQUIRE_INVALID(hamiltonian_policy_gradient(rewards, scores, 1.0), "not finite");
+  REQUIRE_INVALID(hamiltonian_policy_gradient_literal(rewards, scores, 1.0), "not finite");
+  auto score = [&](Index i, Index j, VectorRef<double> out) { out = scores.col(i * 2 + j); };
+  REQUIRE_INVALID(hamiltonian_policy_gradient(rewards, score, 1, 1.0), "not finite");
 }

@@ -14,7 +14,7 @@ TEST_CASE("single-flip deltas equal recomputed energies after the flip", "[domai
     parameters.gamma = 0.7;
     const auto tensor = graph_replica_tensor(n, edges, parameters);
     const auto hamiltonian =
-        make_hamiltonian(tensor, IsingQuadratic<double>(tensor.transfer(), 0.5), LinearField<double>(random_vector<double>(n, rng)));
+        make_hamiltonian(tensor, IsingQuadratic<double>(tensor.adjacency(), 0.5), LinearField<double>(random_vector<double>(n, rng)));
     for (Index replicas = 1; replicas <= 4; ++replicas) {
       // Ising
       const Matrix<double> s = random_ising(n, replicas, rng);

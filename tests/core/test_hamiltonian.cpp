@@ -81,17 +81,23 @@ void check_operator(const std::function<Op(Index, std::mt19937_64&)>& make, cons
       INFO("N = " << n << ", K = " << replicas);
 
       const Real value = energy(hamiltonian, spins, work);
-      CHECK(std::abs(static_cast<double>(value - real_part(literal.value))) <=
-            tolerance<S>() * std::max(std::abs(static_cast<double>(real_part(literal.value))), 1e-3 * literal.magnitude));
+      // Rounding error scales with the terms' magnitude; single precision can lose all digits of a
+      // small sum of large terms, so its scale is the magnitude itself.
+      const double reference = std::abs(static_cast<double>(real_part(literal.value)));
+      const double scale = std::is_same_v<Real, float> ? std::max(reference, literal.magnitude)
+                                                       : std::max(reference, 1e-3 * literal.magnitude);
+      CHECK(std::abs(static_cast<double>(value - real_part(literal.value))) <= tolerance<S>() * scale);
 
       Matrix<S> grad(n, replicas);
       const Real value_again = energy_with_gradient(hamiltonian, spins, grad, work);
       CHECK(value_again == Approx(static_cast<double>(value)).epsilon(1e-12));
-      if constexpr (!std::is_same_v<Real, float>) {
-        const Matrix<S> numeric = central_difference_gradient(
-            [&](const Matrix<S>& x) { return static_cast<double>(energy(hamiltonian, x)); }, spins, 1e-6);
-        CHECK((grad - numeric).norm() <= 1e-7 * std::max(1.0, static_cast<double>(numeric.norm())));
-      }
+      // The chain energy is affine in each single spin, so central differences are exact up to
+      // rounding for any step: float uses a large one.
+      constexpr bool single = std::is_same_v<Real, float>;
+      const Matrix<S> numeric = central_difference_gradient(
+          [&](const Matrix<S>& x) { return static_cast<double>(energy(hamiltonian, x)); }, spins, single ? 0.25 : 1e-6);
+      CHECK(static_cast<double>((grad - numeric).norm()) <=
+            (single ? 1e-4 : 1e-7) * std::max(1.0, static_cast<double>(numeric.norm())));
     }
   }
 }
@@ -99,7 +105,7 @@ void check_operator(const std::function<Op(Index, std::mt19937_64&)>& make, cons
 }  // namespace
 
 TEMPLATE_TEST_CASE("energy equals the literal sum and the gradient central differences - for every transfer operator",
-                   "[hamiltonian]", double, float, std::complex<double>) {
+                   "[hamiltonian]", double, float, std::complex<double>, std::complex<float>) {
   using S = TestType;
   SECTION("dense") {
     check_operator<DenseTransfer<S>>(
@@ -241,7 +247,7 @@ TEST_CASE("the engine skips chain steps whose coefficient is zero but stays exac
 
 TEST_CASE("bad input to the engine throws std::invalid_argument naming the parameter", "[hamiltonian][errors]") {
   const auto tensor = graph_replica_tensor(3, {{0, 1, 1.0}, {1, 2, 1.0}});
-  const auto hamiltonian = make_hamiltonian(tensor, IsingQuadratic<double>(tensor.transfer()));
+  const auto hamiltonian = make_hamiltonian(tensor, IsingQuadratic<double>(tensor.adjacency()));
   Matrix<double> spins = Matrix<double>::Ones(3, 2);
   Matrix<double> grad(3, 2);
 
@@ -309,4 +315,52 @@ TEST_CASE("energy equals the literal sum on spins from every domain", "[hamilton
   check_domain(Simplex<double>{}, [&](Index n, Index k) { return random_matrix<double>(n, k, rng, -2.0, 2.0); });
   using C = std::complex<double>;
   check_domain(ComplexPowerBall<C>(0.5), [&](Index n, Index k) { return random_matrix<C>(n, k, rng); });
+}
+
+namespace {
+// A user tensor whose pieces can be given inconsistent sizes.
+struct InconsistentTensor {
+  using Scalar = double;
+  using Transfer = IdentityTransfer<double>;
+  Index n;
+  Transfer identity;
+  Vector<double> initial, final;
+  Index size() const { return n; }
+  const Transfer& transfer() const { return identity; }
+  double coefficient(Index, Index) const { return 1.0; }
+  const Vector<double>& initial_weights() const { return initial; }
+  const Vector<double>& final_weights(Index) const { return final; }
+};
+
+InconsistentTensor inconsistent(Index transfer_size, Index initial_size, Index final_size) {
+  return InconsistentTensor{3, IdentityTransfer<double>(transfer_size), Vector<double>::Ones(initial_size),
+                            Vector<double>::Ones(final_size)};
+}
+}  // namespace
+
+TEST_CASE("a user tensor with inconsistent sizes is rejected, not read out of bounds", "[hamiltonian][errors]") {
+  const Matrix<double> spins = Matrix<double>::Ones(3, 2);
+  const auto ok = make_hamiltonian(inconsistent(3, 3, 3));
+  CHECK(energy(ok, spins) == 3.0 + 3.0);
+  const auto wrong_transfer = make_hamiltonian(inconsistent(4, 3, 3));
+  REQUIRE_INVALID(energy(wrong_transfer, spins), "transfer() has size 4");
+  const auto wrong_initial = make_hamiltonian(inconsistent(3, 2, 3));
+  REQUIRE_INVALID(energy(wrong_initial, spins), "initial_weights() has size 2");
+  const auto wrong_final = make_hamiltonian(inconsistent(3, 3, 5));
+  REQUIRE_INVALID(gradient(wrong_final, spins), "final_weights(0) has size 5");
+}
+
+TEST_CASE("finite spins whose chain product overflows throw instead of returning Inf", "[hamiltonian][errors]") {
+  std::vector<WeightedEdge> complete;
+  for (Index u = 0; u < 60; ++u)
+    for (Index v = u + 1; v < 60; ++v) complete.push_back({u, v, 1.0});
+  const Matrix<double> ones = Matrix<double>::Ones(60, 200);
+  REQUIRE_INVALID(chain_energy(graph_replica_tensor(60, complete), ones), "chain energy is not finite",
+                  "normalization");
+  REQUIRE_INVALID(gradient(make_hamiltonian(graph_replica_tensor(60, complete)), ones), "not finite");
+  GraphCouplingParameters normalized;
+  normalized.normalization = CouplingNormalization::spectral_radius;
+  CHECK(std::isfinite(chain_energy(graph_replica_tensor(60, complete, normalized), ones)));
+  const auto float_tensor = graph_replica_tensor<float>(60, complete);
+  REQUIRE_INVALID(chain_energy(float_tensor, Matrix<float>::Ones(60, 30)), "chain energy is not finite");
 }

@@ -77,3 +77,28 @@ TEST_CASE("bad local terms throw std::invalid_argument naming the parameter", "[
   };
   REQUIRE_INVALID(make_local_energy<double>(0, zero), "LocalEnergy", "size");
 }
+
+TEST_CASE("LocalEnergy hands the user a zeroed gradient and a NaN energy is an error", "[local_terms][errors]") {
+  // A user function that only writes the first entry of the gradient.
+  auto partial = make_local_energy<double>(3, [](ConstVectorRef<double> x, VectorRef<double> g) {
+    g[0] = 2.0 * x[0];
+    return x[0] * x[0];
+  });
+  const auto hamiltonian = make_hamiltonian(NoCoupling<double>(3), partial);
+  Matrix<double> x = Matrix<double>::Constant(3, 2, 0.5);
+  ChainWorkspace<double> work;
+  work.local_scratch = Vector<double>::Constant(3, 99.0);  // stale scratch must not leak through
+  Matrix<double> g(3, 2);
+  CHECK(energy_with_gradient(hamiltonian, x, g, work) == Approx(0.5));
+  Matrix<double> expected = Matrix<double>::Zero(3, 2);
+  expected.row(0).setConstant(1.0);
+  CHECK(g == expected);
+
+  auto broken = make_local_energy<double>(3, [](ConstVectorRef<double>, VectorRef<double>) { return std::nan(""); });
+  REQUIRE_INVALID(energy(make_hamiltonian(NoCoupling<double>(3), broken), x), "a local term returned a NaN or Inf energy");
+  auto broken_gradient = make_local_energy<double>(3, [](ConstVectorRef<double>, VectorRef<double> g2) {
+    g2[1] = std::numeric_limits<double>::infinity();
+    return 0.0;
+  });
+  REQUIRE_INVALID(gradient(make_hamiltonian(NoCoupling<double>(3), broken_gradient), x), "NaN or Inf gradient");
+}

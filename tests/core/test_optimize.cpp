@@ -100,29 +100,96 @@ TEST_CASE("complex coordinates: the nearest point of the power ball by projectio
     MomentumSgd(parameters).optimize(problem, w);
     check_nearest(w);
   }
-  SECTION("Adam through the sphere parametrization W = sqrt(P) V / |V| (SpinProblem)") {
-    const Matrix<C> target = problem.target;
-    // |w - t_k|^2 for each target column, as a user energy on one replica.
+  // A SpinProblem of |w - t|^2 on one replica, over the power ball of the given mode.
+  auto distance_problem = [](const Vector<C>& t, ComplexPowerBall<C>::Rescale mode) {
+    auto squared = make_local_energy<C>(3, [t](ConstVectorRef<C> w, VectorRef<C> g) {
+      g = 2.0 * (w - t);
+      return (w - t).squaredNorm();
+    });
+    return make_problem(make_hamiltonian(NoCoupling<C>(3), squared), ComplexPowerBall<C>(1.0, mode));
+  };
+  auto start = [] {
+    Matrix<C> v = Matrix<C>::Zero(3, 1);
+    v(0, 0) = C(0.01, 0.0);
+    return v;
+  };
+  SECTION("Adam through the ball and sphere parametrizations (no projection)") {
+    AdamParameters parameters;
+    parameters.learning_rate = 0.02;
+    parameters.max_iterations = 3000;
     for (Index k = 0; k < 2; ++k) {
-      const Vector<C> t = target.col(k);
-      auto squared = make_local_energy<C>(3, [t](ConstVectorRef<C> w, VectorRef<C> g) {
-        g = 2.0 * (w - t);
-        return (w - t).squaredNorm();
-      });
-      auto parametrized =
-          make_problem(make_hamiltonian(NoCoupling<C>(3), squared),
-                       ComplexPowerBall<C>(1.0, ComplexPowerBall<C>::Rescale::always));
-      AdamParameters parameters;
-      parameters.learning_rate = 0.02;
-      parameters.max_iterations = 3000;
-      Matrix<C> v = Matrix<C>::Zero(3, 1);
-      v(0, 0) = C(0.01, 0.0);
-      Adam(parameters).optimize(parametrized, v);
-      parametrized.evaluate(v);
-      const Matrix<C> w = parametrized.spins();
-      CHECK(w.squaredNorm() <= 1.0 + 1e-12);
-      CHECK((w.col(0) - t.normalized()).norm() <= 1e-6);
+      const Vector<C> outside = problem.target.col(k);
+      const Vector<C> inside = 0.3 * outside.normalized();
+      for (auto mode : {ComplexPowerBall<C>::Rescale::outside_only, ComplexPowerBall<C>::Rescale::always}) {
+        auto parametrized = distance_problem(outside, mode);
+        Matrix<C> v = start();
+        Adam(parameters).optimize(parametrized, v);
+        parametrized.evaluate(v);
+        CHECK(parametrized.spins().squaredNorm() <= 1.0 + 1e-12);
+        CHECK((parametrized.spins().col(0) - outside.normalized()).norm() <= 1e-6);
+      }
+      // An optimum inside the ball: the ball parametrization reaches it.
+      auto ball = distance_problem(inside, ComplexPowerBall<C>::Rescale::outside_only);
+      Matrix<C> v = start();
+      Adam(parameters).optimize(ball, v);
+      ball.evaluate(v);
+      CHECK((ball.spins().col(0) - inside).norm() <= 1e-6);
     }
+  }
+  SECTION("projected(spin_problem) with momentum SGD") {
+    SgdParameters parameters;
+    parameters.learning_rate = 0.02;
+    parameters.max_iterations = 2000;
+    for (Index k = 0; k < 2; ++k) {
+      auto spin_problem = distance_problem(problem.target.col(k), ComplexPowerBall<C>::Rescale::outside_only);
+      auto with_projection = projected(spin_problem);
+      Matrix<C> w = start();
+      MomentumSgd(parameters).optimize(with_projection, w);
+      CHECK(w.squaredNorm() <= 1.0 + 1e-12);  // the iterate itself stays feasible
+      CHECK((w.col(0) - problem.target.col(k).normalized()).norm() <= 1e-6);
+    }
+  }
+}
+
+TEST_CASE("one and two optimizer steps match the closed-form updates", "[optimize]") {
+  // f(x) = 1/2 |x - c|^2 in 2-D: gradient x - c, so every step can be written out by hand.
+  SplitQuadratic problem{Vector<double>::Constant(2, 1.0)};
+  problem.center << 1.0, -2.0;
+  const Vector<double> x0 = Vector<double>::Zero(2);
+  const Vector<double> g0 = x0 - problem.center;
+
+  AdamParameters adam;
+  adam.learning_rate = 0.1;
+  adam.beta1 = 0.8;
+  adam.beta2 = 0.9;
+  adam.epsilon = 1e-3;
+  adam.max_iterations = 2;
+  Vector<double> x = x0;
+  Adam(adam).optimize(problem, x);
+  // t = 1: m = 0.2 g0, v = 0.1 g0^2; bias-corrected m^ = g0, v^ = g0^2.
+  Vector<double> m = 0.2 * g0, v = 0.1 * g0.cwiseAbs2();
+  Vector<double> expected = x0.array() - 0.1 * (m.array() / 0.2) / ((v.array() / 0.1).sqrt() + 1e-3);
+  const Vector<double> g1 = expected - problem.center;
+  m = 0.8 * m + 0.2 * g1;
+  v = 0.9 * v + 0.1 * g1.cwiseAbs2();
+  expected = expected.array() - 0.1 * (m.array() / (1 - 0.8 * 0.8)) / ((v.array() / (1 - 0.9 * 0.9)).sqrt() + 1e-3);
+  CHECK((x - expected).norm() <= 1e-15);
+
+  for (bool nesterov : {false, true}) {
+    SgdParameters sgd;
+    sgd.learning_rate = 0.1;
+    sgd.momentum = 0.5;
+    sgd.nesterov = nesterov;
+    sgd.max_iterations = 2;
+    Vector<double> y = x0;
+    MomentumSgd(sgd).optimize(problem, y);
+    Vector<double> velocity = g0;  // t = 1
+    Vector<double> y1 = x0 - 0.1 * (nesterov ? Vector<double>(g0 + 0.5 * velocity) : velocity);
+    const Vector<double> gy1 = y1 - problem.center;
+    velocity = 0.5 * velocity + gy1;  // t = 2
+    const Vector<double> y2 = y1 - 0.1 * (nesterov ? Vector<double>(gy1 + 0.5 * velocity) : velocity);
+    INFO("nesterov " << nesterov);
+    CHECK((y - y2).norm() <= 1e-15);
   }
 }
 
@@ -261,7 +328,7 @@ TEST_CASE("replica minimization with Adam on Box spins reaches the brute-force m
   coupling.gamma = 0.9;
   coupling.normalization = CouplingNormalization::spectral_radius;
   const auto tensor = graph_replica_tensor(n, edges, coupling);
-  auto problem = make_problem(make_hamiltonian(tensor, IsingQuadratic<double>(tensor.transfer())), Box<double>{});
+  auto problem = make_problem(make_hamiltonian(tensor, IsingQuadratic<double>(tensor.adjacency())), Box<double>{});
   AdamParameters parameters;
   parameters.learning_rate = 0.05;
   parameters.max_iterations = 300;

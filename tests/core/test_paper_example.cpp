@@ -40,7 +40,7 @@ Matrix<double> configuration(unsigned mask, Index n, Index replicas) {
 
 TEST_CASE("Fig. 7 - Eq. 13: the engine's one-replica energy is the printed polynomial", "[paper]") {
   const auto tensor = graph_replica_tensor(5, fig7_edges);
-  const auto hamiltonian = make_hamiltonian(tensor, IsingQuadratic<double>(tensor.transfer()));
+  const auto hamiltonian = make_hamiltonian(tensor, IsingQuadratic<double>(tensor.adjacency()));
   double lowest = 1e9;
   for (unsigned mask = 0; mask < 32; ++mask) {
     const Matrix<double> x = configuration(mask, 5, 1);
@@ -59,7 +59,7 @@ TEST_CASE("Fig. 7 - Eq. 16: the two-replica K-spin energy - with the missing ter
     GraphCouplingParameters parameters;
     parameters.gamma = gamma;
     const auto tensor = graph_replica_tensor(5, fig7_edges, parameters);
-    const auto hamiltonian = make_hamiltonian(tensor, IsingQuadratic<double>(tensor.transfer()));
+    const auto hamiltonian = make_hamiltonian(tensor, IsingQuadratic<double>(tensor.adjacency()));
     for (unsigned mask = 0; mask < 1024; ++mask) {
       const Matrix<double> x = configuration(mask, 5, 2);
       const double missing = x(3, 0) * x(0, 1);  // x_4^1 x_1^2

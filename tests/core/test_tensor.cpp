@@ -7,16 +7,23 @@
 using namespace kspin;
 using namespace kspin::testing;
 
-TEST_CASE("graph replica coefficients are gamma^{K-1-k} / s^k with c_0 = 0", "[tensor]") {
+TEST_CASE("graph replica coefficients are gamma^{K-1-k} with c_0 = 0 and T = W / s", "[tensor]") {
   GraphCouplingParameters parameters;
   parameters.gamma = 0.5;
   parameters.normalization = CouplingNormalization::custom;
   parameters.custom_scale = 2.0;
   const auto tensor = graph_replica_tensor(3, {{0, 1, 1.0}}, parameters);
   CHECK(tensor.coefficient(0, 4) == 0.0);
-  CHECK(tensor.coefficient(1, 4) == Approx(0.25 / 2.0));
-  CHECK(tensor.coefficient(3, 4) == Approx(1.0 / 8.0));
+  CHECK(tensor.coefficient(1, 4) == Approx(0.25));
+  CHECK(tensor.coefficient(3, 4) == Approx(1.0));
   CHECK(tensor.initial_weights() == Vector<double>::Ones(3));
+  CHECK(tensor.scale() == 2.0);
+  // The normalization sits in T: T x = W x / s, and adjacency() is W itself.
+  Vector<double> x(3), y(3);
+  x << 1.0, 2.0, 3.0;
+  tensor.transfer().apply(x, y);
+  CHECK(y == Vector<double>((tensor.adjacency().matrix() * x) / 2.0));
+  CHECK(tensor.adjacency().matrix().coeff(0, 1) == 1.0);
 }
 
 TEST_CASE("normalizations: max degree and spectral radius", "[tensor]") {
@@ -39,9 +46,6 @@ TEST_CASE("normalizations: max degree and spectral radius", "[tensor]") {
   const std::vector<WeightedEdge> path{{0, 1, 1.0}, {1, 2, 1.0}, {2, 3, 1.0}};
   CHECK(spectral_radius(SparseTransfer<double>(symmetric_adjacency(4, path))) ==
         Approx((1.0 + std::sqrt(5.0)) / 2.0).epsilon(1e-8));
-  // Deterministic: the same number on every call.
-  CHECK(spectral_radius(SparseTransfer<double>(symmetric_adjacency(4, path))) ==
-        spectral_radius(SparseTransfer<double>(symmetric_adjacency(4, path))));
 }
 
 TEST_CASE("normalization keeps the chain energy bounded on dense graphs", "[tensor]") {

@@ -7,7 +7,7 @@ int main() {
   const std::vector<kspin::WeightedEdge> edges{{0, 1, 1.0}, {0, 3, 1.0}, {1, 2, 1.0},
                                                {1, 3, 1.0}, {2, 4, 1.0}, {3, 4, 1.0}};
   const auto tensor = kspin::graph_replica_tensor(5, edges);
-  const auto hamiltonian = kspin::make_hamiltonian(tensor, kspin::IsingQuadratic<double>(tensor.transfer()));
+  const auto hamiltonian = kspin::make_hamiltonian(tensor, kspin::IsingQuadratic<double>(tensor.adjacency()));
   kspin::Matrix<double> x(5, 1);
   x << 1, 1, -1, -1, 1;
   const double value = kspin::energy(hamiltonian, x);

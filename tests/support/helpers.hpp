@@ -54,21 +54,6 @@ inline std::vector<WeightedEdge> random_edges(Index n, double p, std::mt19937_64
   return edges;
 }
 
-// The dense matrix of any transfer operator, read off by applying it to unit vectors.
-template <class Op> Matrix<typename Op::Scalar> materialize(const Op& op) {
-  using S = typename Op::Scalar;
-  const Index n = op.size();
-  Matrix<S> dense(n, n);
-  Vector<S> unit = Vector<S>::Zero(n), column(n);
-  for (Index j = 0; j < n; ++j) {
-    unit[j] = S(1);
-    op.apply(unit, column);
-    dense.col(j) = column;
-    unit[j] = S(0);
-  }
-  return dense;
-}
-
 // Calls visit(path) for every index tuple (j_0, ..., j_k) in [0, n)^{k+1}: k+1 nested loops.
 inline void for_each_path(Index n, Index k, const std::function<void(const std::vector<Index>&)>& visit) {
   std::vector<Index> path(static_cast<std::size_t>(k + 1), 0);

@@ -71,9 +71,8 @@ namespace detail {
 template <class S>
 void require_same_shape(ConstMatrixRef<S> a, ConstMatrixRef<S> b, const char* where, const char* a_name,
                         const char* b_name) {
-  require(a.rows() == b.rows() && a.cols() == b.cols(), where,
-          std::string(b_name) + " must have the shape of " + a_name + " (" + std::to_string(a.rows()) + " x " +
-              std::to_string(a.cols()) + ")");
+  require(a.rows() == b.rows() && a.cols() == b.cols(), where, b_name, " must have the shape of ", a_name, " (",
+          a.rows(), " x ", a.cols(), ")");
 }
 
 // Shared by the two discrete domains: spins are the parameters, checked to lie in the set.
@@ -83,8 +82,7 @@ void discrete_to_spins(ConstMatrixRef<S> parameters, MatrixRef<S> spins, const c
   for (Index k = 0; k < parameters.cols(); ++k) {
     for (Index j = 0; j < parameters.rows(); ++j) {
       if (!Domain::contains(parameters(j, k))) {
-        fail(where, "spins(" + std::to_string(j) + ", " + std::to_string(k) + ") = " +
-                        std::to_string(static_cast<double>(parameters(j, k))) + " is not in " + set);
+        fail(where, "spins(", j, ", ", k, ") = ", static_cast<double>(parameters(j, k)), " is not in ", set);
       }
     }
   }
@@ -104,6 +102,8 @@ template <RealSpinScalar S = double> struct Ising {
   }
   void pull_back(ConstMatrixRef<S>, ConstMatrixRef<S>, ConstMatrixRef<S> spin_gradient,
                  MatrixRef<S> parameter_gradient) const {
+    detail::require_same_shape<S>(spin_gradient, parameter_gradient, "Ising::pull_back", "spin_gradient",
+                                  "parameter_gradient");
     parameter_gradient = spin_gradient;
   }
 };
@@ -119,6 +119,8 @@ template <RealSpinScalar S = double> struct Binary {
   }
   void pull_back(ConstMatrixRef<S>, ConstMatrixRef<S>, ConstMatrixRef<S> spin_gradient,
                  MatrixRef<S> parameter_gradient) const {
+    detail::require_same_shape<S>(spin_gradient, parameter_gradient, "Binary::pull_back", "spin_gradient",
+                                  "parameter_gradient");
     parameter_gradient = spin_gradient;
   }
 };
@@ -144,6 +146,7 @@ template <RealSpinScalar S = double> struct Box {
   }
   void round(ConstMatrixRef<S> spins, MatrixRef<S> out) const {
     detail::require_same_shape<S>(spins, out, "Box::round", "spins", "out");
+    detail::require_finite(spins, "Box::round", "spins");
     out = spins.unaryExpr([](S x) { return x >= S(0) ? S(1) : S(-1); });
   }
 };
@@ -196,6 +199,7 @@ template <RealSpinScalar S = double> class Simplex {
   }
   void round(ConstMatrixRef<S> spins, MatrixRef<S> out) const {
     detail::require_same_shape<S>(spins, out, "Simplex::round", "spins", "out");
+    detail::require_finite(spins, "Simplex::round", "spins");
     out.setZero();
     for_each_block(spins.rows(), "Simplex::round", [&](Index start, Index size) {
       for (Index k = 0; k < spins.cols(); ++k) {
@@ -215,7 +219,7 @@ template <RealSpinScalar S = double> class Simplex {
     }
     const Index total = std::accumulate(block_sizes_.begin(), block_sizes_.end(), Index(0));
     detail::require(total == rows, where,
-                    "block_sizes sum to " + std::to_string(total) + " but N = " + std::to_string(rows));
+                    "block_sizes sum to ", total, " but N = ", rows);
     Index start = 0;
     for (Index size : block_sizes_) {
       body(start, size);
@@ -234,14 +238,13 @@ template <RealSpinScalar S = double> class Simplex {
 //       Rescale::always        rho(V) = V * sqrt(P)/|V|            (the sphere |W|^2 = P)
 //     and, where the rescaling is active with s = sqrt(P)/|V|,
 //       dH/dV = s * (G - V * Re<V, G> / |V|^2),   Re<V, G> = Re sum conj(V_i) G_i;
-//   * projected gradient: optimize W directly and call project(W) after each step (the
-//     optimizers do this automatically for a problem whose domain has project()).
-// Which to use: outside_only is continuous but has a kink on the sphere |V|^2 = P, and an
-// adaptive method (Adam) stalls on that kink when the optimum uses the whole budget. Where it
-// does (the sum-rate does: scaling W up raises every SINR), use Rescale::always, which is smooth
-// away from V = 0. For an optimum inside the ball use projected MomentumSgd: projection after an
-// Adam step has a fixed point that is not the constrained optimum in general (its step is
-// rescaled per coordinate), while projected (momentum) gradient descent converges to it.
+//   * projected gradient: optimize W directly and call project(W) after each step; wrap the
+//     problem as projected(problem) (kspin/core/problem.hpp) and the optimizers do it.
+// The parametrization works with any optimizer (outside_only reaches optima inside the ball and
+// on its boundary; always keeps |W|^2 = P, right when the optimum uses the whole budget, as the
+// sum-rate's does). Projection suits MomentumSgd, whose projected fixed points are the
+// constrained optima; after an Adam step, whose size is rescaled per coordinate, they are in
+// general not.
 // Gradients follow the Wirtinger convention G = dH/dRe W + i dH/dIm W (local_terms.hpp), under
 // which the real inner product Re<A, B> = Re tr(A^H B) of the formulas above is the right one.
 template <class S = std::complex<double>> class ComplexPowerBall {
@@ -256,7 +259,7 @@ template <class S = std::complex<double>> class ComplexPowerBall {
   explicit ComplexPowerBall(double power, Rescale rescale = Rescale::outside_only)
       : power_(power), rescale_(rescale) {
     detail::require(std::isfinite(power) && power > 0.0, "ComplexPowerBall",
-                    "power (P) must be finite and > 0, got " + std::to_string(power));
+                    "power (P) must be finite and > 0, got ", power);
   }
 
   double power() const { return power_; }
@@ -264,6 +267,7 @@ template <class S = std::complex<double>> class ComplexPowerBall {
 
   // The factor s applied to a column of squared norm `squared_norm` (1 when inside the ball).
   Real scale_for(Real squared_norm) const {
+    detail::require(std::isfinite(squared_norm), "ComplexPowerBall", "a column contains NaN or Inf");
     const Real budget = static_cast<Real>(power_);
     if (rescale_ == Rescale::outside_only && squared_norm <= budget) return Real(1);
     detail::require(squared_norm > Real(0), "ComplexPowerBall",

@@ -12,33 +12,45 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 namespace kspin::detail {
 
-[[noreturn]] inline void fail(std::string_view where, std::string_view message) {
+inline void append_part(std::string& text, std::string_view part) { text.append(part); }
+
+template <class T>
+  requires std::is_arithmetic_v<T>
+void append_part(std::string& text, T value) {
+  text.append(std::to_string(value));
+}
+
+// Throws std::invalid_argument("kspin: <where>: <parts...>"); numbers are formatted with
+// std::to_string.
+template <class... Parts> [[noreturn]] void fail(std::string_view where, const Parts&... parts) {
   std::string text = "kspin: ";
   text.append(where);
   text.append(": ");
-  text.append(message);
+  (append_part(text, parts), ...);
   throw std::invalid_argument(text);
 }
 
-inline void require(bool ok, std::string_view where, std::string_view message) {
-  if (!ok) fail(where, message);
+// The message is assembled only when `ok` is false, so a passing check allocates nothing.
+template <class... Parts> void require(bool ok, std::string_view where, const Parts&... parts) {
+  if (!ok) [[unlikely]] {
+    fail(where, parts...);
+  }
 }
 
 // Throws when any coefficient of `values` is NaN or +-Inf; `name` is the parameter's name.
 template <class Derived>
 void require_finite(const Eigen::DenseBase<Derived>& values, std::string_view where,
                     std::string_view name) {
-  if (!values.allFinite()) {
-    fail(where, std::string(name) + " contains NaN or Inf");
-  }
+  if (!values.allFinite()) fail(where, name, " contains NaN or Inf");
 }
 
 template <class Real>
 void require_finite_scalar(Real value, std::string_view where, std::string_view name) {
-  if (!std::isfinite(value)) fail(where, std::string(name) + " is NaN or Inf");
+  if (!std::isfinite(value)) fail(where, name, " is NaN or Inf");
 }
 
 }  // namespace kspin::detail

@@ -44,8 +44,8 @@ void validate_segment_scores(const Eigen::MatrixBase<R>& rewards, const Eigen::M
                 "kspin: rewards and scores must have the same Scalar");
   require(scores.rows() >= 1, where, "scores must have d >= 1 rows (the parameter dimension)");
   require(scores.cols() == rewards.rows() * rewards.cols(), where,
-          "scores must have K * N' = " + std::to_string(rewards.rows() * rewards.cols()) +
-              " columns (one per step of every segment), got " + std::to_string(scores.cols()));
+          "scores must have K * N' = ", rewards.rows() * rewards.cols(),
+          " columns (one per step of every segment), got ", scores.cols());
   require_finite(scores, where, "scores");
 }
 }  // namespace detail
@@ -92,6 +92,8 @@ Vector<typename R::Scalar> hamiltonian_policy_gradient(const Eigen::MatrixBase<R
   const Eigen::Map<const Vector<S>> flat(weights.data(), weights.size());
   Vector<S> result(scores.rows());
   result.noalias() = -(scores * flat);
+  detail::require(result.allFinite(), "hamiltonian_policy_gradient",
+                  "the estimate is not finite (rewards times scores overflowed)");
   return result;
 }
 
@@ -113,9 +115,10 @@ void validate_score_function_input(const Eigen::MatrixBase<R>& rewards, Index di
 }
 
 // A NaN or Inf from any score call propagates into the estimate (0 * Inf is NaN too), so one
-// check of the result catches it without a per-call cost.
+// check of the result catches it without a per-call cost (and also an overflow of finite input).
 template <class S> void require_finite_estimate(const Vector<S>& estimate, const char* where) {
-  require(estimate.allFinite(), where, "the score function returned NaN or Inf (the estimate is not finite)");
+  require(estimate.allFinite(), where,
+          "the estimate is not finite (the score function returned NaN or Inf, or rewards times scores overflowed)");
 }
 }  // namespace detail
 

@@ -33,11 +33,10 @@ SparseMatrix<S> symmetric_adjacency(Index vertex_count, const std::vector<Weight
   triplets.reserve(2 * edges.size());
   for (std::size_t e = 0; e < edges.size(); ++e) {
     const WeightedEdge& edge = edges[e];
-    const std::string name = "edges[" + std::to_string(e) + "]";
     detail::require(edge.u >= 0 && edge.u < vertex_count && edge.v >= 0 && edge.v < vertex_count,
-                    where, name + " has a vertex id outside [0, vertex_count)");
-    detail::require(edge.u != edge.v, where, name + " is a self-loop");
-    detail::require(std::isfinite(edge.weight), where, name + " has a NaN or Inf weight");
+                    where, "edges[", e, "] has a vertex id outside [0, vertex_count)");
+    detail::require(edge.u != edge.v, where, "edges[", e, "] is a self-loop");
+    detail::require(std::isfinite(edge.weight), where, "edges[", e, "] has a NaN or Inf weight");
     triplets.emplace_back(static_cast<int>(edge.u), static_cast<int>(edge.v), static_cast<S>(edge.weight));
     triplets.emplace_back(static_cast<int>(edge.v), static_cast<int>(edge.u), static_cast<S>(edge.weight));
   }
@@ -52,8 +51,7 @@ SparseMatrix<S> symmetric_adjacency(Index vertex_count, const std::vector<Weight
   });
   for (std::size_t r = 1; r < order.size(); ++r) {
     if (keys[order[r]] == keys[order[r - 1]]) {
-      detail::fail(where, "edges[" + std::to_string(order[r]) + "] duplicates edges[" +
-                              std::to_string(order[r - 1]) + "]");
+      detail::fail(where, "edges[", order[r], "] duplicates edges[", order[r - 1], "]");
     }
   }
   SparseMatrix<S> adjacency(vertex_count, vertex_count);
@@ -75,13 +73,24 @@ struct PowerIterationParameters {
   }
 };
 
+template <class Real> struct SpectralRadiusEstimate {
+  Real value = 0;         // |T v| for the last unit iterate v: a lower bound on rho for symmetric T
+  int iterations = 0;     // matrix-vector products used
+  bool converged = false; // successive estimates agreed to relative_tolerance before max_iterations
+};
+
 // Spectral radius rho(T) = max |lambda| of a symmetric operator by power iteration:
 // v <- T v / |T v|, and rho ~ |T v| for unit v (this converges also when -rho is an
-// eigenvalue, as on bipartite graphs). The start vector is deterministic, so the result is the
-// same on every run. For a non-symmetric operator the estimate is not guaranteed; use
+// eigenvalue, as on bipartite graphs). For symmetric T every estimate is <= rho and increases
+// towards it; how fast depends on the gap between |lambda_1| and |lambda_2|, so a tolerance on
+// successive estimates can stop while the value is still a little below rho (about 1e-3
+// relative has been seen on random signed graphs). That is harmless for normalization, which
+// only needs the right scale. The start vector is deterministic, so the result is the same on
+// every run. For a non-symmetric operator the estimate is not guaranteed; use
 // CouplingNormalization::max_degree or a custom scale there.
 template <class Op>
-RealOf<typename Op::Scalar> spectral_radius(const Op& op, PowerIterationParameters parameters = {}) {
+SpectralRadiusEstimate<RealOf<typename Op::Scalar>> spectral_radius_estimate(const Op& op,
+                                                                             PowerIterationParameters parameters = {}) {
   static_assert(check_transfer_operator<Op>());
   parameters.validate();
   using S = typename Op::Scalar;
@@ -92,17 +101,32 @@ RealOf<typename Op::Scalar> spectral_radius(const Op& op, PowerIterationParamete
   // signed matrices either; deterministic across platforms.
   for (Index i = 0; i < n; ++i) v[i] = S(Real(1) + Real(0.25) * static_cast<Real>((i * 7919) % 13) / Real(13));
   v.normalize();
-  Real estimate = 0;
+  SpectralRadiusEstimate<Real> result;
   for (int iteration = 0; iteration < parameters.max_iterations; ++iteration) {
     op.apply(v, w);
+    result.iterations = iteration + 1;
     const Real norm = w.norm();
-    if (norm == Real(0)) return Real(0);
-    const Real previous = estimate;
-    estimate = norm;
+    if (norm == Real(0)) {  // T v = 0: v is in the null space, and a zero operator has rho = 0
+      result.value = 0;
+      result.converged = true;
+      return result;
+    }
+    const Real previous = result.value;
+    result.value = norm;
     v = w / norm;
-    if (iteration > 0 && std::abs(estimate - previous) <= static_cast<Real>(parameters.relative_tolerance) * estimate) break;
+    if (iteration > 0 &&
+        std::abs(result.value - previous) <= static_cast<Real>(parameters.relative_tolerance) * result.value) {
+      result.converged = true;
+      break;
+    }
   }
-  return estimate;
+  return result;
+}
+
+// The value of spectral_radius_estimate().
+template <class Op>
+RealOf<typename Op::Scalar> spectral_radius(const Op& op, PowerIterationParameters parameters = {}) {
+  return spectral_radius_estimate(op, parameters).value;
 }
 
 }  // namespace kspin

@@ -4,7 +4,10 @@
 // (Eq. 2-3 for RL segments, Eq. 15 and 22 for graph replicas), by message passing along the
 // chain in O(K * cost(T)) time and O(K * N) memory.
 //
-// Spins are an N x K matrix, column k = replica k. With the factorization
+// Spins are an N x K matrix, column k = replica k, taken as ConstMatrixRef: a plain column-major
+// matrix or a block of one binds without a copy; a row-major matrix or an expression is first
+// evaluated into a temporary (Eigen's Ref rule), so pass plain matrices in hot loops. With the
+// factorization
 // L^{(k)} = c_k a_{j0} T(j0,j1)...T(j_{k-1},j_k) b_k(j_k) (kspin/core/tensor.hpp):
 //   forward   u_0 = a,  f_k = u_k o s^k,  u_{k+1} = T^T f_k,    H_chain = sum_k c_k <f_k, b_k>
 //   backward  g_last = c_last b_last,  g_k = c_k b_k + T (s^{k+1} o g_{k+1}),
@@ -19,6 +22,7 @@
 #include "kspin/core/tensor.hpp"
 #include "kspin/core/types.hpp"
 
+#include <cmath>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -56,6 +60,7 @@ template <SpinScalar S> struct ChainWorkspace {
   Vector<S> backward;       // g_k
   Vector<S> scratch;        // s^{k+1} o g_{k+1}
   Vector<S> coefficients;   // c_0..c_{K-1}
+  Vector<S> local_scratch;  // lent to local terms that need a buffer (sized by them)
 
   void resize(Index n, Index replicas) {
     incoming.resize(n, replicas);
@@ -71,12 +76,14 @@ namespace detail {
 template <class Tensor>
 void validate_chain_spins(const Tensor& tensor, ConstMatrixRef<typename Tensor::Scalar> spins,
                           const char* where) {
-  require(spins.cols() >= 1, where, "spins must have K >= 1 columns (one per replica), got K = " +
-                                        std::to_string(spins.cols()));
-  require(spins.rows() == tensor.size(), where,
-          "spins must have N = " + std::to_string(tensor.size()) + " rows, got " +
-              std::to_string(spins.rows()));
+  require(spins.cols() >= 1, where, "spins must have K >= 1 columns (one per replica), got K = ", spins.cols());
+  require(spins.rows() == tensor.size(), where, "spins must have N = ", tensor.size(), " rows, got ", spins.rows());
   require_finite(spins, where, "spins");
+  // A user tensor whose pieces disagree on N would read out of bounds: check them too.
+  require(tensor.transfer().size() == tensor.size(), where, "the tensor's transfer() has size ",
+          tensor.transfer().size(), " but the tensor's size() is ", tensor.size());
+  require(tensor.initial_weights().size() == tensor.size(), where, "the tensor's initial_weights() has size ",
+          tensor.initial_weights().size(), " but the tensor's size() is ", tensor.size());
 }
 
 template <class H>
@@ -86,16 +93,15 @@ void validate_hamiltonian_spins(const H& hamiltonian, ConstMatrixRef<typename H:
   const Index replicas = spins.cols();
   if (hamiltonian.replica_weights.size() != 0) {
     require(hamiltonian.replica_weights.size() == replicas, where,
-            "replica_weights must be empty or have K = " + std::to_string(replicas) + " entries");
+            "replica_weights must be empty or have K = ", replicas, " entries");
     require_finite(hamiltonian.replica_weights, where, "replica_weights");
   }
   std::apply(
       [&](const auto&... term) {
         [[maybe_unused]] auto check = [&](const auto& one) {
           if constexpr (HasLocalSize<std::decay_t<decltype(one)>>) {
-            require(one.size() == spins.rows(), where,
-                    "a local term has size " + std::to_string(one.size()) + " but N = " +
-                        std::to_string(spins.rows()));
+            require(one.size() == spins.rows(), where, "a local term has size ", one.size(), " but N = ",
+                    spins.rows());
           }
         };
         (check(term), ...);
@@ -104,10 +110,12 @@ void validate_hamiltonian_spins(const H& hamiltonian, ConstMatrixRef<typename H:
 }
 
 // The chain part. Writes the gradient into `gradient` when it is not null (every column).
+// Throws when finite spins gave a non-finite chain energy or gradient: the chain product
+// overflowed (a dense or high-degree graph without normalization, or a large K).
 template <class Tensor>
 RealOf<typename Tensor::Scalar> chain_pass(const Tensor& tensor, ConstMatrixRef<typename Tensor::Scalar> spins,
                                            MatrixRef<typename Tensor::Scalar>* gradient,
-                                           ChainWorkspace<typename Tensor::Scalar>& work) {
+                                           ChainWorkspace<typename Tensor::Scalar>& work, const char* where) {
   using S = typename Tensor::Scalar;
   const Index n = spins.rows();
   const Index replicas = spins.cols();
@@ -115,7 +123,11 @@ RealOf<typename Tensor::Scalar> chain_pass(const Tensor& tensor, ConstMatrixRef<
   Index last = -1;  // the longest path with a nonzero coefficient; nothing beyond it is computed
   for (Index k = 0; k < replicas; ++k) {
     work.coefficients[k] = tensor.coefficient(k, replicas);
-    if (work.coefficients[k] != S(0)) last = k;
+    if (work.coefficients[k] != S(0)) {
+      last = k;
+      require(tensor.final_weights(k).size() == n, where, "the tensor's final_weights(", k, ") has size ",
+              tensor.final_weights(k).size(), " but N = ", n);
+    }
   }
   if (gradient != nullptr) gradient->setZero();
   if (last < 0) return RealOf<S>(0);
@@ -148,15 +160,20 @@ RealOf<typename Tensor::Scalar> chain_pass(const Tensor& tensor, ConstMatrixRef<
       }
     }
   }
+  constexpr const char* overflow =
+      " although the spins are finite: the chain product overflowed; normalize the coupling "
+      "(GraphCouplingParameters::normalization) or use fewer replicas";
+  require(std::isfinite(real_part(total)), where, "the chain energy is not finite", overflow);
+  if (gradient != nullptr) require(gradient->allFinite(), where, "the chain gradient is not finite", overflow);
   return real_part(total);
 }
 
 template <class H>
 typename H::Real hamiltonian_pass(const H& hamiltonian, ConstMatrixRef<typename H::Scalar> spins,
                                   MatrixRef<typename H::Scalar>* gradient,
-                                  ChainWorkspace<typename H::Scalar>& work) {
+                                  ChainWorkspace<typename H::Scalar>& work, const char* where) {
   using Real = typename H::Real;
-  Real total = chain_pass(hamiltonian.tensor, spins, gradient, work);
+  Real total = chain_pass(hamiltonian.tensor, spins, gradient, work, where);
   const bool weighted = hamiltonian.replica_weights.size() != 0;
   for (Index k = 0; k < spins.cols(); ++k) {
     const Real weight = weighted ? hamiltonian.replica_weights[k] : Real(1);
@@ -165,12 +182,16 @@ typename H::Real hamiltonian_pass(const H& hamiltonian, ConstMatrixRef<typename 
         [&](const auto&... term) {
           if (gradient != nullptr) {
             VectorRef<typename H::Scalar> column = gradient->col(k);
-            ((total += weight * evaluate_local_term(term, spins.col(k), weight, &column)), ...);
+            ((total += weight * evaluate_local_term(term, spins.col(k), weight, &column, work.local_scratch)), ...);
           } else {
-            ((total += weight * evaluate_local_term(term, spins.col(k), weight, nullptr)), ...);
+            ((total += weight * evaluate_local_term(term, spins.col(k), weight, nullptr, work.local_scratch)), ...);
           }
         },
         hamiltonian.local_terms);
+  }
+  if constexpr (std::tuple_size_v<decltype(hamiltonian.local_terms)> > 0) {
+    require(std::isfinite(total), where, "a local term returned a NaN or Inf energy");
+    if (gradient != nullptr) require(gradient->allFinite(), where, "a local term returned a NaN or Inf gradient");
   }
   return total;
 }
@@ -183,7 +204,7 @@ RealOf<typename Tensor::Scalar> chain_energy(const Tensor& tensor, ConstMatrixRe
                                              ChainWorkspace<typename Tensor::Scalar>& work) {
   static_assert(check_path_reward_tensor<Tensor>());
   detail::validate_chain_spins(tensor, spins, "chain_energy");
-  return detail::chain_pass(tensor, spins, nullptr, work);
+  return detail::chain_pass(tensor, spins, nullptr, work, "chain_energy");
 }
 
 template <class Tensor>
@@ -199,7 +220,7 @@ RealOf<typename Tensor::Scalar> energy(const Hamiltonian<Tensor, Terms...>& hami
                                        ConstMatrixRef<typename Tensor::Scalar> spins,
                                        ChainWorkspace<typename Tensor::Scalar>& work) {
   detail::validate_hamiltonian_spins(hamiltonian, spins, "energy");
-  return detail::hamiltonian_pass(hamiltonian, spins, nullptr, work);
+  return detail::hamiltonian_pass(hamiltonian, spins, nullptr, work, "energy");
 }
 
 template <class Tensor, class... Terms>
@@ -219,7 +240,7 @@ RealOf<typename Tensor::Scalar> energy_with_gradient(const Hamiltonian<Tensor, T
   detail::validate_hamiltonian_spins(hamiltonian, spins, where);
   detail::require(gradient.rows() == spins.rows() && gradient.cols() == spins.cols(), where,
                   "gradient must have the shape of spins (N x K)");
-  return detail::hamiltonian_pass(hamiltonian, spins, &gradient, work);
+  return detail::hamiltonian_pass(hamiltonian, spins, &gradient, work, where);
 }
 
 template <class Tensor, class... Terms>

@@ -8,6 +8,9 @@
 //                                                        // g += weight * grad E(x)
 // and optionally
 //     RealOf<Scalar> add_energy_and_gradient(x, weight, g) const;  // both in one pass
+//     RealOf<Scalar> energy(x, Vector<Scalar>& scratch) const;      // with the engine's scratch
+//     RealOf<Scalar> add_energy_and_gradient(x, weight, g, Vector<Scalar>& scratch) const;
+//                    // (the engine lends a reusable buffer, so the term need not allocate)
 //     Index size() const;                                          // checked against N
 //     static constexpr bool multilinear = true;  // E is affine in each single coordinate, so
 //                                                // single-flip deltas follow from the gradient
@@ -45,6 +48,19 @@ concept HasLocalEnergyAndGradient = HasScalarType<L> &&
     };
 
 template <class L>
+concept HasScratchEnergy = HasScalarType<L> &&
+    requires(const L& term, ConstVectorRef<typename L::Scalar> x, Vector<typename L::Scalar>& scratch) {
+      { term.energy(x, scratch) } -> std::convertible_to<RealOf<typename L::Scalar>>;
+    };
+
+template <class L>
+concept HasScratchEnergyAndGradient = HasScalarType<L> &&
+    requires(const L& term, ConstVectorRef<typename L::Scalar> x, RealOf<typename L::Scalar> weight,
+             VectorRef<typename L::Scalar> g, Vector<typename L::Scalar>& scratch) {
+      { term.add_energy_and_gradient(x, weight, g, scratch) } -> std::convertible_to<RealOf<typename L::Scalar>>;
+    };
+
+template <class L>
 concept HasLocalSize = requires(const L& term) {
   { term.size() } -> std::convertible_to<Index>;
 };
@@ -69,12 +85,22 @@ template <class L> constexpr bool check_local_term() {
 }
 
 // Energy of one replica and, when `gradient` is not null, weight * grad E added to it.
+// `scratch` is lent to terms that can use it.
 template <LocalTerm L>
 RealOf<typename L::Scalar> evaluate_local_term(const L& term, ConstVectorRef<typename L::Scalar> x,
                                                RealOf<typename L::Scalar> weight,
-                                               VectorRef<typename L::Scalar>* gradient) {
-  if (gradient == nullptr) return term.energy(x);
-  if constexpr (HasLocalEnergyAndGradient<L>) {
+                                               VectorRef<typename L::Scalar>* gradient,
+                                               Vector<typename L::Scalar>& scratch) {
+  if (gradient == nullptr) {
+    if constexpr (HasScratchEnergy<L>) {
+      return term.energy(x, scratch);
+    } else {
+      return term.energy(x);
+    }
+  }
+  if constexpr (HasScratchEnergyAndGradient<L>) {
+    return term.add_energy_and_gradient(x, weight, *gradient, scratch);
+  } else if constexpr (HasLocalEnergyAndGradient<L>) {
     return term.add_energy_and_gradient(x, weight, *gradient);
   } else {
     term.add_gradient(x, weight, *gradient);
@@ -152,8 +178,10 @@ template <SpinScalar S = double> class LinearField {
 
 // ---------------------------------------------------------------- user energy
 // Wraps a callable `RealOf<S> f(ConstVectorRef<S> x, VectorRef<S> gradient)` that returns E(x)
-// and overwrites `gradient` with grad E(x) (Wirtinger convention for complex S), for example the
-// MIMO sum-rate. Not assumed multilinear.
+// and writes grad E(x) into `gradient` (Wirtinger convention for complex S), for example the
+// MIMO sum-rate. `gradient` arrives zeroed, so a function may leave untouched entries at 0.
+// Not assumed multilinear. Inside the engine it uses the workspace's scratch vector; alone,
+// energy(x) and add_gradient() allocate one N-vector per call.
 template <SpinScalar S, class F> class LocalEnergy {
  public:
   using Scalar = S;
@@ -163,16 +191,21 @@ template <SpinScalar S, class F> class LocalEnergy {
   }
   Index size() const { return size_; }
   RealOf<S> energy(ConstVectorRef<S> x) const {
-    Vector<S> gradient(size_);
-    return function_(x, gradient);
+    Vector<S> scratch;
+    return energy(x, scratch);
+  }
+  RealOf<S> energy(ConstVectorRef<S> x, Vector<S>& scratch) const {
+    scratch.setZero(size_);
+    return function_(x, VectorRef<S>(scratch));
   }
   void add_gradient(ConstVectorRef<S> x, RealOf<S> weight, VectorRef<S> g) const {
-    add_energy_and_gradient(x, weight, g);
+    Vector<S> scratch;
+    add_energy_and_gradient(x, weight, g, scratch);
   }
-  RealOf<S> add_energy_and_gradient(ConstVectorRef<S> x, RealOf<S> weight, VectorRef<S> g) const {
-    Vector<S> gradient(size_);
-    const RealOf<S> value = function_(x, gradient);
-    g += weight * gradient;
+  RealOf<S> add_energy_and_gradient(ConstVectorRef<S> x, RealOf<S> weight, VectorRef<S> g, Vector<S>& scratch) const {
+    scratch.setZero(size_);
+    const RealOf<S> value = function_(x, VectorRef<S>(scratch));
+    g += weight * scratch;
     return value;
   }
 

@@ -7,7 +7,8 @@
 // and optionally
 //     void project(X& x);            // called after every step (projected gradient; with
 //                                    // MomentumSgd its fixed points are the constrained optima,
-//                                    // with Adam in general not: prefer a parametrization there)
+//                                    // with Adam in general not: prefer a parametrization there;
+//                                    // kspin::projected(spin_problem) adds it to a SpinProblem)
 // (Eigen::Ref parameters are fine: SpinProblem takes ConstMatrixRef / MatrixRef.)
 // Complex coordinates are optimized as independent (Re, Im) pairs; the gradient must follow
 // the Wirtinger convention d/dRe + i d/dIm (kspin/core/local_terms.hpp).
@@ -183,7 +184,7 @@ OptimizationResult first_order_loop(P& problem, X& x, Index max_iterations, doub
 }
 
 inline void require_positive_finite(double value, const char* where, const char* name) {
-  require(std::isfinite(value) && value > 0, where, std::string(name) + " must be finite and > 0");
+  require(std::isfinite(value) && value > 0, where, name, " must be finite and > 0");
 }
 
 }  // namespace detail

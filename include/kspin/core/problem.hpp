@@ -35,12 +35,6 @@ template <class H, class Domain> class SpinProblem {
     return value;
   }
 
-  void project(MatrixRef<Scalar> parameters) const
-    requires ProjectingDomain<Domain>
-  {
-    domain_.project(parameters);
-  }
-
   // The spins of the last evaluation.
   const Matrix<Scalar>& spins() const { return spins_; }
   const H& hamiltonian() const { return hamiltonian_; }
@@ -49,7 +43,7 @@ template <class H, class Domain> class SpinProblem {
  private:
   void map(ConstMatrixRef<Scalar> parameters) {
     detail::require(parameters.rows() == hamiltonian_.size(), "SpinProblem",
-                    "parameters must have N = " + std::to_string(hamiltonian_.size()) + " rows");
+                    "parameters must have N = ", hamiltonian_.size(), " rows");
     detail::require(parameters.cols() >= 1, "SpinProblem", "parameters must have K >= 1 columns");
     detail::require_finite(parameters, "SpinProblem", "parameters");
     spins_.resize(parameters.rows(), parameters.cols());
@@ -65,6 +59,34 @@ template <class H, class Domain> class SpinProblem {
 
 template <class H, class Domain> SpinProblem<H, Domain> make_problem(H hamiltonian, Domain domain) {
   return SpinProblem<H, Domain>(std::move(hamiltonian), std::move(domain));
+}
+
+// Projected gradient instead of the domain's parametrization: the optimizer calls the domain's
+// project() after every step (a SpinProblem alone never projects). Use it with MomentumSgd, whose
+// projected fixed points are the constrained optima; with ComplexPowerBall::Rescale::outside_only
+// the parametrization is the identity inside the ball, so the iterates are plain projected
+// gradient steps. Holds a reference: the problem must outlive it.
+template <class Problem> class ProjectedProblem {
+ public:
+  using Scalar = typename Problem::Scalar;
+  using Real = typename Problem::Real;
+  static_assert(ProjectingDomain<std::decay_t<decltype(std::declval<Problem&>().domain())>>,
+                "kspin: projected() needs a SpinProblem whose domain has `void project(MatrixRef<Scalar>) const`");
+
+  explicit ProjectedProblem(Problem& problem) : problem_(&problem) {}
+  Real evaluate(ConstMatrixRef<Scalar> parameters) { return problem_->evaluate(parameters); }
+  Real evaluate_with_gradient(ConstMatrixRef<Scalar> parameters, MatrixRef<Scalar> gradient) {
+    return problem_->evaluate_with_gradient(parameters, gradient);
+  }
+  void project(MatrixRef<Scalar> parameters) const { problem_->domain().project(parameters); }
+  Problem& problem() const { return *problem_; }
+
+ private:
+  Problem* problem_;
+};
+
+template <class Problem> ProjectedProblem<Problem> projected(Problem& problem) {
+  return ProjectedProblem<Problem>(problem);
 }
 
 }  // namespace kspin

@@ -84,7 +84,7 @@ template <class T> constexpr bool check_path_reward_tensor() {
 namespace detail {
 inline void require_gamma(double gamma, const char* where) {
   require(std::isfinite(gamma) && gamma > 0.0 && gamma <= 1.0, where,
-          "gamma must lie in (0, 1], got " + std::to_string(gamma));
+          "gamma must lie in (0, 1], got ", gamma);
 }
 }  // namespace detail
 
@@ -121,8 +121,7 @@ template <class Op> class FactoredPathTensor {
   const Op& transfer() const { return transfer_; }
   Scalar coefficient(Index k, Index replicas) const {
     detail::require(replicas <= coefficients_.size(), "FactoredPathTensor",
-                    "K = " + std::to_string(replicas) + " replicas exceeds the " +
-                        std::to_string(coefficients_.size()) + " coefficients given");
+                    "K = ", replicas, " replicas exceeds the ", coefficients_.size(), " coefficients given");
     return coefficients_[k];
   }
   const Vector<Scalar>& initial_weights() const { return initial_; }
@@ -138,20 +137,41 @@ template <class Op> class FactoredPathTensor {
 };
 
 // ---------------------------------------------------------------- RL segment reward (Eq. 2)
-// L_{mu_0..mu_k} = sign * gamma^k * R(mu_k): T is all-ones (any transition may follow any other),
-// a = 1, b_k = R, c_k = sign * gamma^k. sign = +1 is Eq. 2 as written; sign = -1 is the Ising
-// convention of Eq. 3 (H = -sum L s...s), the sign under which Theorem 1 / Eq. 5 is stated.
-template <SpinScalar S = double> class SegmentRewardTensor {
+// L_{mu_0..mu_k} = sign * gamma^k * a(mu_0) * T(mu_0,mu_1) ... T(mu_{k-1},mu_k) * R(mu_k), b_k = R,
+// c_k = sign * gamma^k. sign = +1 is Eq. 2 as written; sign = -1 is the Ising convention of
+// Eq. 3 (H = -sum L s...s), the sign of Theorem 1 / Eq. 5.
+//
+// Two transfers:
+//  * all-ones (the constructor without a transfer): Eq. 2 literally, a = 1 and every transition
+//    may follow every other. It is the expected segment return only when the spins are the
+//    probabilities of independently drawn transitions; nothing ties mu_k's end to mu_{k+1}'s start.
+//  * connected (connected_segment_tensor below): T(mu, mu') = [to(mu) = from(mu')] and
+//    a(mu) = d_0(from(mu)). With spins s^k_mu = pi(a|s) P(s'|s,a), the probability of taking
+//    transition mu = (s, a, s') from s, the chain energy is exactly sign * E[sum_k gamma^k R(mu_k)]
+//    over K-step trajectories from d_0: the objective whose gradient Eq. 5 estimates (with sign -1).
+template <SpinScalar S = double, class Op = AllOnesTransfer<S>> class SegmentRewardTensor {
+  static_assert(check_transfer_operator<Op>());
+
  public:
   using Scalar = S;
-  using Transfer = AllOnesTransfer<S>;
+  using Transfer = Op;
 
-  SegmentRewardTensor(Vector<S> rewards, double gamma, double sign = +1.0)
-      : rewards_(std::move(rewards)), ones_(Vector<S>::Ones(rewards_.size())),
-        transfer_(rewards_.size() > 0 ? rewards_.size() : 1), gamma_(gamma), sign_(sign) {
+  // Eq. 2 literally: all-ones T, a = 1.
+  SegmentRewardTensor(const Vector<S>& rewards, double gamma, double sign = +1.0)
+    requires std::same_as<Op, AllOnesTransfer<S>>
+      : SegmentRewardTensor(AllOnesTransfer<S>(rewards.size() > 0 ? rewards.size() : 1),
+                            Vector<S>::Ones(rewards.size()), rewards, gamma, sign) {}
+
+  // Any transfer T and initial weights a (both of size N = rewards.size()).
+  SegmentRewardTensor(Op transfer, Vector<S> initial, Vector<S> rewards, double gamma, double sign = +1.0)
+      : rewards_(std::move(rewards)), initial_(std::move(initial)), transfer_(std::move(transfer)), gamma_(gamma),
+        sign_(sign) {
     constexpr const char* where = "SegmentRewardTensor";
     detail::require(rewards_.size() >= 1, where, "rewards must hold one R(mu) per transition (N >= 1)");
     detail::require_finite(rewards_, where, "rewards");
+    detail::require(initial_.size() == rewards_.size(), where, "initial weights must have N = rewards.size() entries");
+    detail::require_finite(initial_, where, "initial weights");
+    detail::require(transfer_.size() == rewards_.size(), where, "the transfer must have size N = rewards.size()");
     detail::require_gamma(gamma, where);
     detail::require(sign == 1.0 || sign == -1.0, where, "sign must be +1 (Eq. 2) or -1 (Eq. 3)");
   }
@@ -161,17 +181,63 @@ template <SpinScalar S = double> class SegmentRewardTensor {
   Scalar coefficient(Index k, Index /*replicas*/) const {
     return static_cast<Scalar>(sign_ * std::pow(gamma_, static_cast<double>(k)));
   }
-  const Vector<S>& initial_weights() const { return ones_; }
+  const Vector<S>& initial_weights() const { return initial_; }
   const Vector<S>& final_weights(Index /*k*/) const { return rewards_; }
   double gamma() const { return gamma_; }
 
  private:
   Vector<S> rewards_;
-  Vector<S> ones_;
+  Vector<S> initial_;
   Transfer transfer_;
   double gamma_;
   double sign_;
 };
+
+// One transition mu of an MDP, from state `from` to state `to` (several may share the pair, one
+// per action).
+struct Transition {
+  Index from = 0;
+  Index to = 0;
+};
+
+// The connected segment reward: T(mu, mu') = [to(mu) = from(mu')], a(mu) = start(from(mu)).
+// `start` is the initial state distribution d_0 (non-negative; usually summing to 1), rewards
+// holds R(mu) per transition.
+template <RealSpinScalar S = double>
+SegmentRewardTensor<S, SparseTransfer<S>> connected_segment_tensor(const std::vector<Transition>& transitions,
+                                                                  const std::type_identity_t<Vector<S>>& start,
+                                                                  std::type_identity_t<Vector<S>> rewards,
+                                                                  double gamma, double sign = +1.0) {
+  constexpr const char* where = "connected_segment_tensor";
+  const Index states = start.size();
+  const Index n = static_cast<Index>(transitions.size());
+  detail::require(n >= 1, where, "transitions must not be empty");
+  detail::require(states >= 1, where, "start must hold the initial probability of every state (>= 1 state)");
+  detail::require_finite(start, where, "start");
+  detail::require(start.minCoeff() >= S(0), where, "start must be non-negative");
+  detail::require(rewards.size() == n, where, "rewards must have one entry per transition (", n, "), got ",
+                  rewards.size());
+  std::vector<std::vector<Index>> leaving(static_cast<std::size_t>(states));
+  for (Index m = 0; m < n; ++m) {
+    const Transition& t = transitions[static_cast<std::size_t>(m)];
+    detail::require(t.from >= 0 && t.from < states && t.to >= 0 && t.to < states, where, "transitions[", m,
+                    "] has a state outside [0, start.size())");
+    leaving[static_cast<std::size_t>(t.from)].push_back(m);
+  }
+  std::vector<Eigen::Triplet<S>> triplets;
+  Vector<S> initial(n);
+  for (Index m = 0; m < n; ++m) {
+    const Transition& t = transitions[static_cast<std::size_t>(m)];
+    initial[m] = start[t.from];
+    for (Index next : leaving[static_cast<std::size_t>(t.to)]) {
+      triplets.emplace_back(static_cast<int>(m), static_cast<int>(next), S(1));
+    }
+  }
+  Eigen::SparseMatrix<S> connectivity(n, n);
+  connectivity.setFromTriplets(triplets.begin(), triplets.end());
+  return SegmentRewardTensor<S, SparseTransfer<S>>(SparseTransfer<S>(connectivity), std::move(initial),
+                                                   std::move(rewards), gamma, sign);
+}
 
 // ---------------------------------------------------------------- graph replica coupling (Eq. 15)
 // How the chain product w(i1,i2)...w(i_{k-1},i_k), which grows like degree^(k-1), is scaled.
@@ -205,47 +271,48 @@ struct GraphCouplingParameters {
 
 // J_{i1..ik} = gamma^{K-k} w(i1,i2)...w(i_{k-1},i_k) for paths of k = 2..K spins that start at the
 // first replica (Eq. 15; Eq. 22 for tensor networks). In the engine's 0-based chain, a path
-// s^0_{j0}..s^k_{jk} has k+1 spins, so c_0 = 0 (no single-spin term) and
-// c_k = gamma^{K-1-k} / scale^k for k >= 1; a = b_k = 1; T = W.
+// s^0_{j0}..s^k_{jk} has k+1 spins, so c_0 = 0 (no single-spin term) and c_k = gamma^{K-1-k}
+// for k >= 1; a = b_k = 1; T = W / scale (a ScaledTransfer, so that normalized messages stay
+// bounded). adjacency() is W itself, e.g. for the IsingQuadratic local term of the same graph.
 template <class Op> class GraphReplicaTensor {
   static_assert(check_transfer_operator<Op>());
 
  public:
   using Scalar = typename Op::Scalar;
-  using Transfer = Op;
+  using Transfer = ScaledTransfer<Op>;
 
   explicit GraphReplicaTensor(Op adjacency, GraphCouplingParameters parameters = {})
-      : transfer_(std::move(adjacency)), parameters_(parameters),
-        ones_(Vector<Scalar>::Ones(transfer_.size())) {
+      : parameters_(parameters), transfer_(adjacency, RealOf<Scalar>(1)), ones_(Vector<Scalar>::Ones(adjacency.size())) {
     constexpr const char* where = "GraphReplicaTensor";
     parameters_.validate();
-    detail::require(transfer_.size() >= 1, where, "adjacency must have at least one vertex (empty graph)");
+    detail::require(adjacency.size() >= 1, where, "adjacency must have at least one vertex (empty graph)");
     switch (parameters_.normalization) {
       case CouplingNormalization::none: scale_ = 1.0; break;
       case CouplingNormalization::custom: scale_ = parameters_.custom_scale; break;
       case CouplingNormalization::max_degree:
         if constexpr (HasMaxAbsRowSum<Op>) {
-          scale_ = static_cast<double>(transfer_.max_abs_row_sum());
+          scale_ = static_cast<double>(adjacency.max_abs_row_sum());
         } else {
           detail::fail(where, "normalization max_degree needs an adjacency with max_abs_row_sum(); "
                               "use spectral_radius or custom");
         }
         break;
       case CouplingNormalization::spectral_radius:
-        scale_ = static_cast<double>(spectral_radius(transfer_, parameters_.power_iteration));
+        scale_ = static_cast<double>(spectral_radius(adjacency, parameters_.power_iteration));
         break;
     }
     detail::require(scale_ > 0.0 && std::isfinite(scale_), where,
                     "the graph has no edges (or zero weights): normalization is undefined; use "
                     "normalization = none");
+    transfer_ = Transfer(std::move(adjacency), static_cast<RealOf<Scalar>>(1.0 / scale_));
   }
 
   Index size() const { return transfer_.size(); }
-  const Op& transfer() const { return transfer_; }
+  const Transfer& transfer() const { return transfer_; }
+  const Op& adjacency() const { return transfer_.base(); }
   Scalar coefficient(Index k, Index replicas) const {
     if (k == 0) return Scalar(0);
-    return static_cast<Scalar>(std::pow(parameters_.gamma, static_cast<double>(replicas - 1 - k)) /
-                               std::pow(scale_, static_cast<double>(k)));
+    return static_cast<Scalar>(std::pow(parameters_.gamma, static_cast<double>(replicas - 1 - k)));
   }
   const Vector<Scalar>& initial_weights() const { return ones_; }
   const Vector<Scalar>& final_weights(Index /*k*/) const { return ones_; }
@@ -255,8 +322,8 @@ template <class Op> class GraphReplicaTensor {
   double scale() const { return scale_; }
 
  private:
-  Op transfer_;
   GraphCouplingParameters parameters_;
+  Transfer transfer_;
   Vector<Scalar> ones_;
   double scale_ = 1.0;
 };

@@ -183,6 +183,40 @@ template <SpinScalar S> class IdentityTransfer {
   Index size_;
 };
 
+// ---------------------------------------------------------------- scaled
+// factor * T. A normalization lives here, inside every message-passing step, so that the
+// messages stay bounded (scaling only the path coefficients would leave them to overflow).
+template <class Op> class ScaledTransfer {
+  static_assert(check_transfer_operator<Op>());
+
+ public:
+  using Scalar = typename Op::Scalar;
+
+  ScaledTransfer(Op base, RealOf<Scalar> factor) : base_(std::move(base)), factor_(factor) {
+    detail::require(std::isfinite(factor), "ScaledTransfer", "factor must be finite");
+  }
+  Index size() const { return base_.size(); }
+  const Op& base() const { return base_; }
+  RealOf<Scalar> factor() const { return factor_; }
+  void apply(ConstVectorRef<Scalar> x, VectorRef<Scalar> y) const {
+    base_.apply(x, y);
+    if (factor_ != RealOf<Scalar>(1)) y *= factor_;
+  }
+  void apply_transpose(ConstVectorRef<Scalar> x, VectorRef<Scalar> y) const {
+    base_.apply_transpose(x, y);
+    if (factor_ != RealOf<Scalar>(1)) y *= factor_;
+  }
+  RealOf<Scalar> max_abs_row_sum() const
+    requires HasMaxAbsRowSum<Op>
+  {
+    return std::abs(factor_) * base_.max_abs_row_sum();
+  }
+
+ private:
+  Op base_;
+  RealOf<Scalar> factor_;
+};
+
 static_assert(TransferOperator<DenseTransfer<double>>);
 static_assert(TransferOperator<SparseTransfer<double>>);
 static_assert(TransferOperator<AllOnesTransfer<double>>);
