@@ -109,17 +109,27 @@ struct TabularMdp {
   }
 };
 
+// The MDP, segment length, discount and policy parameters shared by the tabular tests.
+struct TabularSetup {
+  std::mt19937_64 rng{3};
+  TabularMdp mdp{rng};
+  int steps = 3;
+  double gamma = 0.9;
+  Vector<double> theta = (Vector<double>(4) << 0.3, -0.4, 1.1, 0.2).finished();
+
+  // The exact gradient of H(theta) = -E[sum_k gamma^k R_k], by differencing the enumeration.
+  Vector<double> exact_gradient() const {
+    return central_difference_gradient([&](const Vector<double>& t) { return mdp.exact_hamiltonian(t, steps, gamma); },
+                                       theta, 1e-5);
+  }
+};
+
 }  // namespace
 
 TEST_CASE("the estimator is unbiased: 1e5 samples within 4 standard errors of the exact gradient", "[estimator]") {
-  std::mt19937_64 rng(3);
-  const TabularMdp mdp(rng);
-  const int steps = 3;
-  const double gamma = 0.9;
-  Vector<double> theta(4);
-  theta << 0.3, -0.4, 1.1, 0.2;
-  const Vector<double> exact = central_difference_gradient(
-      [&](const Vector<double>& t) { return mdp.exact_hamiltonian(t, steps, gamma); }, theta, 1e-5);
+  TabularSetup setup;
+  auto& [rng, mdp, steps, gamma, theta] = setup;
+  const Vector<double> exact = setup.exact_gradient();
 
   const Index samples = 100000;
   Vector<double> sum = Vector<double>::Zero(4), sum_squares = Vector<double>::Zero(4);
@@ -151,12 +161,8 @@ TEST_CASE("the connected segment tensor gives exactly the objective that Eq. 5 e
   // the engine's chain energy with sign -1 is H(theta) = -E[sum_k gamma^k R_k] over 3-step
   // trajectories, and its gradient through the policy is the exact gradient the estimator is
   // unbiased for.
-  std::mt19937_64 rng(3);
-  const TabularMdp mdp(rng);
-  const int steps = 3;
-  const double gamma = 0.9;
-  Vector<double> theta(4);
-  theta << 0.3, -0.4, 1.1, 0.2;
+  TabularSetup setup;
+  const auto& [rng, mdp, steps, gamma, theta] = setup;
   std::vector<Transition> transitions;
   Vector<double> rewards(8);
   for (int s = 0; s < 2; ++s)
@@ -186,9 +192,7 @@ TEST_CASE("the connected segment tensor gives exactly the objective that Eq. 5 e
                            ((a == b ? 1.0 : 0.0) - TabularMdp::policy(theta, s, b));
           through_spins[s * 2 + b] += d * spin_gradient.row((s * 2 + a) * 2 + u).sum();
         }
-  const Vector<double> exact = central_difference_gradient(
-      [&](const Vector<double>& t) { return mdp.exact_hamiltonian(t, steps, gamma); }, theta, 1e-5);
-  CHECK((through_spins - exact).norm() <= 1e-8);
+  CHECK((through_spins - setup.exact_gradient()).norm() <= 1e-8);
 
   REQUIRE_INVALID(connected_segment_tensor({{0, 2}}, start, Vector<double>::Ones(1), gamma), "transitions[0]", "state");
   REQUIRE_INVALID(connected_segment_tensor(transitions, start, Vector<double>::Ones(3), gamma), "rewards", "8");
