@@ -28,6 +28,12 @@ bool counting = false;
 std::size_t news = 0;
 }  // namespace
 
+// AddressSanitizer owns operator new/delete; replacing them under it breaks its bookkeeping, so a
+// sanitized build checks Eigen's allocations only.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool counts_operator_new = false;
+#else
+constexpr bool counts_operator_new = true;
 void* operator new(std::size_t size) {
   if (counting) ++news;
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
@@ -35,6 +41,7 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 using namespace kspin;
 using namespace kspin::testing;
@@ -92,5 +99,5 @@ TEST_CASE("the engine and SpinProblem allocate nothing after warm-up", "[allocat
 
 TEST_CASE("the allocation probe itself detects allocations", "[allocations]") {
   CHECK_THROWS_AS(allocations_of([] { Matrix<double> m(10, 10); }), EigenAllocation);
-  CHECK(allocations_of([] { std::vector<int> v(3); }) == 1);
+  if (counts_operator_new) CHECK(allocations_of([] { std::vector<int> v(3); }) == 1);
 }
