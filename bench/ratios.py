@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Turns kspin_bench's JSON output into the markdown tables of bench/README.md.
 
-usage: build/bench/kspin_bench --benchmark_out=bench.json --benchmark_out_format=json
+usage: build/bench/kspin_bench --benchmark_repetitions=5 --benchmark_out=bench.json --benchmark_out_format=json
        python3 bench/ratios.py bench.json
-Every ratio is formed from numbers of the same run.
+Every ratio is formed from numbers of the same run; with repetitions, from their medians.
 """
 import json
 import sys
@@ -12,11 +12,18 @@ import sys
 def main(path):
     with open(path) as f:
         run = json.load(f)
-    times = {b["name"]: b["real_time"] for b in run["benchmarks"] if b.get("run_type", "iteration") == "iteration"}
-    unit = {b["name"]: b["time_unit"] for b in run["benchmarks"]}
+    benchmarks = run["benchmarks"]
+    medians = [b for b in benchmarks if b.get("run_type") == "aggregate" and b.get("aggregate_name") == "median"]
+    if medians:  # --benchmark_repetitions: use the median of the repetitions
+        times = {b["run_name"]: b["real_time"] for b in medians}
+        unit = {b["run_name"]: b["time_unit"] for b in medians}
+    else:
+        times = {b["name"]: b["real_time"] for b in benchmarks if b.get("run_type", "iteration") == "iteration"}
+        unit = {b["name"]: b["time_unit"] for b in benchmarks}
     context = run["context"]
+    repetitions = "medians of repetitions" if medians else "single measurements"
     print(f"Run: {context.get('date', '?')}, {context.get('num_cpus', '?')} CPUs at "
-          f"{context.get('mhz_per_cpu', '?')} MHz, library build {context.get('library_build_type', '?')}.\n")
+          f"{context.get('mhz_per_cpu', '?')} MHz, {repetitions}.\n")
 
     print("| N | K | replica_energy_gradient | replica_chain_energy_gradient | spmv_reference (2K SpMV) "
           "| energy+gradient / spmv | chain only / spmv |")

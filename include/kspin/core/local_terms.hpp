@@ -137,16 +137,20 @@ template <RealSpinScalar S = double> class IsingQuadratic {
 
  private:
   // One sweep over the rows of W: (Wx)_i gives both x_i (Wx)_i / 2 and the gradient entry.
+  // Raw compressed-row arrays, so that nothing is reloaded through the Ref in the inner loop.
   S pass(ConstVectorRef<S> x, S weight, VectorRef<S>* g) const {
-    S twice_energy = 0;
+    const int* outer = couplings_->outerIndexPtr();
+    const int* inner = couplings_->innerIndexPtr();
+    const S* values = couplings_->valuePtr();
+    const S* xs = x.data();
+    S* gs = g != nullptr ? g->data() : nullptr;
     const S gradient_factor = weight * scale_;
+    S twice_energy = 0;
     for (Index row = 0; row < couplings_->outerSize(); ++row) {
       S product = 0;
-      for (typename SparseMatrix<S>::InnerIterator it(*couplings_, row); it; ++it) {
-        product += it.value() * x[it.col()];
-      }
-      twice_energy += x[row] * product;
-      if (g != nullptr) (*g)[row] += gradient_factor * product;
+      for (int p = outer[row]; p < outer[row + 1]; ++p) product += values[p] * xs[inner[p]];
+      twice_energy += xs[row] * product;
+      if (gs != nullptr) gs[row] += gradient_factor * product;
     }
     return scale_ * twice_energy / S(2);
   }
