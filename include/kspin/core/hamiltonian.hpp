@@ -115,7 +115,8 @@ void validate_hamiltonian_spins(const H& hamiltonian, ConstMatrixRef<typename H:
 template <class Tensor>
 RealOf<typename Tensor::Scalar> chain_pass(const Tensor& tensor, ConstMatrixRef<typename Tensor::Scalar> spins,
                                            MatrixRef<typename Tensor::Scalar>* gradient,
-                                           ChainWorkspace<typename Tensor::Scalar>& work, const char* where) {
+                                           ChainWorkspace<typename Tensor::Scalar>& work, const char* where,
+                                           bool check_gradient = true) {
   using S = typename Tensor::Scalar;
   const Index n = spins.rows();
   const Index replicas = spins.cols();
@@ -164,7 +165,9 @@ RealOf<typename Tensor::Scalar> chain_pass(const Tensor& tensor, ConstMatrixRef<
       " although the spins are finite: the chain product overflowed; normalize the coupling "
       "(GraphCouplingParameters::normalization) or use fewer replicas";
   require(std::isfinite(real_part(total)), where, "the chain energy is not finite", overflow);
-  if (gradient != nullptr) require(gradient->allFinite(), where, "the chain gradient is not finite", overflow);
+  if (gradient != nullptr && check_gradient) {
+    require(gradient->allFinite(), where, "the chain gradient is not finite", overflow);
+  }
   return real_part(total);
 }
 
@@ -173,7 +176,9 @@ typename H::Real hamiltonian_pass(const H& hamiltonian, ConstMatrixRef<typename 
                                   MatrixRef<typename H::Scalar>* gradient,
                                   ChainWorkspace<typename H::Scalar>& work, const char* where) {
   using Real = typename H::Real;
-  Real total = chain_pass(hamiltonian.tensor, spins, gradient, work, where);
+  // With local terms the gradient is checked once, after they have added to it.
+  constexpr bool has_local_terms = std::tuple_size_v<decltype(hamiltonian.local_terms)> > 0;
+  Real total = chain_pass(hamiltonian.tensor, spins, gradient, work, where, !has_local_terms);
   const bool weighted = hamiltonian.replica_weights.size() != 0;
   for (Index k = 0; k < spins.cols(); ++k) {
     const Real weight = weighted ? hamiltonian.replica_weights[k] : Real(1);
@@ -189,9 +194,13 @@ typename H::Real hamiltonian_pass(const H& hamiltonian, ConstMatrixRef<typename 
         },
         hamiltonian.local_terms);
   }
-  if constexpr (std::tuple_size_v<decltype(hamiltonian.local_terms)> > 0) {
+  if constexpr (has_local_terms) {
     require(std::isfinite(total), where, "a local term returned a NaN or Inf energy");
-    if (gradient != nullptr) require(gradient->allFinite(), where, "a local term returned a NaN or Inf gradient");
+    if (gradient != nullptr) {
+      require(gradient->allFinite(), where,
+              "the gradient is not finite: a local term returned a NaN or Inf gradient, or the chain product "
+              "overflowed (normalize the coupling with GraphCouplingParameters::normalization)");
+    }
   }
   return total;
 }

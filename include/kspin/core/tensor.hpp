@@ -282,30 +282,9 @@ template <class Op> class GraphReplicaTensor {
   using Transfer = ScaledTransfer<Op>;
 
   explicit GraphReplicaTensor(Op adjacency, GraphCouplingParameters parameters = {})
-      : parameters_(parameters), transfer_(adjacency, RealOf<Scalar>(1)), ones_(Vector<Scalar>::Ones(adjacency.size())) {
-    constexpr const char* where = "GraphReplicaTensor";
-    parameters_.validate();
-    detail::require(adjacency.size() >= 1, where, "adjacency must have at least one vertex (empty graph)");
-    switch (parameters_.normalization) {
-      case CouplingNormalization::none: scale_ = 1.0; break;
-      case CouplingNormalization::custom: scale_ = parameters_.custom_scale; break;
-      case CouplingNormalization::max_degree:
-        if constexpr (HasMaxAbsRowSum<Op>) {
-          scale_ = static_cast<double>(adjacency.max_abs_row_sum());
-        } else {
-          detail::fail(where, "normalization max_degree needs an adjacency with max_abs_row_sum(); "
-                              "use spectral_radius or custom");
-        }
-        break;
-      case CouplingNormalization::spectral_radius:
-        scale_ = static_cast<double>(spectral_radius(adjacency, parameters_.power_iteration));
-        break;
-    }
-    detail::require(scale_ > 0.0 && std::isfinite(scale_), where,
-                    "the graph has no edges (or zero weights): normalization is undefined; use "
-                    "normalization = none");
-    transfer_ = Transfer(std::move(adjacency), static_cast<RealOf<Scalar>>(1.0 / scale_));
-  }
+      : parameters_(parameters), scale_(normalization_scale(adjacency, parameters_)),
+        transfer_(std::move(adjacency), static_cast<RealOf<Scalar>>(1.0 / scale_)),
+        ones_(Vector<Scalar>::Ones(transfer_.size())) {}
 
   Index size() const { return transfer_.size(); }
   const Transfer& transfer() const { return transfer_; }
@@ -322,10 +301,37 @@ template <class Op> class GraphReplicaTensor {
   double scale() const { return scale_; }
 
  private:
+  // Validates the parameters and the graph and returns the s of the chosen normalization.
+  static double normalization_scale(const Op& adjacency, const GraphCouplingParameters& parameters) {
+    constexpr const char* where = "GraphReplicaTensor";
+    parameters.validate();
+    detail::require(adjacency.size() >= 1, where, "adjacency must have at least one vertex (empty graph)");
+    double scale = 1.0;
+    switch (parameters.normalization) {
+      case CouplingNormalization::none: break;
+      case CouplingNormalization::custom: scale = parameters.custom_scale; break;
+      case CouplingNormalization::max_degree:
+        if constexpr (HasMaxAbsRowSum<Op>) {
+          scale = static_cast<double>(adjacency.max_abs_row_sum());
+        } else {
+          detail::fail(where, "normalization max_degree needs an adjacency with max_abs_row_sum(); "
+                              "use spectral_radius or custom");
+        }
+        break;
+      case CouplingNormalization::spectral_radius:
+        scale = static_cast<double>(spectral_radius(adjacency, parameters.power_iteration));
+        break;
+    }
+    detail::require(scale > 0.0 && std::isfinite(scale), where,
+                    "the graph has no edges (or zero weights): normalization is undefined; use "
+                    "normalization = none");
+    return scale;
+  }
+
   GraphCouplingParameters parameters_;
+  double scale_;
   Transfer transfer_;
   Vector<Scalar> ones_;
-  double scale_ = 1.0;
 };
 
 // The graph replica coupling of an undirected weighted graph (vertex ids 0-based).
