@@ -13,6 +13,7 @@ option(KSPIN_BUILD_BENCHMARKS "Build the kspin benchmarks" ${PROJECT_IS_TOP_LEVE
 option(KSPIN_INSTALL "Generate kspin's install and export rules" ${PROJECT_IS_TOP_LEVEL})
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)  # the Max-Cut solver's --threads
 
 # ---------------------------------------------------------------- library
 add_library(kspin INTERFACE)
@@ -21,7 +22,7 @@ target_compile_features(kspin INTERFACE cxx_std_20)
 target_include_directories(kspin INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(kspin INTERFACE Eigen3::Eigen)
+target_link_libraries(kspin INTERFACE Eigen3::Eigen Threads::Threads)
 
 # Warnings for the project's own targets only (never in the INTERFACE flags).
 add_library(kspin_warnings INTERFACE)

@@ -6,3 +6,9 @@ endif()
 
 add_executable(kspin-quickstart quickstart/quickstart.cpp)
 target_link_libraries(kspin-quickstart PRIVATE kspin::kspin kspin_warnings)
+
+add_executable(kspin-maxcut maxcut/kspin_maxcut.cpp)
+target_link_libraries(kspin-maxcut PRIVATE kspin::kspin kspin_warnings)
+if(KSPIN_INSTALL)
+  install(TARGETS kspin-maxcut RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -2,8 +2,14 @@ find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
 # One executable per include/ folder; its sources mirror include/kspin/<folder>/.
-add_executable(kspin_core_tests
-  main.cpp
+function(kspin_test_executable folder)
+  add_executable(kspin_${folder}_tests main.cpp ${ARGN})
+  target_include_directories(kspin_${folder}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(kspin_${folder}_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
+  catch_discover_tests(kspin_${folder}_tests TEST_PREFIX "${folder}: ")
+endfunction()
+
+kspin_test_executable(core
   core/test_error.cpp
   core/test_transfer.cpp
   core/test_graph.cpp
@@ -16,10 +22,16 @@ add_executable(kspin_core_tests
   core/test_estimator.cpp
   core/test_optimize.cpp
   core/test_finite_difference.cpp
-  core/test_paper_example.cpp)
-target_include_directories(kspin_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(kspin_core_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
-catch_discover_tests(kspin_core_tests TEST_PREFIX "core: ")
+  core/test_paper_example.cpp
+  core/test_random.cpp)
+
+kspin_test_executable(maxcut
+  maxcut/test_graph_io.cpp
+  maxcut/test_cut.cpp
+  maxcut/test_search.cpp
+  maxcut/test_replica.cpp
+  maxcut/test_solver.cpp
+  maxcut/test_reduction.cpp)
 
 # Replaces global operator new and makes Eigen throw on heap allocation: its own executable.
 add_executable(kspin_core_allocation_tests main.cpp core/test_allocations.cpp)
@@ -60,6 +72,45 @@ if(KSPIN_BUILD_EXAMPLES)
     COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
             -DSOURCE=${PROJECT_SOURCE_DIR}/examples/quickstart/quickstart.cpp
             -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_matches.cmake)
+endif()
+
+# The Max-Cut command line on the embedded Petersen graph (its maximum cut is 12).
+if(KSPIN_BUILD_EXAMPLES)
+  set(MAXCUT_DATA ${CMAKE_CURRENT_SOURCE_DIR}/maxcut/data)
+  function(kspin_cli_test name code regex)
+    cmake_parse_arguments(ARG "" "THEN_REGEX" "COMMAND;THEN" ${ARGN})
+    string(REPLACE ";" "\\;" command_list "${ARG_COMMAND}")
+    string(REPLACE ";" "\\;" then_list "${ARG_THEN}")
+    add_test(NAME "${name}" COMMAND ${CMAKE_COMMAND} -DCOMMAND=${command_list} -DEXPECT_CODE=${code}
+             -DEXPECT_REGEX=${regex} -DTHEN=${then_list} -DTHEN_REGEX=${ARG_THEN_REGEX}
+             -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect.cmake)
+  endfunction()
+  kspin_cli_test("maxcut-cli: solves the Petersen graph with --json" 0
+    "\\{\"instance\": \"petersen\", \"n\": 10, \"m\": 15, \"cut\": 12, \"time_s\": [0-9.e-]+, .*\"seed\": 7"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --json --seed 7 --time-limit 5 --move-limit 2000)
+  kspin_cli_test("maxcut-cli: prints progress then the final cut" 0
+    "best cut [0-9]+ at [0-9.]+ s\n.*cut 12 \\(best found at"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --time-limit 5 --move-limit 2000)
+  kspin_cli_test("maxcut-cli: reads a 0-based edge list" 0 "cut 12 "
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen-edges0.txt --format edges0 --time-limit 5
+            --move-limit 2000 --threads 2)
+  kspin_cli_test("maxcut-cli: --solution then --evaluate recounts the same cut" 0 "cut 12 "
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --time-limit 5 --move-limit 2000
+            --solution ${CMAKE_CURRENT_BINARY_DIR}/petersen.partition
+    THEN $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --evaluate ${CMAKE_CURRENT_BINARY_DIR}/petersen.partition
+    THEN_REGEX "^cut 12\n$")
+  kspin_cli_test("maxcut-cli: the ablations run" 0 "cut [0-9]+ .*1 trials"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --polish none --replicas 1 --trial-limit 1)
+  kspin_cli_test("maxcut-cli: a malformed file names its line" 2
+    "kspin-maxcut: kspin: [^\n]*malformed.txt:4: vertex id 'x' is not an integer"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/malformed.txt)
+  kspin_cli_test("maxcut-cli: a partition of the wrong size is rejected" 2
+    "short.partition: has 3 spins, the graph has 10 vertices"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --evaluate ${MAXCUT_DATA}/short.partition)
+  kspin_cli_test("maxcut-cli: rejects a bad argument" 2 "kspin-maxcut: --threads must lie in \\[1, 1024\\], got 0"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --threads 0)
+  kspin_cli_test("maxcut-cli: rejects a missing file" 2 "kspin-maxcut: kspin: /nonexistent.txt: cannot open"
+    COMMAND $<TARGET_FILE:kspin-maxcut> /nonexistent.txt)
 endif()
 
 # Packaging: install this build into a scratch prefix, then configure, build and run a project

@@ -15,3 +15,4 @@
 #include "kspin/core/estimator.hpp"
 #include "kspin/core/optimize.hpp"
 #include "kspin/core/finite_difference.hpp"
+#include "kspin/core/random.hpp"

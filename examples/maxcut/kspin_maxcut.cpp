@@ -1,0 +1,270 @@
+// kspin-maxcut: Max-Cut of a graph file with K-spin replicas and Breakout Local Search.
+//   kspin-maxcut FILE [options]              solve, print progress and the final cut
+//   kspin-maxcut FILE --evaluate PARTITION   recount the cut of a partition file
+#include <kspin/kspin.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace mc = kspin::maxcut;
+
+const char* const usage =
+    "usage: kspin-maxcut FILE [options]\n"
+    "       kspin-maxcut FILE --evaluate PARTITION\n"
+    "  FILE                 graph: Gset format (\"n m\", then \"i j w\", 1-based) unless --format says otherwise\n"
+    "  --format F           gset (default), edges0 or edges1 (lines \"i j [w]\", 0- or 1-based ids)\n"
+    "  --time-limit S       wall-clock seconds (default 10); the best cut so far is returned\n"
+    "  --seed N             seed of every random choice (default 1)\n"
+    "  --replicas K         K-spin replicas per trial, 1..4096 (default 8; 1 = no replica coupling)\n"
+    "  --threads T          independent searches in parallel, 1..1024 (default 1)\n"
+    "  --solution OUT       write the best partition, one -1/1 per line in vertex order\n"
+    "  --json               print one final JSON line (progress goes to stderr)\n"
+    "  --quiet              no progress lines\n"
+    "ablations and budgets:\n"
+    "  --polish P           none (relaxed replicas only), local (+1-flip local search), tabu (default)\n"
+    "  --start S            kspin (default) or random: where the partitions come from\n"
+    "  --move-limit N       flips of the tabu phase per thread (deterministic budget; 0 = none)\n"
+    "  --trial-limit N      trials per thread for --polish none/local (0 = until the time limit)\n"
+    "  --initial-trials N   trials before the tabu phase, per thread (default 4)\n"
+    "  --steps N            Adam steps per trial (default 200)\n"
+    "  --gamma G            gamma of the replica coupling, in (0, 1] (default 0.9)\n"
+    "  --no-reduce          search the whole graph (default: the kernel without degree <= 2 vertices)\n"
+    "  --restart-after N    end a tabu run after N local optima without a new best; the next starts\n"
+    "                       from a crossover of the elite pool (default 20000; 0 = one run)\n"
+    "  --pool N             elite pool size, >= 2 (default 10)\n"
+    "Breakout Local Search (see include/kspin/maxcut/search.hpp):\n"
+    "  --bls-paper          the settings of Benlic & Hao 2013 (set before the options below)\n"
+    "  --jump F             initial jump L0 as a fraction of n (default 0.01)\n"
+    "  --max-jump F         strong-perturbation jump Lmax as a fraction of n (default 0.1)\n"
+    "  --stagnation N       T: non-improving local optima before a strong perturbation (default 1000)\n"
+    "  --directed P         P0: least probability of a directed perturbation (default 0.8)\n"
+    "  --tenure F           largest tabu tenure as a fraction of n (default 0.15)\n"
+    "  --min-tenure F       lower end of the log-uniform tenure portfolio (default 0.01; 0 = fixed)\n";
+
+struct Options {
+  std::string file;
+  std::string format = "gset";
+  std::string solution_path;
+  std::string evaluate_path;
+  bool json = false;
+  bool quiet = false;
+  mc::MaxCutSolverParameters solver;
+};
+
+[[noreturn]] void bad(const std::string& message) { throw std::invalid_argument(message); }
+
+long long parse_integer(const std::string& flag, const std::string& text, long long low, long long high) {
+  long long value = 0;
+  std::size_t used = 0;
+  try {
+    value = std::stoll(text, &used);
+  } catch (const std::exception&) {
+    bad(flag + " needs an integer, got '" + text + "'");
+  }
+  if (used != text.size()) bad(flag + " needs an integer, got '" + text + "'");
+  if (value < low || value > high)
+    bad(flag + " must lie in [" + std::to_string(low) + ", " + std::to_string(high) + "], got " + text);
+  return value;
+}
+
+double parse_real(const std::string& flag, const std::string& text, double low, double high) {
+  double value = 0;
+  std::size_t used = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    bad(flag + " needs a number, got '" + text + "'");
+  }
+  if (used != text.size() || !(value >= low && value <= high)) {
+    std::ostringstream range;
+    range << flag << " must be a number in [" << low << ", " << high << "], got '" << text << "'";
+    bad(range.str());
+  }
+  return value;
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") {
+      std::cout << usage;
+      std::exit(0);
+    }
+    if (flag == "--json") { o.json = true; continue; }
+    if (flag == "--quiet") { o.quiet = true; continue; }
+    if (flag == "--bls-paper") { o.solver.breakout = mc::BreakoutParameters::benlic_hao_2013(); continue; }
+    if (flag == "--no-reduce") { o.solver.reduce = false; continue; }
+    if (flag.rfind("--", 0) != 0) {
+      if (!o.file.empty()) bad("more than one graph file: '" + o.file + "' and '" + flag + "'");
+      o.file = flag;
+      continue;
+    }
+    if (i + 1 >= argc) bad(flag + " needs a value (or is unknown; see --help)");
+    const std::string value = argv[++i];
+    mc::MaxCutSolverParameters& s = o.solver;
+    if (flag == "--format") {
+      if (value != "gset" && value != "edges0" && value != "edges1") bad("--format must be gset, edges0 or edges1, got '" + value + "'");
+      o.format = value;
+    } else if (flag == "--time-limit") {
+      s.time_limit_s = parse_real(flag, value, 1e-3, 1e7);
+    } else if (flag == "--seed") {
+      s.seed = static_cast<std::uint64_t>(parse_integer(flag, value, 0, std::numeric_limits<long long>::max()));
+    } else if (flag == "--replicas") {
+      s.relaxation.replicas = static_cast<kspin::Index>(parse_integer(flag, value, 1, 4096));
+    } else if (flag == "--threads") {
+      s.threads = static_cast<int>(parse_integer(flag, value, 1, 1024));
+    } else if (flag == "--solution") {
+      o.solution_path = value;
+    } else if (flag == "--evaluate") {
+      o.evaluate_path = value;
+    } else if (flag == "--polish") {
+      if (value == "none") s.polish = mc::PolishKind::none;
+      else if (value == "local") s.polish = mc::PolishKind::local_search;
+      else if (value == "tabu") s.polish = mc::PolishKind::tabu;
+      else bad("--polish must be none, local or tabu, got '" + value + "'");
+    } else if (flag == "--start") {
+      if (value == "kspin") s.start = mc::StartKind::kspin;
+      else if (value == "random") s.start = mc::StartKind::random;
+      else bad("--start must be kspin or random, got '" + value + "'");
+    } else if (flag == "--move-limit") {
+      s.move_limit = parse_integer(flag, value, 0, std::numeric_limits<long long>::max());
+    } else if (flag == "--trial-limit") {
+      s.trial_limit = parse_integer(flag, value, 0, std::numeric_limits<long long>::max());
+    } else if (flag == "--initial-trials") {
+      s.initial_trials = static_cast<kspin::Index>(parse_integer(flag, value, 1, 1000000));
+    } else if (flag == "--steps") {
+      s.relaxation.steps = static_cast<kspin::Index>(parse_integer(flag, value, 1, 1000000));
+    } else if (flag == "--gamma") {
+      s.relaxation.gamma = parse_real(flag, value, 1e-12, 1.0);
+    } else if (flag == "--jump") {
+      s.breakout.initial_jump_fraction = parse_real(flag, value, 1e-9, 1.0);
+    } else if (flag == "--max-jump") {
+      s.breakout.max_jump_fraction = parse_real(flag, value, 1e-9, 1.0);
+    } else if (flag == "--stagnation") {
+      s.breakout.stagnation_limit = static_cast<kspin::Index>(parse_integer(flag, value, 1, 1LL << 40));
+    } else if (flag == "--directed") {
+      s.breakout.min_directed_probability = parse_real(flag, value, 0.0, 1.0);
+    } else if (flag == "--restart-after") {
+      s.restart_after = parse_integer(flag, value, 0, std::numeric_limits<long long>::max());
+    } else if (flag == "--pool") {
+      s.pool_size = static_cast<kspin::Index>(parse_integer(flag, value, 2, 1000000));
+    } else if (flag == "--min-tenure") {
+      s.breakout.min_tenure_fraction = parse_real(flag, value, 0.0, 1.0);
+    } else if (flag == "--tenure") {
+      s.breakout.max_tabu_tenure_fraction = parse_real(flag, value, 0.0, 1.0);
+    } else {
+      bad("unknown option " + flag + " (see --help)");
+    }
+  }
+  if (o.file.empty()) bad("no graph file given");
+  return o;
+}
+
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') { out += '\\'; out += c; }
+    else if (static_cast<unsigned char>(c) < 0x20) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
+      out += buffer;
+    } else out += c;
+  }
+  return out + "\"";
+}
+
+std::string number(double value) {
+  std::ostringstream out;
+  out << std::setprecision(std::abs(value) == std::floor(std::abs(value)) ? 17 : 10) << value;
+  return out.str();
+}
+
+struct Progress {
+  std::ostream* out;
+  void on_improvement(double cut, double elapsed) {
+    if (out) *out << "best cut " << number(cut) << " at " << std::fixed << std::setprecision(3) << elapsed << " s"
+                  << std::defaultfloat << std::endl;
+  }
+};
+
+int run(const Options& o) {
+  mc::GraphReadOptions read;
+  if (o.format != "gset") {
+    read.format = mc::GraphFormat::edge_list;
+    read.index_base = o.format == "edges0" ? 0 : 1;
+  }
+  const mc::Graph graph = mc::read_graph(o.file, read);
+  const std::string instance = std::filesystem::path(o.file).stem().string();
+  if (!o.evaluate_path.empty()) {
+    const mc::Spins spins = mc::read_partition(o.evaluate_path, graph.vertex_count);
+    const double cut = mc::cut_value(graph, spins);
+    if (o.json) {
+      std::cout << "{\"instance\": " << json_string(instance) << ", \"n\": " << graph.vertex_count
+                << ", \"m\": " << graph.edges.size() << ", \"cut\": " << number(cut) << "}\n";
+    } else {
+      std::cout << "cut " << number(cut) << '\n';
+    }
+    return 0;
+  }
+  o.solver.validate();
+  std::ostream* progress_stream = o.quiet ? nullptr : (o.json ? &std::cerr : &std::cout);
+  if (progress_stream)
+    *progress_stream << instance << ": n = " << graph.vertex_count << ", m = " << graph.edges.size()
+                      << ", time limit " << o.solver.time_limit_s << " s, seed " << o.solver.seed << ", K = "
+                      << o.solver.relaxation.replicas << ", polish " << mc::to_string(o.solver.polish) << ", start "
+                      << mc::to_string(o.solver.start) << ", threads " << o.solver.threads << std::endl;
+  Progress progress{progress_stream};
+  const mc::MaxCutResult result = mc::solve_max_cut(graph, o.solver, progress);
+  if (!o.solution_path.empty()) {
+    std::ofstream out(o.solution_path);
+    if (!out) throw std::runtime_error("cannot open '" + o.solution_path + "' for writing");
+    mc::write_partition(out, result.spins);
+    if (!out.flush()) throw std::runtime_error("writing '" + o.solution_path + "' failed");
+  }
+  if (o.json) {
+    std::cout << "{\"instance\": " << json_string(instance) << ", \"n\": " << graph.vertex_count
+              << ", \"m\": " << graph.edges.size() << ", \"cut\": " << number(result.cut)
+              << ", \"time_s\": " << number(result.time_s) << ", \"time_to_best_s\": " << number(result.time_to_best_s)
+              << ", \"seed\": " << o.solver.seed << ", \"replicas\": " << o.solver.relaxation.replicas
+              << ", \"threads\": " << o.solver.threads << ", \"polish\": \"" << mc::to_string(o.solver.polish)
+              << "\", \"start\": \"" << mc::to_string(o.solver.start) << "\", \"moves\": " << result.moves
+              << ", \"trials\": " << result.trials << "}" << std::endl;
+  } else {
+    std::cout << "cut " << number(result.cut) << " (best found at " << std::fixed << std::setprecision(3)
+              << result.time_to_best_s << " s of " << result.time_s << " s; " << result.trials << " trials, "
+              << result.moves << " tabu moves)" << std::endl;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  try {
+    options = parse(argc, argv);
+  } catch (const std::exception& error) {
+    std::cerr << "kspin-maxcut: " << error.what() << "\n" << usage;
+    return 2;
+  }
+  try {
+    return run(options);
+  } catch (const std::invalid_argument& error) {
+    std::cerr << "kspin-maxcut: " << error.what() << '\n';
+    return 2;
+  } catch (const std::exception& error) {
+    std::cerr << "kspin-maxcut: " << error.what() << '\n';
+    return 1;
+  }
+}

@@ -1,0 +1,172 @@
+// kspin/maxcut/replica.hpp - the paper's method (App. D, Eq. 14-15): K replicas of relaxed spins
+// x = tanh(theta), minimized on the K-spin Hamiltonian sum_k H(x^k) + sum_paths J x...x with Adam
+// under an entropy annealing schedule, then rounded to +-1.
+#pragma once
+
+#include "kspin/core/domains.hpp"
+#include "kspin/core/error.hpp"
+#include "kspin/core/hamiltonian.hpp"
+#include "kspin/core/local_terms.hpp"
+#include "kspin/core/optimize.hpp"
+#include "kspin/core/problem.hpp"
+#include "kspin/core/random.hpp"
+#include "kspin/core/tensor.hpp"
+#include "kspin/maxcut/graph_io.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <utility>
+#include <vector>
+
+namespace kspin::maxcut {
+
+struct ReplicaRelaxationParameters {
+  Index replicas = 8;        // K, the replicas x^1..x^K of Eq. 15 (>= 1; K = 1 has no coupling)
+  double gamma = 0.9;        // gamma of J (Eq. 15), in (0, 1]
+  // How the replica coupling is scaled (see GraphCouplingParameters); spectral_radius keeps the
+  // coupling of a path of k edges at the size of one replica's energy.
+  CouplingNormalization normalization = CouplingNormalization::spectral_radius;
+  Index steps = 200;         // Adam steps per trial (>= 1)
+  double learning_rate = 0.1;          // Adam step size on theta (> 0)
+  double initial_spread = 0.05;        // theta starts uniform in [-spread, spread] (> 0)
+  // Annealing: the energy minimized at step t is H(x) - T_t S(x), S the binary entropy of the
+  // relaxed spins, with T_t falling geometrically from initial_temperature to final_temperature
+  // (in units of the mean weighted degree, so one schedule fits every graph). 0 and 0 disables it.
+  double initial_temperature = 1.0;    // >= 0
+  double final_temperature = 0.01;     // >= 0, <= initial_temperature
+
+  void validate() const {
+    constexpr const char* where = "ReplicaRelaxationParameters";
+    kspin::detail::require(replicas >= 1 && replicas <= 4096, where, "replicas must lie in [1, 4096]");
+    kspin::detail::require(std::isfinite(gamma) && gamma > 0 && gamma <= 1, where, "gamma must lie in (0, 1]");
+    kspin::detail::require(steps >= 1, where, "steps must be >= 1");
+    kspin::detail::require(std::isfinite(learning_rate) && learning_rate > 0, where,
+                           "learning_rate must be finite and > 0");
+    kspin::detail::require(std::isfinite(initial_spread) && initial_spread > 0, where,
+                           "initial_spread must be finite and > 0");
+    kspin::detail::require(std::isfinite(initial_temperature) && initial_temperature >= 0, where,
+                           "initial_temperature must be finite and >= 0");
+    kspin::detail::require(std::isfinite(final_temperature) && final_temperature >= 0 &&
+                               final_temperature <= initial_temperature,
+                           where, "final_temperature must lie in [0, initial_temperature]");
+    kspin::detail::require(!(final_temperature == 0 && initial_temperature > 0), where,
+                           "final_temperature must be > 0 when initial_temperature is (the schedule is geometric)");
+  }
+};
+
+// -T sum_i S((1 + x_i) / 2), S(p) = -p ln p - (1-p) ln(1-p); d/dx_i = T atanh(x_i). T is read
+// through a pointer, so the schedule can change it between optimizer steps.
+class EntropyAnnealingTerm {
+ public:
+  using Scalar = double;
+  explicit EntropyAnnealingTerm(std::shared_ptr<const double> temperature) : temperature_(std::move(temperature)) {}
+
+  double energy(ConstVectorRef<double> x) const {
+    const double t = *temperature_;
+    if (t == 0) return 0;
+    double negative_entropy = 0;
+    for (Index i = 0; i < x.size(); ++i) {
+      const double p = std::clamp(0.5 * (1 + x[i]), 0.0, 1.0);
+      negative_entropy += xlogx(p) + xlogx(1 - p);
+    }
+    return t * negative_entropy;
+  }
+  void add_gradient(ConstVectorRef<double> x, double weight, VectorRef<double> g) const {
+    const double t = *temperature_;
+    if (t == 0) return;
+    constexpr double edge = 1 - 1e-15;
+    for (Index i = 0; i < x.size(); ++i) g[i] += weight * t * std::atanh(std::clamp(x[i], -edge, edge));
+  }
+
+ private:
+  static double xlogx(double p) { return p > 0 ? p * std::log(p) : 0.0; }
+  std::shared_ptr<const double> temperature_;
+};
+
+namespace detail {
+// sum_k H(x^k) (Eq. 12 per replica) + the replica coupling J (Eq. 15) - T S(x).
+inline auto replica_hamiltonian(const Graph& graph, const ReplicaRelaxationParameters& parameters,
+                                const std::shared_ptr<double>& temperature) {
+  kspin::detail::require(graph.vertex_count >= 1, "ReplicaRelaxation", "the graph has no vertices");
+  GraphCouplingParameters coupling;
+  coupling.gamma = parameters.gamma;
+  coupling.normalization = graph.edges.empty() ? CouplingNormalization::none : parameters.normalization;
+  auto tensor = graph_replica_tensor<double>(graph.vertex_count, graph.edges, coupling);
+  IsingQuadratic<double> ising(tensor.adjacency());
+  return make_hamiltonian(std::move(tensor), std::move(ising), EntropyAnnealingTerm(temperature));
+}
+}  // namespace detail
+
+// One trial: theta drawn from the seed, Adam on Eq. 15 with annealing, then every replica rounded.
+// The graph's adjacency, tensor and Hamiltonian are built once; trials reuse them. Not
+// thread-safe and not copyable (the schedule's temperature is shared with the Hamiltonian): build
+// one per thread.
+class ReplicaRelaxation {
+ public:
+  ReplicaRelaxation(const ReplicaRelaxation&) = delete;
+  ReplicaRelaxation& operator=(const ReplicaRelaxation&) = delete;
+  ReplicaRelaxation(const Graph& graph, const ReplicaRelaxationParameters& parameters)
+      : parameters_((parameters.validate(), parameters)), temperature_(std::make_shared<double>(0.0)),
+        problem_(make_problem(detail::replica_hamiltonian(graph, parameters, temperature_), Box<double>{})) {
+    double degree_sum = 0;
+    for (const WeightedEdge& e : graph.edges) degree_sum += 2 * std::abs(e.weight);
+    mean_degree_ = std::max(degree_sum / static_cast<double>(graph.vertex_count), 1e-300);
+  }
+
+  const ReplicaRelaxationParameters& parameters() const { return parameters_; }
+
+  // Runs one trial; `rounded` receives the K rounded replicas. Returns the final energy of Eq. 15
+  // (without the entropy term).
+  double run(std::uint64_t seed, std::vector<Spins>& rounded) {
+    const Index n = problem_.hamiltonian().size();
+    const Index k_count = parameters_.replicas;
+    Rng rng(seed);
+    theta_.resize(n, k_count);
+    for (Index k = 0; k < k_count; ++k)
+      for (Index i = 0; i < n; ++i) theta_(i, k) = parameters_.initial_spread * (2 * rng.uniform01() - 1);
+    const double t0 = parameters_.initial_temperature * mean_degree_;
+    const double t1 = parameters_.final_temperature * mean_degree_;
+    const Index steps = parameters_.steps;
+    AnnealingSchedule schedule{temperature_.get(), t0, t1, steps};
+    *temperature_ = t0;
+    AdamParameters adam;
+    adam.learning_rate = parameters_.learning_rate;
+    adam.max_iterations = steps;
+    Adam(adam).optimize(problem_, theta_, schedule);
+    *temperature_ = 0;
+    const double energy = problem_.evaluate(theta_);
+    rounded.resize(static_cast<std::size_t>(k_count));
+    for (Index k = 0; k < k_count; ++k) {
+      Spins& spins = rounded[k];
+      spins.resize(static_cast<std::size_t>(n));
+      for (Index i = 0; i < n; ++i) spins[i] = theta_(i, k) >= 0 ? 1 : -1;
+    }
+    return energy;
+  }
+
+ private:
+  struct AnnealingSchedule {
+    double* temperature;
+    double initial, final;
+    Index steps;
+    template <class X> void on_step(const StepInfo<X>& step) {
+      if (initial == 0) return;
+      const double progress = static_cast<double>(step.iteration + 1) / static_cast<double>(steps);
+      *temperature = initial * std::pow(final / initial, std::min(progress, 1.0));
+    }
+  };
+
+  using Problem = decltype(make_problem(detail::replica_hamiltonian(std::declval<const Graph&>(),
+                                                                    std::declval<const ReplicaRelaxationParameters&>(),
+                                                                    std::declval<const std::shared_ptr<double>&>()),
+                                        Box<double>{}));
+
+  ReplicaRelaxationParameters parameters_;
+  std::shared_ptr<double> temperature_;
+  Problem problem_;
+  Matrix<double> theta_;
+  double mean_degree_ = 1;
+};
+
+}  // namespace kspin::maxcut

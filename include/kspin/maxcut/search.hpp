@@ -1,0 +1,384 @@
+// kspin/maxcut/search.hpp - combinatorial polish of a partition: greedy 1-flip local search and
+// Breakout Local Search (Benlic & Hao 2013), both on CutState's O(degree) gain updates.
+#pragma once
+
+#include "kspin/core/error.hpp"
+#include "kspin/core/random.hpp"
+#include "kspin/maxcut/cut.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace kspin::maxcut {
+
+// ---------------------------------------------------------------- gain indexes
+// Finds a vertex of largest gain among the allowed ones. Two implementations: buckets for
+// integer weights (O(1) updates and an amortized short walk from the top bucket), and a linear
+// scan for real weights.
+class BucketGainIndex {
+ public:
+  // Every gain must be an integer with |gain| <= max_abs_gain.
+  BucketGainIndex(const CutState& state, Index max_abs_gain, std::uint64_t seed)
+      : offset_(max_abs_gain), next_(static_cast<std::size_t>(state.adjacency().vertex_count)),
+        prev_(next_.size()), bucket_of_(next_.size()), head_(2 * static_cast<std::size_t>(max_abs_gain) + 1, -1),
+        tail_(head_.size(), -1), rng_(seed) {
+    for (Index v = 0; v < state.adjacency().vertex_count; ++v) insert(v, key(state.gain(v)));
+  }
+
+  void update(Index v, double /*old_gain*/, double new_gain) {
+    const Index k = key(new_gain);
+    if (k == bucket_of_[v]) return;
+    remove(v);
+    insert(v, k);
+  }
+
+  // The allowed vertex of largest gain (ties in bucket order, which is randomized), or -1.
+  // `allowed(v, gain)` decides; the walk goes down the buckets from the top.
+  template <class Allowed> Index best(Allowed&& allowed) {
+    while (top_ >= 0 && head_[top_] < 0) --top_;
+    for (Index k = top_; k >= 0; --k) {
+      for (Index v = head_[k]; v >= 0; v = next_[v])
+        if (allowed(v, static_cast<double>(k - offset_))) return v;
+    }
+    return -1;
+  }
+  // The largest gain of all (no restriction); requires a non-empty graph.
+  double top_gain() {
+    while (top_ >= 0 && head_[top_] < 0) --top_;
+    return static_cast<double>(top_ - offset_);
+  }
+  Index top_vertex() {
+    while (top_ >= 0 && head_[top_] < 0) --top_;
+    return head_[top_];
+  }
+
+ private:
+  Index key(double gain) const { return static_cast<Index>(std::lround(gain)) + offset_; }
+  void insert(Index v, Index k) {
+    bucket_of_[v] = k;
+    // Head or tail at random: ties between equal gains are broken at random.
+    if (head_[k] < 0) {
+      head_[k] = tail_[k] = v;
+      next_[v] = prev_[v] = -1;
+    } else if ((rng_() >> 63) != 0) {
+      next_[v] = head_[k];
+      prev_[v] = -1;
+      prev_[head_[k]] = v;
+      head_[k] = v;
+    } else {
+      prev_[v] = tail_[k];
+      next_[v] = -1;
+      next_[tail_[k]] = v;
+      tail_[k] = v;
+    }
+    top_ = std::max(top_, k);
+  }
+  void remove(Index v) {
+    const Index k = bucket_of_[v];
+    if (prev_[v] >= 0) next_[prev_[v]] = next_[v]; else head_[k] = next_[v];
+    if (next_[v] >= 0) prev_[next_[v]] = prev_[v]; else tail_[k] = prev_[v];
+  }
+
+  Index offset_;
+  std::vector<Index> next_, prev_, bucket_of_, head_, tail_;
+  Index top_ = -1;
+  Rng rng_;
+};
+
+class ScanGainIndex {
+ public:
+  ScanGainIndex(const CutState& state, Index /*max_abs_gain*/, std::uint64_t /*seed*/) : state_(&state) {}
+  void update(Index, double, double) {}
+  template <class Allowed> Index best(Allowed&& allowed) {
+    Index best_vertex = -1;
+    double best_gain = -std::numeric_limits<double>::infinity();
+    const std::vector<double>& gains = state_->gains();
+    for (Index v = 0; v < static_cast<Index>(gains.size()); ++v)
+      if (gains[v] > best_gain && allowed(v, gains[v])) {
+        best_gain = gains[v];
+        best_vertex = v;
+      }
+    return best_vertex;
+  }
+  double top_gain() { return state_->gains()[top_vertex()]; }
+  Index top_vertex() {
+    const std::vector<double>& gains = state_->gains();
+    return static_cast<Index>(std::max_element(gains.begin(), gains.end()) - gains.begin());
+  }
+
+ private:
+  const CutState* state_;
+};
+
+// A flip must gain more than this to count as an improvement: 0 for integer weights, a relative
+// tolerance for real weights so that rounding noise cannot make the search cycle.
+inline double improvement_tolerance(const Adjacency& adjacency) {
+  return adjacency.integer_weights ? 0.5 : 1e-12 * std::max(1.0, adjacency.max_weighted_degree);
+}
+
+// ---------------------------------------------------------------- greedy 1-flip local search
+// Steepest ascent: flips the vertex of largest positive gain until none is left (a 1-flip local
+// optimum). Each flip costs O(degree) plus the gain-index update. Returns the number of flips.
+inline Index one_flip_local_search(CutState& state, std::uint64_t seed = 0) {
+  const Adjacency& adjacency = state.adjacency();
+  const double tolerance = improvement_tolerance(adjacency);
+  Index flips = 0;
+  const auto run = [&](auto& index) {
+    while (true) {
+      const Index v = index.top_vertex();
+      if (!(state.gain(v) > tolerance)) break;
+      state.flip(v, [&](Index u, double old_gain, double new_gain) { index.update(u, old_gain, new_gain); });
+      ++flips;
+    }
+  };
+  if (adjacency.integer_weights) {
+    BucketGainIndex index(state, static_cast<Index>(std::lround(adjacency.max_weighted_degree)), seed);
+    run(index);
+  } else {
+    ScanGainIndex index(state, 0, seed);
+    run(index);
+  }
+  return flips;
+}
+
+// ---------------------------------------------------------------- Breakout Local Search
+// Benlic & Hao, "Breakout local search for the max-cut problem", Eng. Appl. of AI 26 (2013).
+// Descent to a 1-flip local optimum, then a perturbation of L moves whose kind adapts to the
+// search history: directed (best non-tabu move, with aspiration), recency-based (the least
+// recently moved vertex) or random; L grows when the search falls back into the same local
+// optimum, and a strong random perturbation of Lmax moves follows T non-improving local optima.
+// The defaults differ from the paper's in three places that the Gset benchmark favours (see
+// bench/README.md): the descent respects the tabu list, each perturbation draws its tenure range
+// from a log-uniform portfolio, and the largest tenure is 0.15 n. benlic_hao_2013() gives the
+// paper's settings.
+struct BreakoutParameters {
+  double initial_jump_fraction = 0.01;     // L0 = max(1, round(fraction * n)), in (0, 1]
+  double max_jump_fraction = 0.1;          // Lmax = max(L0, round(fraction * n), min(n, 10)), in (0, 1]
+  Index stagnation_limit = 1000;           // T: local optima without a new best before a strong perturbation (>= 1)
+  double min_directed_probability = 0.8;   // P0: directed perturbations have probability max(exp(-w/T), P0), in [0, 1]
+  double recency_probability = 0.5;        // Q: recency-based (else random) for the other perturbations, in [0, 1]
+  Index min_tabu_tenure = 3;               // a moved vertex stays tabu for uniform[min, max] moves (>= 0)
+  double max_tabu_tenure_fraction = 0.15;  // max tenure = max(min, round(fraction * n)), in [0, 1] (paper: 0.1)
+  // When > 0: each perturbation draws its own max tenure fraction log-uniformly from
+  // [min_tenure_fraction, max_tabu_tenure_fraction], a portfolio of tenures (paper: 0, fixed).
+  double min_tenure_fraction = 0.01;       // in [0, max_tabu_tenure_fraction]
+  bool tabu_descent = true;                // the descent also skips tabu vertices, unless aspirated (paper: false)
+
+  static BreakoutParameters benlic_hao_2013() {
+    BreakoutParameters p;
+    p.max_tabu_tenure_fraction = 0.1;
+    p.min_tenure_fraction = 0;
+    p.tabu_descent = false;
+    return p;
+  }
+
+  void validate() const {
+    constexpr const char* where = "BreakoutParameters";
+    const auto fraction = [](double f) { return std::isfinite(f) && f > 0 && f <= 1; };
+    kspin::detail::require(fraction(initial_jump_fraction), where, "initial_jump_fraction must lie in (0, 1]");
+    kspin::detail::require(fraction(max_jump_fraction), where, "max_jump_fraction must lie in (0, 1]");
+    kspin::detail::require(stagnation_limit >= 1, where, "stagnation_limit must be >= 1");
+    kspin::detail::require(min_directed_probability >= 0 && min_directed_probability <= 1, where,
+                           "min_directed_probability must lie in [0, 1]");
+    kspin::detail::require(recency_probability >= 0 && recency_probability <= 1, where,
+                           "recency_probability must lie in [0, 1]");
+    kspin::detail::require(min_tabu_tenure >= 0, where, "min_tabu_tenure must be >= 0");
+    kspin::detail::require(std::isfinite(max_tabu_tenure_fraction) && max_tabu_tenure_fraction >= 0 &&
+                               max_tabu_tenure_fraction <= 1,
+                           where, "max_tabu_tenure_fraction must lie in [0, 1]");
+    kspin::detail::require(std::isfinite(min_tenure_fraction) && min_tenure_fraction >= 0 &&
+                               min_tenure_fraction <= max_tabu_tenure_fraction,
+                           where, "min_tenure_fraction must lie in [0, max_tabu_tenure_fraction]");
+  }
+};
+
+// When to stop a search: after `move_limit` flips (deterministic; 0 = no limit), after
+// `stall_limit` local optima in a row without a new best of this search (0 = no limit), or when
+// `should_stop()` says so (checked once per local optimum, e.g. a clock).
+struct SearchBudget {
+  std::int64_t move_limit = 0;
+  std::int64_t stall_limit = 0;
+};
+
+struct SearchOutcome {
+  Spins best_spins;
+  double best_cut = -std::numeric_limits<double>::infinity();
+  std::int64_t moves = 0;           // flips made
+  std::int64_t local_optima = 0;    // descents completed
+};
+
+namespace detail {
+
+// Least-recently-moved order: a doubly linked list, the front is the oldest move.
+class RecencyList {
+ public:
+  explicit RecencyList(Index n) : next_(n), prev_(n) {
+    for (Index v = 0; v < n; ++v) {
+      prev_[v] = v - 1;
+      next_[v] = v + 1 < n ? v + 1 : -1;
+    }
+    front_ = n > 0 ? 0 : -1;
+    back_ = n - 1;
+  }
+  Index oldest() const { return front_; }
+  void touch(Index v) {
+    if (v == back_) return;
+    if (prev_[v] >= 0) next_[prev_[v]] = next_[v]; else front_ = next_[v];
+    prev_[next_[v]] = prev_[v];
+    prev_[v] = back_;
+    next_[v] = -1;
+    next_[back_] = v;
+    back_ = v;
+  }
+
+ private:
+  std::vector<Index> next_, prev_;
+  Index front_, back_;
+};
+
+template <class GainIndex, class ShouldStop, class OnImprovement>
+void breakout_local_search(CutState& state, GainIndex& index, const BreakoutParameters& p, Rng& rng,
+                           const SearchBudget& budget, ShouldStop& should_stop, OnImprovement& on_improvement,
+                           SearchOutcome& out) {
+  const Adjacency& adjacency = state.adjacency();
+  const Index n = adjacency.vertex_count;
+  const double tolerance = improvement_tolerance(adjacency);
+  const auto rounded = [&](double fraction) { return static_cast<Index>(std::llround(fraction * static_cast<double>(n))); };
+  const Index jump_initial = std::max<Index>(1, rounded(p.initial_jump_fraction));
+  // At least min(n, 10) moves, so that a strong perturbation of a small graph is not a single flip
+  // that the next descent undoes.
+  const Index jump_max = std::max({jump_initial, rounded(p.max_jump_fraction), std::min<Index>(n, 10)});
+  Index tenure_max = std::max(p.min_tabu_tenure, rounded(p.max_tabu_tenure_fraction));
+  std::vector<std::int64_t> tabu_until(static_cast<std::size_t>(n), 0);
+  RecencyList recency(n);
+  // Zobrist hash of the partition, to recognise a return to the previous local optimum.
+  std::vector<std::uint64_t> zobrist(static_cast<std::size_t>(n));
+  for (std::uint64_t& z : zobrist) z = rng();
+  std::uint64_t hash = 0;
+  for (Index v = 0; v < n; ++v)
+    if (state.spin(v) < 0) hash ^= zobrist[v];
+
+  std::int64_t& iteration = out.moves;
+  const auto flip = [&](Index v) {
+    state.flip(v, [&](Index u, double old_gain, double new_gain) { index.update(u, old_gain, new_gain); });
+    hash ^= zobrist[v];
+    recency.touch(v);
+    ++iteration;
+  };
+  const auto out_of_moves = [&] { return budget.move_limit > 0 && iteration >= budget.move_limit; };
+  // With tabu_descent the climb may not move a tabu vertex either (unless it beats the best),
+  // so that it cannot simply undo the perturbation.
+  const auto descend = [&] {
+    while (!out_of_moves()) {
+      Index v = -1;
+      if (p.tabu_descent) {
+        const double aspiration = out.best_cut - state.cut() + tolerance;
+        v = index.best([&](Index u, double gain) {
+          return !(gain > tolerance) || tabu_until[u] <= iteration || gain > aspiration;
+        });
+      } else {
+        v = index.top_vertex();
+      }
+      if (v < 0 || !(state.gain(v) > tolerance)) break;
+      flip(v);
+    }
+  };
+
+  Index jump = jump_initial;
+  std::int64_t stagnation = 0;  // omega: local optima since the last new best
+  std::int64_t stall = 0;       // the same, but not reset by strong perturbations
+  std::uint64_t previous_hash = hash ^ 1;
+  double previous_cut = std::numeric_limits<double>::quiet_NaN();
+  // Keeps the partition if it beats the best so far; returns whether it did.
+  const auto record_if_better = [&] {
+    if (!(state.cut() > out.best_cut + tolerance)) return false;
+    out.best_cut = state.cut();
+    out.best_spins = state.spins();
+    stagnation = 0;
+    stall = 0;
+    on_improvement(out.best_cut, state.spins());
+    return true;
+  };
+  while (true) {
+    descend();
+    ++out.local_optima;
+    if (!record_if_better()) {
+      ++stagnation;
+      ++stall;
+    }
+    if (out_of_moves() || (budget.stall_limit > 0 && stall >= budget.stall_limit) || should_stop()) break;
+    // The jump magnitude L.
+    const bool same_optimum = hash == previous_hash && state.cut() == previous_cut;
+    previous_hash = hash;
+    previous_cut = state.cut();
+    bool strong = false;
+    if (stagnation > p.stagnation_limit) {
+      strong = true;
+      stagnation = 0;
+      jump = jump_max;
+    } else if (same_optimum) {
+      jump = std::min(jump + 1, jump_max);
+    } else {
+      jump = jump_initial;
+    }
+    // The perturbation kind.
+    enum class Kind { directed, least_recent, random } kind = Kind::random;
+    if (!strong) {
+      const double directed_probability =
+          std::max(std::exp(-static_cast<double>(stagnation) / static_cast<double>(p.stagnation_limit)),
+                   p.min_directed_probability);
+      if (rng.bernoulli(directed_probability)) kind = Kind::directed;
+      else kind = rng.bernoulli(p.recency_probability) ? Kind::least_recent : Kind::random;
+    }
+    if (p.min_tenure_fraction > 0) {
+      const double low = std::log(p.min_tenure_fraction), high = std::log(p.max_tabu_tenure_fraction);
+      tenure_max = std::max(p.min_tabu_tenure, rounded(std::exp(low + (high - low) * rng.uniform01())));
+    }
+    for (Index move = 0; move < jump && !out_of_moves(); ++move) {
+      Index v = -1;
+      switch (kind) {
+        case Kind::directed: {
+          const double aspiration = out.best_cut - state.cut() + tolerance;
+          v = index.best([&](Index u, double gain) { return tabu_until[u] <= iteration || gain > aspiration; });
+          if (v < 0) v = static_cast<Index>(rng.uniform_index(static_cast<std::uint64_t>(n)));
+          break;
+        }
+        case Kind::least_recent: v = recency.oldest(); break;
+        case Kind::random: v = static_cast<Index>(rng.uniform_index(static_cast<std::uint64_t>(n))); break;
+      }
+      flip(v);
+      tabu_until[v] = iteration + rng.uniform_int(p.min_tabu_tenure, tenure_max);
+      record_if_better();  // a perturbation move may beat every local optimum so far
+    }
+  }
+}
+
+}  // namespace detail
+
+// Runs Breakout Local Search from the partition in `state` until `budget.move_limit` flips or
+// `should_stop()` (checked at every local optimum). `on_improvement(cut, spins)` sees each new
+// best. The outcome holds the best partition; `state` ends wherever the search was. The same
+// start, parameters and seed give the same search, flip by flip.
+template <class ShouldStop, class OnImprovement>
+SearchOutcome breakout_local_search(CutState& state, const BreakoutParameters& parameters, std::uint64_t seed,
+                                    const SearchBudget& budget, ShouldStop should_stop, OnImprovement on_improvement) {
+  parameters.validate();
+  kspin::detail::require(budget.move_limit >= 0, "breakout_local_search", "budget.move_limit must be >= 0");
+  kspin::detail::require(budget.stall_limit >= 0, "breakout_local_search", "budget.stall_limit must be >= 0");
+  Rng rng(seed);
+  SearchOutcome out;
+  const Adjacency& adjacency = state.adjacency();
+  if (adjacency.integer_weights) {
+    BucketGainIndex index(state, static_cast<Index>(std::lround(adjacency.max_weighted_degree)), rng());
+    detail::breakout_local_search(state, index, parameters, rng, budget, should_stop, on_improvement, out);
+  } else {
+    ScanGainIndex index(state, 0, 0);
+    detail::breakout_local_search(state, index, parameters, rng, budget, should_stop, on_improvement, out);
+  }
+  return out;
+}
+
+}  // namespace kspin::maxcut

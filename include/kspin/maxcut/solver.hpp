@@ -1,0 +1,288 @@
+// kspin/maxcut/solver.hpp - the anytime Max-Cut solver: K-spin replica trials (App. D) rounded to
+// +-1, then 1-flip local search and Breakout Local Search from the best rounded replica, under a
+// time limit and/or a deterministic move budget, on one or several threads.
+#pragma once
+
+#include "kspin/core/error.hpp"
+#include "kspin/core/random.hpp"
+#include "kspin/maxcut/cut.hpp"
+#include "kspin/maxcut/replica.hpp"
+#include "kspin/maxcut/search.hpp"
+#include "kspin/maxcut/elite.hpp"
+#include "kspin/maxcut/reduction.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+namespace kspin::maxcut {
+
+// Where the partitions that the polish starts from come from.
+enum class StartKind {
+  kspin,   // rounded replicas of the relaxed K-spin minimization (the paper's method)
+  random,  // uniform random partitions (an ablation: what the replicas contribute)
+};
+
+// What follows the rounding (the ablations of the benchmark).
+enum class PolishKind {
+  none,          // the relaxed replica gradient alone: trials until the budget, best rounded replica
+  local_search,  // each rounded replica climbs to a 1-flip local optimum
+  tabu,          // then Breakout Local Search from the best of the first trials (the default)
+};
+
+inline std::string_view to_string(PolishKind polish) {
+  switch (polish) {
+    case PolishKind::none: return "none";
+    case PolishKind::local_search: return "local";
+    case PolishKind::tabu: return "tabu";
+  }
+  return "?";
+}
+inline std::string_view to_string(StartKind start) { return start == StartKind::kspin ? "kspin" : "random"; }
+
+struct MaxCutSolverParameters {
+  ReplicaRelaxationParameters relaxation{};  // the K-spin trials
+  BreakoutParameters breakout{};             // the tabu phase
+  StartKind start = StartKind::kspin;
+  PolishKind polish = PolishKind::tabu;
+  // Wall-clock budget in seconds (> 0; infinity for none). The solver is anytime: it returns the
+  // best cut found when the budget runs out.
+  double time_limit_s = 10;
+  // Deterministic budget per thread, 0 for none: flips of the tabu phase, or trials for the
+  // polish kinds none and local_search. With it (and a time limit that does not bind) the same
+  // seed gives the same cut and partition on every run and thread count.
+  std::int64_t move_limit = 0;
+  std::int64_t trial_limit = 0;
+  // K-spin (or random) trials before the tabu phase, per thread (>= 1); the best rounded
+  // replica after local search starts Breakout Local Search.
+  Index initial_trials = 4;
+  // The tabu phase is a sequence of Breakout Local Search runs; each run ends after
+  // restart_after local optima in a row without a new best of its own (0: one run until the
+  // budget, plain BLS). Its best partition joins an elite pool of pool_size distinct partitions
+  // (seeded with the rounded replicas), and the next run starts from a crossover of two pool
+  // members or, with probability fresh_start_probability, from a new trial's best replica.
+  std::int64_t restart_after = 20000;
+  Index pool_size = 10;
+  double fresh_start_probability = 0.1;
+  // Solve the exact kernel of reduce_graph (vertices of degree <= 2 eliminated) and lift the
+  // result; on sparse graphs the kernel is much smaller. Off: the search sees the whole graph.
+  bool reduce = true;
+  int threads = 1;        // independent searches in parallel (>= 1), each on its own seed stream
+  std::uint64_t seed = 1;
+
+  void validate() const {
+    constexpr const char* where = "MaxCutSolverParameters";
+    relaxation.validate();
+    breakout.validate();
+    kspin::detail::require(!std::isnan(time_limit_s) && time_limit_s > 0, where, "time_limit_s must be > 0");
+    kspin::detail::require(move_limit >= 0, where, "move_limit must be >= 0");
+    kspin::detail::require(trial_limit >= 0, where, "trial_limit must be >= 0");
+    kspin::detail::require(initial_trials >= 1, where, "initial_trials must be >= 1");
+    kspin::detail::require(restart_after >= 0, where, "restart_after must be >= 0");
+    kspin::detail::require(pool_size >= 2, where, "pool_size must be >= 2");
+    kspin::detail::require(fresh_start_probability >= 0 && fresh_start_probability <= 1, where,
+                           "fresh_start_probability must lie in [0, 1]");
+    kspin::detail::require(threads >= 1 && threads <= 1024, where, "threads must lie in [1, 1024]");
+    kspin::detail::require(!(std::isinf(time_limit_s) && move_limit == 0 && trial_limit == 0), where,
+                           "no budget: give a finite time_limit_s, a move_limit or a trial_limit");
+  }
+};
+
+struct MaxCutResult {
+  Spins spins;                 // the best partition
+  double cut = 0;              // its cut, recounted from the edges
+  double time_s = 0;           // total wall time
+  double time_to_best_s = 0;   // when the best cut was first found
+  std::int64_t moves = 0;      // flips of the tabu phase, all threads
+  std::int64_t trials = 0;     // K-spin (or random) trials, all threads
+  bool time_limit_reached = false;
+};
+
+// A progress hook: `on_improvement(cut, elapsed_s)` is called (from the thread that found it, one
+// call at a time) whenever the best cut so far grows.
+template <class C>
+concept ImprovementCallback = requires(C& callback, double cut, double elapsed) { callback.on_improvement(cut, elapsed); };
+
+namespace detail {
+
+using Clock = std::chrono::steady_clock;
+
+// The best partition over all threads; ties go to the lowest thread index, so that a
+// deterministic budget gives a deterministic answer.
+struct SharedBest {
+  std::mutex mutex;
+  double cut = -std::numeric_limits<double>::infinity();
+  int owner = std::numeric_limits<int>::max();
+  Spins spins;
+  double found_at_s = 0;
+  std::int64_t moves = 0, trials = 0;
+};
+
+// One independent search on `graph` (the kernel when reducing); reported cuts add `cut_offset`.
+template <class... Callbacks>
+void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutSolverParameters& p, int worker,
+                   Clock::time_point started, double cut_offset, SharedBest& shared, Callbacks&... callbacks) {
+  const double tolerance = improvement_tolerance(adjacency);
+  const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - started).count(); };
+  const auto out_of_time = [&] { return elapsed() >= p.time_limit_s; };
+  double local_best = -std::numeric_limits<double>::infinity();
+  const auto offer = [&](double cut, const Spins& spins) {
+    if (!(cut > local_best + tolerance)) return;
+    local_best = cut;
+    std::lock_guard lock(shared.mutex);
+    const bool better = cut > shared.cut + tolerance;
+    if (better || (cut >= shared.cut - tolerance && worker < shared.owner)) {
+      shared.cut = cut;
+      shared.owner = worker;
+      shared.spins = spins;
+      if (better) {
+        shared.found_at_s = elapsed();
+        (callbacks.on_improvement(cut + cut_offset, shared.found_at_s), ...);
+      }
+    }
+  };
+
+  const Rng seeds = Rng::stream(p.seed, static_cast<std::uint64_t>(worker));
+  Rng seed_source = seeds;
+  std::unique_ptr<ReplicaRelaxation> relaxation;
+  if (p.start == StartKind::kspin) relaxation = std::make_unique<ReplicaRelaxation>(graph, p.relaxation);
+  CutState state(adjacency);
+  std::vector<Spins> rounded;
+  Spins start_spins;
+  double start_cut = -std::numeric_limits<double>::infinity();
+  std::int64_t trials = 0, moves = 0;
+  ElitePool pool(p.pool_size);
+
+  // One trial: K rounded replicas (or K random partitions), each polished as asked; start_spins
+  // becomes the trial's best.
+  const auto trial = [&] {
+    start_cut = -std::numeric_limits<double>::infinity();
+    const std::uint64_t trial_seed = seed_source();
+    if (relaxation) {
+      relaxation->run(trial_seed, rounded);
+    } else {
+      Rng rng(trial_seed);
+      rounded.resize(static_cast<std::size_t>(p.relaxation.replicas));
+      for (Spins& spins : rounded) {
+        spins.resize(static_cast<std::size_t>(adjacency.vertex_count));
+        for (std::int8_t& s : spins) s = (rng() >> 63) ? 1 : -1;
+      }
+    }
+    ++trials;
+    for (const Spins& spins : rounded) {
+      state.assign(spins);
+      if (p.polish != PolishKind::none) one_flip_local_search(state, seed_source());
+      offer(state.cut(), state.spins());
+      if (p.polish == PolishKind::tabu) pool.insert(state.spins(), state.cut());
+      if (state.cut() > start_cut) {
+        start_cut = state.cut();
+        start_spins = state.spins();
+      }
+    }
+  };
+
+  if (p.polish == PolishKind::tabu) {
+    Spins best_start;
+    double best_start_cut = -std::numeric_limits<double>::infinity();
+    for (Index t = 0; t < p.initial_trials && !(t > 0 && out_of_time()); ++t) {
+      trial();
+      if (start_cut > best_start_cut) {
+        best_start_cut = start_cut;
+        best_start = start_spins;
+      }
+    }
+    Rng restart_rng(seed_source());
+    bool first_run = true;
+    const auto out_of_moves = [&] { return p.move_limit > 0 && moves >= p.move_limit; };
+    while (!out_of_time() && !out_of_moves()) {
+      if (first_run) {
+        state.assign(best_start);  // the first run starts from the best rounded replica
+      } else if (pool.size() >= 2 && !restart_rng.bernoulli(p.fresh_start_probability)) {
+        pool.crossover(restart_rng, start_spins);
+        state.assign(start_spins);
+      } else {
+        trial();
+        state.assign(start_spins);
+      }
+      first_run = false;
+      SearchBudget budget;
+      budget.move_limit = p.move_limit > 0 ? p.move_limit - moves : 0;
+      budget.stall_limit = p.restart_after;
+      const SearchOutcome outcome = breakout_local_search(
+          state, p.breakout, restart_rng(), budget, out_of_time,
+          [&](double cut, const Spins& spins) { offer(cut, spins); });
+      moves += outcome.moves;
+      pool.insert(outcome.best_spins, outcome.best_cut);
+    }
+  } else {
+    while (!(p.trial_limit > 0 && trials >= p.trial_limit) && !(trials > 0 && out_of_time())) trial();
+  }
+  std::lock_guard lock(shared.mutex);
+  shared.moves += moves;
+  shared.trials += trials;
+}
+
+}  // namespace detail
+
+// Solves Max-Cut on `graph` (any real weights; maximizes sum of w_ij over cut edges). Throws
+// std::invalid_argument for an invalid graph or parameters. Callbacks are optional
+// ImprovementCallback hooks (e.g. a progress printer).
+template <class... Callbacks>
+MaxCutResult solve_max_cut(const Graph& graph, const MaxCutSolverParameters& parameters, Callbacks&&... callbacks) {
+  static_assert((ImprovementCallback<std::remove_reference_t<Callbacks>> && ...),
+                "kspin: a solve_max_cut callback needs `void on_improvement(double cut, double elapsed_s)`");
+  parameters.validate();
+  (void)make_adjacency(graph);  // validates the graph, naming the bad edge
+  const auto started = detail::Clock::now();
+  ReducedGraph reduced;
+  if (parameters.reduce) reduced = reduce_graph(graph);
+  const Graph& searched = parameters.reduce ? reduced.kernel : graph;
+  const double cut_offset = parameters.reduce ? reduced.constant : 0.0;
+  detail::SharedBest shared;
+  if (searched.vertex_count == 0) {
+    // Everything was eliminated: the lifted partition is optimal.
+    shared.found_at_s = std::chrono::duration<double>(detail::Clock::now() - started).count();
+    (callbacks.on_improvement(cut_offset, shared.found_at_s), ...);
+  } else {
+    const Adjacency adjacency = make_adjacency(searched);
+    const auto work = [&](int w) {
+      detail::search_worker(searched, adjacency, parameters, w, started, cut_offset, shared, callbacks...);
+    };
+    if (parameters.threads == 1) {
+      work(0);
+    } else {
+      std::vector<std::thread> threads;
+      std::vector<std::exception_ptr> errors(static_cast<std::size_t>(parameters.threads));
+      for (int w = 0; w < parameters.threads; ++w) {
+        threads.emplace_back([&, w] {
+          try {
+            work(w);
+          } catch (...) {
+            errors[w] = std::current_exception();
+          }
+        });
+      }
+      for (std::thread& t : threads) t.join();
+      for (const std::exception_ptr& e : errors)
+        if (e) std::rethrow_exception(e);
+    }
+  }
+  MaxCutResult result;
+  result.time_s = std::chrono::duration<double>(detail::Clock::now() - started).count();
+  result.spins = parameters.reduce ? lift_partition(reduced, shared.spins) : std::move(shared.spins);
+  result.cut = cut_value(graph, result.spins);  // an independent recount, not the incremental sum
+  result.time_to_best_s = shared.found_at_s;
+  result.moves = shared.moves;
+  result.trials = shared.trials;
+  result.time_limit_reached = result.time_s >= parameters.time_limit_s;
+  return result;
+}
+
+}  // namespace kspin::maxcut

@@ -1,0 +1,112 @@
+// Tests for kspin/maxcut/search.hpp: 1-flip local optima, and Breakout Local Search against
+// brute-force enumeration.
+#include "maxcut/support.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace kspin;
+using namespace kspin::maxcut;
+
+namespace {
+Spins random_spins(Index n, std::uint64_t seed) {
+  Rng rng(seed);
+  Spins spins(static_cast<std::size_t>(n));
+  for (auto& s : spins) s = (rng() >> 63) ? 1 : -1;
+  return spins;
+}
+}  // namespace
+
+TEST_CASE("1-flip local search ends in a local optimum and never lowers the cut", "[maxcut][search]") {
+  for (const auto weights : {testing::Weights::unit, testing::Weights::small_integers, testing::Weights::reals}) {
+    const Graph graph = testing::random_graph(60, 0.15, 21, weights);
+    const Adjacency adjacency = make_adjacency(graph);
+    for (std::uint64_t seed = 0; seed < 5; ++seed) {
+      CutState state(adjacency);
+      state.assign(random_spins(60, seed));
+      const double before = state.cut();
+      const Index flips = one_flip_local_search(state, seed);
+      CHECK(flips >= 0);
+      CHECK(state.cut() >= before);
+      CHECK(state.cut() == Approx(cut_value(graph, state.spins())).margin(1e-9));
+      for (Index v = 0; v < 60; ++v) REQUIRE(state.gain(v) <= 1e-9);
+    }
+  }
+}
+
+TEST_CASE("Breakout Local Search finds the brute-force maximum cut (N <= 20)", "[maxcut][search]") {
+  int graphs = 0;
+  for (const auto weights : {testing::Weights::unit, testing::Weights::small_integers, testing::Weights::reals}) {
+    for (Index n : {2, 5, 11, 16, 20}) {
+      const Graph graph = testing::random_graph(n, 0.35, static_cast<std::uint64_t>(100 + n), weights);
+      if (graph.edges.empty()) continue;
+      const double optimum = testing::brute_force_max_cut(graph);
+      const Adjacency adjacency = make_adjacency(graph);
+      CutState state(adjacency);
+      state.assign(random_spins(n, 7));
+      SearchBudget budget;
+      budget.move_limit = 20000;
+      const SearchOutcome outcome = breakout_local_search(
+          state, BreakoutParameters{}, 3, budget, [] { return false; }, [](double, const Spins&) {});
+      INFO("n = " << n << ", weights " << static_cast<int>(weights));
+      CHECK(outcome.best_cut == Approx(optimum).margin(1e-9));
+      CHECK(cut_value(graph, outcome.best_spins) == Approx(outcome.best_cut).margin(1e-9));
+      CHECK(outcome.moves == 20000);
+      ++graphs;
+    }
+  }
+  CHECK(graphs >= 12);  // a few of the smallest random graphs have no edge
+}
+
+TEST_CASE("Breakout Local Search: same seed same search, and its hooks", "[maxcut][search]") {
+  const Graph graph = testing::random_graph(200, 0.05, 4, testing::Weights::unit);
+  const Adjacency adjacency = make_adjacency(graph);
+  const auto run = [&](std::uint64_t seed, std::vector<double>* improvements) {
+    CutState state(adjacency);
+    state.assign(random_spins(200, 1));
+    SearchBudget budget;
+    budget.move_limit = 50000;
+    return breakout_local_search(state, BreakoutParameters{}, seed, budget, [] { return false; },
+                                 [&](double cut, const Spins&) {
+                                   if (improvements) improvements->push_back(cut);
+                                 });
+  };
+  std::vector<double> improvements;
+  const SearchOutcome a = run(5, &improvements), b = run(5, nullptr), c = run(6, nullptr);
+  CHECK(a.best_spins == b.best_spins);
+  CHECK(a.best_cut == b.best_cut);
+  CHECK(a.local_optima == b.local_optima);
+  CHECK(a.local_optima != c.local_optima);  // another seed takes another path
+  REQUIRE(!improvements.empty());
+  CHECK(std::is_sorted(improvements.begin(), improvements.end()));
+  CHECK(improvements.back() == a.best_cut);
+  // should_stop ends the search at the first local optimum.
+  CutState state(adjacency);
+  state.assign(random_spins(200, 1));
+  const SearchOutcome stopped = breakout_local_search(state, BreakoutParameters{}, 1, SearchBudget{},
+                                                      [] { return true; }, [](double, const Spins&) {});
+  CHECK(stopped.local_optima == 1);
+}
+
+TEST_CASE("BreakoutParameters::validate names the field", "[maxcut][search]") {
+  BreakoutParameters p;
+  p.initial_jump_fraction = 0;
+  REQUIRE_INVALID(p.validate(), "BreakoutParameters", "initial_jump_fraction");
+  p = {};
+  p.max_jump_fraction = 1.5;
+  REQUIRE_INVALID(p.validate(), "max_jump_fraction");
+  p = {};
+  p.stagnation_limit = 0;
+  REQUIRE_INVALID(p.validate(), "stagnation_limit");
+  p = {};
+  p.min_directed_probability = -0.1;
+  REQUIRE_INVALID(p.validate(), "min_directed_probability");
+  p = {};
+  p.recency_probability = std::nan("");
+  REQUIRE_INVALID(p.validate(), "recency_probability");
+  p = {};
+  p.min_tabu_tenure = -1;
+  REQUIRE_INVALID(p.validate(), "min_tabu_tenure");
+  p = {};
+  p.max_tabu_tenure_fraction = 2;
+  REQUIRE_INVALID(p.validate(), "max_tabu_tenure_fraction");
+}

@@ -1,0 +1,115 @@
+// Tests for kspin/maxcut/solver.hpp: optimal cuts against enumeration, the ablations, the
+// recounted result, determinism under a move budget, and bad parameters.
+#include "maxcut/support.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace kspin;
+using namespace kspin::maxcut;
+
+namespace {
+MaxCutSolverParameters deterministic(std::int64_t moves) {
+  MaxCutSolverParameters p;
+  p.time_limit_s = 1e6;  // never binds: the move budget decides
+  p.move_limit = moves;
+  p.relaxation.steps = 50;
+  p.relaxation.replicas = 4;
+  return p;
+}
+struct Recorder {
+  std::vector<double> cuts;
+  void on_improvement(double cut, double elapsed) {
+    CHECK(elapsed >= 0);
+    cuts.push_back(cut);
+  }
+};
+}  // namespace
+
+TEST_CASE("the solver finds the brute-force maximum cut on random graphs (N <= 20)", "[maxcut][solver]") {
+  for (const auto weights : {testing::Weights::unit, testing::Weights::small_integers, testing::Weights::reals}) {
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      const Index n = static_cast<Index>(8 + 3 * seed);  // 11, 14, 17, 20
+      const Graph graph = testing::random_graph(n, 0.4, seed * 31, weights);
+      const double optimum = testing::brute_force_max_cut(graph);
+      Recorder recorder;
+      const MaxCutResult result = solve_max_cut(graph, deterministic(5000), recorder);
+      INFO("n = " << n << ", weights " << static_cast<int>(weights));
+      CHECK(result.cut == Approx(optimum).margin(1e-9));
+      CHECK(result.cut == Approx(cut_value(graph, result.spins)).margin(1e-12));
+      REQUIRE(!recorder.cuts.empty());
+      CHECK(recorder.cuts.back() == Approx(result.cut).margin(1e-9));
+      CHECK(std::is_sorted(recorder.cuts.begin(), recorder.cuts.end()));
+    }
+  }
+}
+
+TEST_CASE("every ablation returns a valid partition and the cut it claims", "[maxcut][solver]") {
+  const Graph graph = testing::random_graph(120, 0.06, 77, testing::Weights::unit);
+  double cuts[4] = {0, 0, 0, 0};
+  int i = 0;
+  for (const PolishKind polish : {PolishKind::none, PolishKind::local_search, PolishKind::tabu}) {
+    MaxCutSolverParameters p = deterministic(20000);
+    p.polish = polish;
+    p.trial_limit = 3;
+    const MaxCutResult result = solve_max_cut(graph, p);
+    CHECK(result.cut == cut_value(graph, result.spins));
+    CHECK(result.trials == (polish == PolishKind::tabu ? p.initial_trials : 3));
+    CHECK(result.moves == (polish == PolishKind::tabu ? 20000 : 0));
+    cuts[i++] = result.cut;
+  }
+  CHECK(cuts[1] >= cuts[0]);  // the same rounded replicas, then climbed
+  CHECK(cuts[2] >= cuts[1]);
+  MaxCutSolverParameters p = deterministic(20000);
+  p.start = StartKind::random;
+  p.relaxation.replicas = 1;
+  CHECK(solve_max_cut(graph, p).cut >= cuts[1] - 5);  // random starts still reach good cuts
+}
+
+TEST_CASE("same seed same result, on one thread or several", "[maxcut][solver]") {
+  const Graph graph = testing::random_graph(150, 0.05, 5, testing::Weights::small_integers);
+  MaxCutSolverParameters p = deterministic(30000);
+  const MaxCutResult a = solve_max_cut(graph, p), b = solve_max_cut(graph, p);
+  CHECK(a.spins == b.spins);
+  CHECK(a.cut == b.cut);
+  p.threads = 3;
+  const MaxCutResult c = solve_max_cut(graph, p), d = solve_max_cut(graph, p);
+  CHECK(c.spins == d.spins);
+  CHECK(c.moves == 3 * 30000);
+  CHECK(c.cut >= a.cut);  // thread 0 is the one-thread search; the others can only add
+}
+
+TEST_CASE("the time limit makes the solver anytime", "[maxcut][solver]") {
+  const Graph graph = testing::random_graph(300, 0.03, 6, testing::Weights::unit);
+  MaxCutSolverParameters p;
+  p.time_limit_s = 0.2;
+  const MaxCutResult result = solve_max_cut(graph, p);
+  CHECK(result.time_limit_reached);
+  CHECK(result.time_s < 5);
+  CHECK(result.cut == cut_value(graph, result.spins));
+  CHECK(result.time_to_best_s <= result.time_s);
+}
+
+TEST_CASE("the solver handles graphs without edges and rejects bad parameters", "[maxcut][solver]") {
+  const MaxCutResult empty = solve_max_cut(Graph{5, {}}, deterministic(10));
+  CHECK(empty.cut == 0);
+  CHECK(empty.spins.size() == 5);
+  MaxCutSolverParameters p;
+  p.time_limit_s = 0;
+  REQUIRE_INVALID(solve_max_cut(Graph{2, {{0, 1, 1.0}}}, p), "MaxCutSolverParameters", "time_limit_s");
+  p = {};
+  p.time_limit_s = std::numeric_limits<double>::infinity();
+  REQUIRE_INVALID(p.validate(), "no budget");
+  p = {};
+  p.threads = 0;
+  REQUIRE_INVALID(p.validate(), "threads");
+  p = {};
+  p.initial_trials = 0;
+  REQUIRE_INVALID(p.validate(), "initial_trials");
+  p = {};
+  p.move_limit = -1;
+  REQUIRE_INVALID(p.validate(), "move_limit");
+  p = {};
+  p.relaxation.replicas = 0;
+  REQUIRE_INVALID(p.validate(), "ReplicaRelaxationParameters", "replicas");
+  REQUIRE_INVALID(solve_max_cut(Graph{2, {{0, 1, std::nan("")}}}, deterministic(10)), "NaN");
+}
