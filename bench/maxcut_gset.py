@@ -21,11 +21,13 @@ BEST_KNOWN = {"G14": 3064, "G15": 3050, "G22": 13359, "G49": 6000, "G50": 5880, 
 PAPER = {"G14": 3003, "G15": 2965, "G22": 12991, "G49": 5790, "G50": 5720, "G55": 9830, "G70": 9091}
 
 ABLATIONS = [
-    ("(a) relaxed K-spin replicas only, K = 8", ["--polish", "none"]),
-    ("(b) relaxed replicas only, K = 1 (no coupling)", ["--polish", "none", "--replicas", "1"]),
-    ("(c) + 1-flip local search", ["--polish", "local"]),
-    ("(d) + tabu search (the default)", []),
-    ("(e) tabu search from random starts", ["--start", "random"]),
+    ("(a) relaxed K-spin replicas only, K = 8", ["--polish", "none", "--no-reduce"]),
+    ("(b) relaxed replicas only, K = 1 (no coupling)", ["--polish", "none", "--replicas", "1", "--no-reduce"]),
+    ("(c) (a) + 1-flip local search", ["--polish", "local", "--no-reduce"]),
+    ("(d) (c) + tabu search: the default solver", []),
+    ("(e) (d) from random starts instead of K-spin replicas", ["--start", "random"]),
+    ("(f) (d) without the degree <= 2 kernelization", ["--no-reduce"]),
+    ("(g) plain BLS with the paper's settings, no pool, no kernel", ["--bls-paper", "--restart-after", "0", "--no-reduce"]),
 ]
 
 

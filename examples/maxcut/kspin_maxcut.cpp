@@ -36,6 +36,7 @@ const char* const usage =
     "  --move-limit N       flips of the tabu phase per thread (deterministic budget; 0 = none)\n"
     "  --trial-limit N      trials per thread for --polish none/local (0 = until the time limit)\n"
     "  --initial-trials N   trials before the tabu phase, per thread (default 4)\n"
+    "  --batch N            K-spin trials per engine call, as N disjoint copies of the graph (default 4)\n"
     "  --steps N            Adam steps per trial (default 200)\n"
     "  --gamma G            gamma of the replica coupling, in (0, 1] (default 0.9)\n"
     "  --no-reduce          search the whole graph (default: the kernel without degree <= 2 vertices)\n"
@@ -143,6 +144,8 @@ Options parse(int argc, char** argv) {
       s.trial_limit = parse_integer(flag, value, 0, std::numeric_limits<long long>::max());
     } else if (flag == "--initial-trials") {
       s.initial_trials = static_cast<kspin::Index>(parse_integer(flag, value, 1, 1000000));
+    } else if (flag == "--batch") {
+      s.relaxation.batch = static_cast<kspin::Index>(parse_integer(flag, value, 1, 65536));
     } else if (flag == "--steps") {
       s.relaxation.steps = static_cast<kspin::Index>(parse_integer(flag, value, 1, 1000000));
     } else if (flag == "--gamma") {

@@ -25,6 +25,7 @@ TEST_CASE("a trial rounds K replicas and repeats exactly with the same seed", "[
   const Graph graph = testing::random_graph(30, 0.2, 2, testing::Weights::unit);
   ReplicaRelaxationParameters p;
   p.replicas = 4;
+  p.batch = 2;
   p.steps = 60;
   ReplicaRelaxation a(graph, p), b(graph, p);
   std::vector<Spins> first, second, other;
@@ -33,7 +34,8 @@ TEST_CASE("a trial rounds K replicas and repeats exactly with the same seed", "[
   CHECK(first == second);
   a.run(18, other);
   CHECK(other != first);
-  REQUIRE(first.size() == 4);
+  REQUIRE(first.size() == 8);  // batch * K
+  CHECK(first[0] != first[4]);  // the two trials of the batch start apart
   for (const Spins& spins : first) {
     REQUIRE(spins.size() == 30);
     for (const auto s : spins) REQUIRE((s == 1 || s == -1));
@@ -69,6 +71,9 @@ TEST_CASE("ReplicaRelaxationParameters::validate names the field", "[maxcut][rep
   p = {};
   p.steps = 0;
   REQUIRE_INVALID(p.validate(), "steps");
+  p = {};
+  p.batch = 0;
+  REQUIRE_INVALID(p.validate(), "batch");
   p = {};
   p.learning_rate = std::nan("");
   REQUIRE_INVALID(p.validate(), "learning_rate");

@@ -53,7 +53,7 @@ TEST_CASE("every ablation returns a valid partition and the cut it claims", "[ma
     p.trial_limit = 3;
     const MaxCutResult result = solve_max_cut(graph, p);
     CHECK(result.cut == cut_value(graph, result.spins));
-    CHECK(result.trials == (polish == PolishKind::tabu ? p.initial_trials : 3));
+    CHECK(result.trials == 4);  // one batch of relaxation.batch = 4 trials in every case
     CHECK(result.moves == (polish == PolishKind::tabu ? 20000 : 0));
     cuts[i++] = result.cut;
   }

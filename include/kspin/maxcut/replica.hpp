@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -27,6 +28,10 @@ struct ReplicaRelaxationParameters {
   // How the replica coupling is scaled (see GraphCouplingParameters); spectral_radius keeps the
   // coupling of a path of k edges at the size of one replica's energy.
   CouplingNormalization normalization = CouplingNormalization::spectral_radius;
+  // Independent trials per run, batched into one engine call as the disjoint union of `batch`
+  // copies of the graph: W is block diagonal, so the energy is the sum of the copies' energies
+  // and each copy evolves exactly as a trial of its own (>= 1).
+  Index batch = 4;
   Index steps = 200;         // Adam steps per trial (>= 1)
   double learning_rate = 0.1;          // Adam step size on theta (> 0)
   double initial_spread = 0.05;        // theta starts uniform in [-spread, spread] (> 0)
@@ -40,6 +45,7 @@ struct ReplicaRelaxationParameters {
     constexpr const char* where = "ReplicaRelaxationParameters";
     kspin::detail::require(replicas >= 1 && replicas <= 4096, where, "replicas must lie in [1, 4096]");
     kspin::detail::require(std::isfinite(gamma) && gamma > 0 && gamma <= 1, where, "gamma must lie in (0, 1]");
+    kspin::detail::require(batch >= 1 && batch <= 65536, where, "batch must lie in [1, 65536]");
     kspin::detail::require(steps >= 1, where, "steps must be >= 1");
     kspin::detail::require(std::isfinite(learning_rate) && learning_rate > 0, where,
                            "learning_rate must be finite and > 0");
@@ -92,7 +98,15 @@ inline auto replica_hamiltonian(const Graph& graph, const ReplicaRelaxationParam
   GraphCouplingParameters coupling;
   coupling.gamma = parameters.gamma;
   coupling.normalization = graph.edges.empty() ? CouplingNormalization::none : parameters.normalization;
-  auto tensor = graph_replica_tensor<double>(graph.vertex_count, graph.edges, coupling);
+  // The disjoint union of `batch` copies: vertex i of copy b is b n + i.
+  const Index n = graph.vertex_count;
+  kspin::detail::require(n <= std::numeric_limits<int>::max() / parameters.batch, "ReplicaRelaxation",
+                         "batch * vertex_count exceeds the sparse index range");
+  std::vector<WeightedEdge> edges;
+  edges.reserve(graph.edges.size() * static_cast<std::size_t>(parameters.batch));
+  for (Index b = 0; b < parameters.batch; ++b)
+    for (const WeightedEdge& e : graph.edges) edges.push_back({b * n + e.u, b * n + e.v, e.weight});
+  auto tensor = graph_replica_tensor<double>(n * parameters.batch, edges, coupling);
   IsingQuadratic<double> ising(tensor.adjacency());
   return make_hamiltonian(std::move(tensor), std::move(ising), EntropyAnnealingTerm(temperature));
 }
@@ -116,15 +130,17 @@ class ReplicaRelaxation {
 
   const ReplicaRelaxationParameters& parameters() const { return parameters_; }
 
-  // Runs one trial; `rounded` receives the K rounded replicas. Returns the final energy of Eq. 15
-  // (without the entropy term).
+  // Runs one batch of trials; `rounded` receives batch * K rounded replicas (trial b, replica k
+  // at b K + k). Returns the final energy of Eq. 15 summed over the batch (without the entropy
+  // term).
   double run(std::uint64_t seed, std::vector<Spins>& rounded) {
-    const Index n = problem_.hamiltonian().size();
+    const Index rows = problem_.hamiltonian().size();
+    const Index n = rows / parameters_.batch;
     const Index k_count = parameters_.replicas;
     Rng rng(seed);
-    theta_.resize(n, k_count);
+    theta_.resize(rows, k_count);
     for (Index k = 0; k < k_count; ++k)
-      for (Index i = 0; i < n; ++i) theta_(i, k) = parameters_.initial_spread * (2 * rng.uniform01() - 1);
+      for (Index i = 0; i < rows; ++i) theta_(i, k) = parameters_.initial_spread * (2 * rng.uniform01() - 1);
     const double t0 = parameters_.initial_temperature * mean_degree_;
     const double t1 = parameters_.final_temperature * mean_degree_;
     const Index steps = parameters_.steps;
@@ -136,12 +152,13 @@ class ReplicaRelaxation {
     Adam(adam).optimize(problem_, theta_, schedule);
     *temperature_ = 0;
     const double energy = problem_.evaluate(theta_);
-    rounded.resize(static_cast<std::size_t>(k_count));
-    for (Index k = 0; k < k_count; ++k) {
-      Spins& spins = rounded[k];
-      spins.resize(static_cast<std::size_t>(n));
-      for (Index i = 0; i < n; ++i) spins[i] = theta_(i, k) >= 0 ? 1 : -1;
-    }
+    rounded.resize(static_cast<std::size_t>(parameters_.batch * k_count));
+    for (Index b = 0; b < parameters_.batch; ++b)
+      for (Index k = 0; k < k_count; ++k) {
+        Spins& spins = rounded[b * k_count + k];
+        spins.resize(static_cast<std::size_t>(n));
+        for (Index i = 0; i < n; ++i) spins[i] = theta_(b * n + i, k) >= 0 ? 1 : -1;
+      }
     return energy;
   }
 

@@ -56,21 +56,22 @@ struct MaxCutSolverParameters {
   // best cut found when the budget runs out.
   double time_limit_s = 10;
   // Deterministic budget per thread, 0 for none: flips of the tabu phase, or trials for the
-  // polish kinds none and local_search. With it (and a time limit that does not bind) the same
+  // polish kinds none and local_search (rounded up to whole batches of relaxation.batch). With it (and a time limit that does not bind) the same
   // seed gives the same cut and partition on every run and thread count.
   std::int64_t move_limit = 0;
   std::int64_t trial_limit = 0;
-  // K-spin (or random) trials before the tabu phase, per thread (>= 1); the best rounded
-  // replica after local search starts Breakout Local Search.
+  // K-spin (or random) trials before the tabu phase, per thread (>= 1; rounded up to whole
+  // batches); the best rounded replica after local search starts Breakout Local Search.
   Index initial_trials = 4;
   // The tabu phase is a sequence of Breakout Local Search runs; each run ends after
   // restart_after local optima in a row without a new best of its own (0: one run until the
   // budget, plain BLS). Its best partition joins an elite pool of pool_size distinct partitions
   // (seeded with the rounded replicas), and the next run starts from a crossover of two pool
-  // members or, with probability fresh_start_probability, from a new trial's best replica.
+  // members or, with probability fresh_start_probability, from the best replica of a new batch
+  // of trials.
   std::int64_t restart_after = 20000;
   Index pool_size = 10;
-  double fresh_start_probability = 0.1;
+  double fresh_start_probability = 0.025;
   // Solve the exact kernel of reduce_graph (vertices of degree <= 2 eliminated) and lift the
   // result; on sparse graphs the kernel is much smaller. Off: the search sees the whole graph.
   bool reduce = true;
@@ -169,13 +170,13 @@ void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutS
       relaxation->run(trial_seed, rounded);
     } else {
       Rng rng(trial_seed);
-      rounded.resize(static_cast<std::size_t>(p.relaxation.replicas));
+      rounded.resize(static_cast<std::size_t>(p.relaxation.batch * p.relaxation.replicas));
       for (Spins& spins : rounded) {
         spins.resize(static_cast<std::size_t>(adjacency.vertex_count));
         for (std::int8_t& s : spins) s = (rng() >> 63) ? 1 : -1;
       }
     }
-    ++trials;
+    trials += p.relaxation.batch;
     for (const Spins& spins : rounded) {
       state.assign(spins);
       if (p.polish != PolishKind::none) one_flip_local_search(state, seed_source());
@@ -191,7 +192,7 @@ void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutS
   if (p.polish == PolishKind::tabu) {
     Spins best_start;
     double best_start_cut = -std::numeric_limits<double>::infinity();
-    for (Index t = 0; t < p.initial_trials && !(t > 0 && out_of_time()); ++t) {
+    for (Index t = 0; t < p.initial_trials && !(t > 0 && out_of_time()); t += p.relaxation.batch) {
       trial();
       if (start_cut > best_start_cut) {
         best_start_cut = start_cut;
