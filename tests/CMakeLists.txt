@@ -31,7 +31,8 @@ kspin_test_executable(maxcut
   maxcut/test_search.cpp
   maxcut/test_replica.cpp
   maxcut/test_solver.cpp
-  maxcut/test_reduction.cpp)
+  maxcut/test_reduction.cpp
+  maxcut/test_elite.cpp)
 
 # Replaces global operator new and makes Eigen throw on heap allocation: its own executable.
 add_executable(kspin_core_allocation_tests main.cpp core/test_allocations.cpp)

@@ -41,7 +41,9 @@ const char* const usage =
     "  --gamma G            gamma of the replica coupling, in (0, 1] (default 0.9)\n"
     "  --no-reduce          search the whole graph (default: the kernel without degree <= 2 vertices)\n"
     "  --restart-after N    end a tabu run after N local optima without a new best; the next starts\n"
-    "                       from a crossover of the elite pool (default 20000; 0 = one run)\n"
+    "                       from a crossover of the elite pool (default 100000; 0 = one run)\n"
+    "  --restart-after-min N  draw each run's limit log-uniformly from [N, --restart-after]\n"
+    "                       (default 20000; 0 = always --restart-after)\n"
     "  --pool N             elite pool size, >= 2 (default 10)\n"
     "Breakout Local Search (see include/kspin/maxcut/search.hpp):\n"
     "  --bls-paper          the settings of Benlic & Hao 2013 (set before the options below)\n"
@@ -160,6 +162,8 @@ Options parse(int argc, char** argv) {
       s.breakout.min_directed_probability = parse_real(flag, value, 0.0, 1.0);
     } else if (flag == "--restart-after") {
       s.restart_after = parse_integer(flag, value, 0, std::numeric_limits<long long>::max());
+    } else if (flag == "--restart-after-min") {
+      s.restart_after_min = parse_integer(flag, value, 0, std::numeric_limits<long long>::max());
     } else if (flag == "--pool") {
       s.pool_size = static_cast<kspin::Index>(parse_integer(flag, value, 2, 1000000));
     } else if (flag == "--min-tenure") {

@@ -106,6 +106,11 @@ TEST_CASE("the solver handles graphs without edges and rejects bad parameters", 
   p.initial_trials = 0;
   REQUIRE_INVALID(p.validate(), "initial_trials");
   p = {};
+  p.restart_after_min = p.restart_after + 1;
+  REQUIRE_INVALID(p.validate(), "restart_after_min");
+  p.restart_after = 0;  // one run: the lower end does not matter
+  p.validate();
+  p = {};
   p.move_limit = -1;
   REQUIRE_INVALID(p.validate(), "move_limit");
   p = {};

@@ -19,14 +19,26 @@ class ElitePool {
     kspin::detail::require(capacity >= 1, "ElitePool", "capacity must be >= 1");
   }
 
-  // Inserts unless an equal partition is held or the pool is full of better ones (then the worst
-  // is replaced). Returns whether it was inserted.
+  // Inserts unless an equal partition is held. The pool keeps its members apart: a partition
+  // within Hamming distance min_distance() of a member (up to the global flip) may only replace
+  // that member, and only if it cuts more; otherwise it replaces the worst member when the pool
+  // is full and it cuts more than that one. Returns whether it was inserted.
   bool insert(const Spins& spins, double cut) {
     Spins normalized = spins;
     if (!normalized.empty() && normalized[0] < 0)
       for (std::int8_t& s : normalized) s = static_cast<std::int8_t>(-s);
-    for (const Member& m : members_)
-      if (m.cut == cut && m.spins == normalized) return false;
+    const auto threshold = static_cast<std::size_t>(min_distance(normalized.size()));
+    for (Member& m : members_) {
+      std::size_t distance = 0;
+      for (std::size_t i = 0; i < normalized.size(); ++i) distance += normalized[i] != m.spins[i];
+      distance = std::min(distance, normalized.size() - distance);
+      if (distance == 0) return false;
+      if (distance < threshold) {
+        if (cut <= m.cut) return false;
+        m = {std::move(normalized), cut};
+        return true;
+      }
+    }
     if (static_cast<Index>(members_.size()) < capacity_) {
       members_.push_back({std::move(normalized), cut});
       return true;
@@ -38,12 +50,16 @@ class ElitePool {
     return true;
   }
 
+  // Members closer than this (1% of the vertices, at least 1) count as the same region.
+  static std::size_t min_distance(std::size_t vertex_count) { return std::max<std::size_t>(1, vertex_count / 100); }
+
   Index size() const { return static_cast<Index>(members_.size()); }
   const Spins& spins(Index i) const { return members_[i].spins; }
   double cut(Index i) const { return members_[i].cut; }
 
-  // A child of two distinct random members: the vertices on which they agree keep their side,
-  // the others are drawn at random (uniform crossover on aligned parents). Needs size() >= 2.
+  // A child of two distinct random members: the vertices on which they agree (after aligning
+  // the second with the first up to the global flip) keep their side, the others are drawn at
+  // random (uniform crossover). Needs size() >= 2.
   void crossover(Rng& rng, Spins& child) const {
     kspin::detail::require(size() >= 2, "ElitePool::crossover", "needs at least 2 members");
     const auto a = static_cast<Index>(rng.uniform_index(static_cast<std::uint64_t>(size())));
@@ -51,8 +67,13 @@ class ElitePool {
     if (b >= a) ++b;
     const Spins& x = members_[a].spins;
     const Spins& y = members_[b].spins;
+    // Align y with x first: y and -y are the same cut, and the closer of the two shares more.
+    std::size_t agree = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) agree += x[i] == y[i];
+    const std::int8_t sign = 2 * agree >= x.size() ? 1 : -1;
     child.resize(x.size());
-    for (std::size_t i = 0; i < x.size(); ++i) child[i] = x[i] == y[i] ? x[i] : ((rng() >> 63) ? 1 : -1);
+    for (std::size_t i = 0; i < x.size(); ++i)
+      child[i] = x[i] == sign * y[i] ? x[i] : ((rng() >> 63) ? 1 : -1);
   }
 
  private:

@@ -69,7 +69,11 @@ struct MaxCutSolverParameters {
   // (seeded with the rounded replicas), and the next run starts from a crossover of two pool
   // members or, with probability fresh_start_probability, from the best replica of a new batch
   // of trials.
-  std::int64_t restart_after = 20000;
+  std::int64_t restart_after = 100000;
+  // When > 0 (and restart_after > 0), each run draws its own limit log-uniformly from
+  // [restart_after_min, restart_after]:
+  // some graphs (G70) gain from short runs, others (G14) from long ones.
+  std::int64_t restart_after_min = 20000;
   Index pool_size = 10;
   double fresh_start_probability = 0.025;
   // Solve the exact kernel of reduce_graph (vertices of degree <= 2 eliminated) and lift the
@@ -87,6 +91,8 @@ struct MaxCutSolverParameters {
     kspin::detail::require(trial_limit >= 0, where, "trial_limit must be >= 0");
     kspin::detail::require(initial_trials >= 1, where, "initial_trials must be >= 1");
     kspin::detail::require(restart_after >= 0, where, "restart_after must be >= 0");
+    kspin::detail::require(restart_after_min >= 0 && (restart_after == 0 || restart_after_min <= restart_after),
+                           where, "restart_after_min must lie in [0, restart_after]");
     kspin::detail::require(pool_size >= 2, where, "pool_size must be >= 2");
     kspin::detail::require(fresh_start_probability >= 0 && fresh_start_probability <= 1, where,
                            "fresh_start_probability must lie in [0, 1]");
@@ -216,6 +222,11 @@ void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutS
       SearchBudget budget;
       budget.move_limit = p.move_limit > 0 ? p.move_limit - moves : 0;
       budget.stall_limit = p.restart_after;
+      if (p.restart_after_min > 0 && p.restart_after > p.restart_after_min) {
+        const double low = std::log(static_cast<double>(p.restart_after_min));
+        const double high = std::log(static_cast<double>(p.restart_after));
+        budget.stall_limit = std::llround(std::exp(low + (high - low) * restart_rng.uniform01()));
+      }
       const SearchOutcome outcome = breakout_local_search(
           state, p.breakout, restart_rng(), budget, out_of_time,
           [&](double cut, const Spins& spins) { offer(cut, spins); });
