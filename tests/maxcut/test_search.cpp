@@ -57,6 +57,21 @@ TEST_CASE("Breakout Local Search finds the brute-force maximum cut (N <= 20)", "
   CHECK(graphs >= 12);  // a few of the smallest random graphs have no edge
 }
 
+TEST_CASE("huge integer weights use the linear scan and still find the optimum", "[maxcut][search]") {
+  Graph graph = testing::random_graph(14, 0.4, 61, testing::Weights::small_integers);
+  for (WeightedEdge& e : graph.edges) e.weight *= 1e9;  // buckets would need ~1e10 entries
+  const Adjacency adjacency = make_adjacency(graph);
+  REQUIRE(adjacency.integer_weights);
+  CHECK_FALSE(use_gain_buckets(adjacency));
+  CutState state(adjacency);
+  state.assign(random_spins(14, 2));
+  SearchBudget budget;
+  budget.move_limit = 5000;
+  const SearchOutcome outcome =
+      breakout_local_search(state, BreakoutParameters{}, 1, budget, [] { return false; }, [](double, const Spins&) {});
+  CHECK(outcome.best_cut == testing::brute_force_max_cut(graph));
+}
+
 TEST_CASE("Breakout Local Search: same seed same search, and its hooks", "[maxcut][search]") {
   const Graph graph = testing::random_graph(200, 0.05, 4, testing::Weights::unit);
   const Adjacency adjacency = make_adjacency(graph);

@@ -113,6 +113,12 @@ class ScanGainIndex {
   const CutState* state_;
 };
 
+// Gain buckets need integer gains and one bucket per possible gain value: integer weights whose
+// largest weighted degree is at most 2^22 (otherwise the linear scan is used).
+inline bool use_gain_buckets(const Adjacency& adjacency) {
+  return adjacency.integer_weights && adjacency.max_weighted_degree <= double(1 << 22);
+}
+
 // A flip must gain more than this to count as an improvement: 0 for integer weights, a relative
 // tolerance for real weights so that rounding noise cannot make the search cycle.
 inline double improvement_tolerance(const Adjacency& adjacency) {
@@ -134,7 +140,7 @@ inline Index one_flip_local_search(CutState& state, std::uint64_t seed = 0) {
       ++flips;
     }
   };
-  if (adjacency.integer_weights) {
+  if (use_gain_buckets(adjacency)) {
     BucketGainIndex index(state, static_cast<Index>(std::lround(adjacency.max_weighted_degree)), seed);
     run(index);
   } else {
@@ -371,7 +377,7 @@ SearchOutcome breakout_local_search(CutState& state, const BreakoutParameters& p
   Rng rng(seed);
   SearchOutcome out;
   const Adjacency& adjacency = state.adjacency();
-  if (adjacency.integer_weights) {
+  if (use_gain_buckets(adjacency)) {
     BucketGainIndex index(state, static_cast<Index>(std::lround(adjacency.max_weighted_degree)), rng());
     detail::breakout_local_search(state, index, parameters, rng, budget, should_stop, on_improvement, out);
   } else {

@@ -11,7 +11,6 @@
 #include "kspin/maxcut/elite.hpp"
 #include "kspin/maxcut/reduction.hpp"
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
