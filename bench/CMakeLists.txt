@@ -2,3 +2,8 @@ find_package(benchmark 1.7 REQUIRED)
 
 add_executable(kspin_bench kspin_bench.cpp)
 target_link_libraries(kspin_bench PRIVATE kspin::kspin kspin_warnings benchmark::benchmark)
+
+# The paper's Table 12 grid for the MIMO beamformers (markdown table on stdout); needs NLopt.
+find_package(NLopt REQUIRED)
+add_executable(mimo_table mimo_table.cpp)
+target_link_libraries(mimo_table PRIVATE kspin::kspin kspin_warnings NLopt::nlopt)

@@ -6,3 +6,8 @@ endif()
 
 add_executable(kspin-quickstart quickstart/quickstart.cpp)
 target_link_libraries(kspin-quickstart PRIVATE kspin::kspin kspin_warnings)
+
+# Massive-MIMO beamforming (App. F): every method side by side; the SLSQP baseline needs NLopt.
+find_package(NLopt REQUIRED)
+add_executable(kspin-mimo mimo/kspin_mimo.cpp)
+target_link_libraries(kspin-mimo PRIVATE kspin::kspin kspin_warnings NLopt::nlopt)

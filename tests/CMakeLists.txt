@@ -75,3 +75,46 @@ add_test(NAME "package: add_subdirectory(kspin) in a parent project"
           -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/subdirectory
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/subdirectory-check -DCXX=${CMAKE_CXX_COMPILER}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check.cmake)
+
+# ---------------------------------------------------------------- mimo (App. F)
+find_package(NLopt REQUIRED)
+add_executable(kspin_mimo_tests
+  main.cpp
+  mimo/test_channel.cpp
+  mimo/test_sum_rate.cpp
+  mimo/test_baselines.cpp
+  mimo/test_wmmse.cpp
+  mimo/test_objective.cpp
+  mimo/test_kspin_solve.cpp
+  mimo/test_learned.cpp
+  mimo/test_slsqp.cpp)
+target_include_directories(kspin_mimo_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kspin_mimo_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2 NLopt::nlopt)
+catch_discover_tests(kspin_mimo_tests TEST_PREFIX "mimo: ")
+
+if(KSPIN_BUILD_EXAMPLES)
+  add_test(NAME "mimo: kspin-mimo --json prints every method" COMMAND kspin-mimo --antennas 4 --users 4 --snr-db 10
+           --samples 3 --seed 2 --train-iterations 2 --train-channels 4 --solve-iterations 20 --json)
+  set_tests_properties("mimo: kspin-mimo --json prints every method" PROPERTIES PASS_REGULAR_EXPRESSION
+    "\n\\{\"antennas\": 4, \"users\": 4, \"snr_db\": 10, \"samples\": 3, \"methods\": \\{\"mrt\": \\{\"sum_rate\": [0-9.e+-]+, \"time_s\": [0-9.e+-]+\\}, \"zf\": .*\"mmse\": .*\"zf_wf\": .*\"wmmse\": .*\"slsqp\": .*\"kspin_solve\": .*\"kspin_learned\": \\{\"sum_rate\": [0-9.e+-]+, \"time_s\": [0-9.e+-]+\\}\\}\\}\n$")
+  # Bad arguments: exit code 2 and a message on stderr (tests/mimo/cli_check.cmake checks both).
+  function(kspin_mimo_cli_error name arguments message)
+    add_test(NAME "mimo: kspin-mimo rejects ${name}"
+      COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:kspin-mimo> "-DARGUMENTS=${arguments}"
+              "-DMESSAGE=${message}" -P ${CMAKE_CURRENT_SOURCE_DIR}/mimo/cli_check.cmake)
+  endfunction()
+  kspin_mimo_cli_error("zero antennas" "--antennas 0 --users 4 --snr-db 10 --samples 2"
+                       "--antennas must lie in \\[1, 256\\], got 0")
+  kspin_mimo_cli_error("a missing --antennas" "--users 4 --snr-db 10 --samples 2" "--antennas is required")
+  kspin_mimo_cli_error("a non-numeric SNR" "--antennas 4 --users 4 --snr-db x --samples 2"
+                       "--snr-db needs a number, got 'x'")
+  kspin_mimo_cli_error("an unknown method" "--antennas 4 --users 4 --snr-db 10 --samples 2 --methods mrt,foo"
+                       "unknown method 'foo'")
+  kspin_mimo_cli_error("ZF with more users than antennas" "--antennas 2 --users 4 --snr-db 10 --samples 2 --methods zf"
+                       "method zf needs --users <= --antennas")
+  kspin_mimo_cli_error("an unknown option" "--antennas 4 --users 4 --snr-db 10 --samples 2 --bogus 1"
+                       "unknown option --bogus")
+  kspin_mimo_cli_error("a missing model file"
+                       "--antennas 4 --users 4 --snr-db 10 --samples 1 --methods kspin_learned --load-model /nonexistent/m.txt"
+                       "cannot open '/nonexistent/m.txt'")
+endif()

@@ -1,0 +1,142 @@
+// mimo_table: the paper's Table 12 grid (N = M in {4, 8, 16, 32}, SNR in {10, 20} dB) with every
+// method side by side on the same channels, printed as a markdown table: mean sum-rate
+// (bit/s/Hz) and mean time per channel. Channel entries CN(0, 1), noise variance 1,
+// P = 10^(SNR/10). Goals (issue 4): kspin_solve >= WMMSE's mean sum-rate on every row;
+// kspin_learned >= 98% of WMMSE's at <= 1/10 of its time.
+//
+// Usage: mimo_table [--sizes 4,8,16,32] [--snrs 10,20] [--samples 500] [--samples-32 100]
+//                   [--methods LIST] [--seed N] [--slsqp-max-seconds T] [--steps K]
+#include "../examples/mimo/mimo_methods.hpp"
+
+#include <iomanip>
+#include <iostream>
+
+namespace {
+
+using kspin::Index;
+namespace programs = kspin::mimo::programs;
+
+const char* const usage =
+    "usage: mimo_table [--sizes LIST] [--snrs LIST] [--samples S] [--samples-32 S] [--methods LIST]\n"
+    "                  [--seed N] [--slsqp-max-seconds T] [--steps K] [--train-iterations I]\n"
+    "  --sizes LIST           N = M values (default 4,8,16,32)\n"
+    "  --snrs LIST            SNRs in dB (default 10,20)\n"
+    "  --samples S            channels per row for N < 32 (default 500)\n"
+    "  --samples-32 S         channels per row for N >= 32 (default 100)\n"
+    "  --methods LIST         subset of mrt,zf,mmse,zf_wf,wmmse,slsqp,kspin_solve,kspin_learned (default all)\n"
+    "  --seed N               seed of the channels (default 1)\n"
+    "  --slsqp-max-seconds T  SLSQP time limit per channel, 0 = none (default 0)\n"
+    "  --steps K              kspin_learned unrolled steps (default 4)\n"
+    "  --train-iterations I   kspin_learned Adam iterations on theta (default 30)\n";
+
+std::vector<double> parse_list(const std::string& flag, const std::string& text, double low, double high) {
+  std::vector<double> values;
+  std::stringstream stream(text);
+  for (std::string part; std::getline(stream, part, ',');) values.push_back(programs::parse_real(flag, part, low, high));
+  if (values.empty()) throw std::invalid_argument(flag + " needs at least one value");
+  return values;
+}
+
+std::string cell(const programs::MethodStats& stats) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(2) << stats.sum_rate << " (";
+  const double ms = stats.seconds * 1e3;
+  if (ms >= 1000.0) {
+    out << std::setprecision(2) << ms / 1e3 << " s)";
+  } else if (ms >= 1.0) {
+    out << std::setprecision(2) << ms << " ms)";
+  } else {
+    out << std::setprecision(1) << ms * 1e3 << " us)";
+  }
+  return out.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<double> sizes{4, 8, 16, 32};
+  std::vector<double> snrs{10, 20};
+  Index samples = 500, samples_32 = 100;
+  std::uint64_t seed = 1;
+  std::vector<std::string> methods = programs::method_names();
+  programs::MethodSettings settings;
+  settings.training.steps = 4;
+  settings.training.training_channels = 64;
+  settings.training.iterations = 30;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string flag = argv[i];
+      if (flag == "--help" || flag == "-h") {
+        std::cout << usage;
+        return 0;
+      }
+      if (i + 1 >= argc) throw std::invalid_argument(flag + " needs a value (or is unknown)");
+      const std::string value = argv[++i];
+      if (flag == "--sizes") {
+        sizes = parse_list(flag, value, 1, 256);
+      } else if (flag == "--snrs") {
+        snrs = parse_list(flag, value, -50, 60);
+      } else if (flag == "--samples") {
+        samples = programs::parse_integer(flag, value, 1, 1000000);
+      } else if (flag == "--samples-32") {
+        samples_32 = programs::parse_integer(flag, value, 1, 1000000);
+      } else if (flag == "--methods") {
+        methods = programs::parse_methods(value);
+      } else if (flag == "--seed") {
+        seed = static_cast<std::uint64_t>(programs::parse_integer(flag, value, 0, 1LL << 62));
+      } else if (flag == "--slsqp-max-seconds") {
+        settings.slsqp.max_seconds = programs::parse_real(flag, value, 0, 1e6);
+      } else if (flag == "--steps") {
+        settings.training.steps = programs::parse_integer(flag, value, 1, 100);
+      } else if (flag == "--train-iterations") {
+        settings.training.iterations = programs::parse_integer(flag, value, 0, 100000);
+      } else {
+        throw std::invalid_argument("unknown option " + flag);
+      }
+    }
+  } catch (const std::exception& error) {
+    std::cerr << "mimo_table: " << error.what() << '\n' << usage;
+    return 2;
+  }
+  const bool has_wmmse = std::find(methods.begin(), methods.end(), "wmmse") != methods.end();
+  const bool has_solve = std::find(methods.begin(), methods.end(), "kspin_solve") != methods.end();
+  const bool has_learned = std::find(methods.begin(), methods.end(), "kspin_learned") != methods.end();
+
+  std::cout << "| N = M | SNR (dB) | channels |";
+  for (const std::string& name : methods) std::cout << ' ' << name << " |";
+  if (has_wmmse && has_solve) std::cout << " solve - wmmse |";
+  if (has_wmmse && has_learned) std::cout << " learned / wmmse rate | learned / wmmse time | learned training |";
+  std::cout << "\n|---:|---:|---:|";
+  for (std::size_t m = 0; m < methods.size(); ++m) std::cout << "---:|";
+  if (has_wmmse && has_solve) std::cout << "---:|";
+  if (has_wmmse && has_learned) std::cout << "---:|---:|---:|";
+  std::cout << '\n' << std::flush;
+  try {
+    for (double size : sizes) {
+      for (double snr : snrs) {
+        const Index n = static_cast<Index>(size);
+        const Index count = n >= 32 ? samples_32 : samples;
+        const programs::Comparison result = programs::compare_methods(n, n, snr, count, seed, methods, settings);
+        std::cout << "| " << n << " | " << snr << " | " << count << " |";
+        for (const std::string& name : methods) std::cout << ' ' << cell(result.methods.at(name)) << " |";
+        std::cout << std::fixed;
+        if (has_wmmse && has_solve) {
+          std::cout << ' ' << std::showpos << std::setprecision(3)
+                    << result.methods.at("kspin_solve").sum_rate - result.methods.at("wmmse").sum_rate << std::noshowpos
+                    << " |";
+        }
+        if (has_wmmse && has_learned) {
+          const programs::MethodStats& wm = result.methods.at("wmmse");
+          const programs::MethodStats& le = result.methods.at("kspin_learned");
+          std::cout << ' ' << std::setprecision(4) << le.sum_rate / wm.sum_rate << " | " << le.seconds / wm.seconds
+                    << " | " << std::setprecision(1) << result.training_seconds << " s |";
+        }
+        std::cout << std::defaultfloat << '\n' << std::flush;
+      }
+    }
+  } catch (const std::exception& error) {
+    std::cerr << "mimo_table: " << error.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,469 @@
+// kspin/mimo/learned.hpp - the K-spin beamformer, learned mode (App. F.2): a small parametric
+// update W^{k+1} = f_theta(S, W^k, W^{k-1}) unrolled K steps from the MMSE beamformer W^0,
+// trained once over sampled channels to maximize Eq. 28, sum_{k=1..K} R(W^k) (evaluated through
+// the engine, objective.hpp), then applied to new channels in K cheap steps.
+//
+// The update works in user space, W = S X (X in C^{M x M}; a part of W outside the span of the
+// channels only wastes power), with the Gram matrix G = S^H S, so that A = S^H W = G X. Step k:
+//   receivers and weights from A^k = G X^k as in WMMSE:  u_m = A_mm / T_m,  v_m = T_m / I_m
+//   regularized transmit update (Christensen et al. 2008, with a learned regularization):
+//       (D G + mu_k I) X~ = diag(v u),   D = diag(v_m |u_m|^2),
+//       mu_k = exp(theta_mu[k]) * sigma^2 sum_m v_m |u_m|^2 / P
+//     which is S^H-times the N-space step (S D S^H + mu I) W~ = S diag(v u) of WMMSE; with
+//     theta_mu = 0 it is the closed-form mu of Christensen et al.;
+//   learned extrapolation  Y = X~ + theta_x[k] (X~ - X^k),  then  X^{k+1} = Y sqrt(P / |S Y|^2)
+//     (|S Y|_F^2 = Re tr(Y^H G Y)), the power sphere Tr(W W^H) = P.
+// Each step costs an M x M LU and three M x M products: no eigendecomposition and no bisection,
+// which is what makes it cheaper than a WMMSE iteration. theta = (theta_mu, theta_x), 2K numbers.
+// Training: the core engine's Adam on theta with central-difference gradients of the mean of
+// -Eq. 28 over a fixed, seeded set of training channels (theta is small; the gradient with
+// respect to W inside each step is analytic, the one with respect to theta is numerical). The
+// curriculum option first trains on the convex-in-spirit MMSE surrogate sum_k sum_m MSE_m(W^k).
+// The best iterate W^0..W^K (by sum-rate) is returned, so the result never falls below MMSE.
+#pragma once
+
+#include "kspin/core/finite_difference.hpp"
+#include "kspin/core/optimize.hpp"
+#include "kspin/mimo/baselines.hpp"
+#include "kspin/mimo/objective.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include <cstdint>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace kspin::mimo {
+
+// The trained parameters and the system they were trained for (plain data).
+struct LearnedBeamformer {
+  Index antennas = 0;
+  Index users = 0;
+  LinkBudget budget;
+  Vector<double> log_mu_scale;   // theta_mu, one per step (K entries)
+  Vector<double> extrapolation;  // theta_x, one per step (K entries)
+
+  Index steps() const { return log_mu_scale.size(); }
+
+  // K steps with the untrained defaults theta = 0 (Christensen et al.'s closed-form mu, no extrapolation).
+  static LearnedBeamformer untrained(Index antennas, Index users, const LinkBudget& budget, Index steps) {
+    LearnedBeamformer model{antennas, users, budget, Vector<double>::Zero(steps), Vector<double>::Zero(steps)};
+    model.validate();
+    return model;
+  }
+
+  void validate() const {
+    constexpr const char* where = "LearnedBeamformer";
+    detail::require(antennas >= 1, where, "antennas must be >= 1, got ", antennas);
+    detail::require(users >= 1, where, "users must be >= 1, got ", users);
+    budget.validate();
+    detail::require(log_mu_scale.size() >= 1 && log_mu_scale.size() <= 1000, where,
+                    "steps (K) must lie in [1, 1000], got ", log_mu_scale.size());
+    detail::require(extrapolation.size() == log_mu_scale.size(), where, "extrapolation must have K = ",
+                    log_mu_scale.size(), " entries like log_mu_scale, got ", extrapolation.size());
+    detail::require_finite(log_mu_scale, where, "log_mu_scale");
+    detail::require_finite(extrapolation, where, "extrapolation");
+    detail::require(log_mu_scale.cwiseAbs().maxCoeff() <= 30.0, where, "log_mu_scale entries must lie in [-30, 30]");
+    detail::require(extrapolation.cwiseAbs().maxCoeff() <= 10.0, where, "extrapolation entries must lie in [-10, 10]");
+  }
+};
+
+struct LearnedWorkspace {
+  ComplexMatrix gram;        // G = S^H S
+  ComplexMatrix current;     // X^k
+  ComplexMatrix update;      // X~, then Y
+  ComplexMatrix system;      // D G + mu I
+  ComplexMatrix targets;     // diag(v u)
+  ComplexMatrix best;        // the best X so far
+  Vector<double> gains;      // d_m = v_m |u_m|^2
+  SumRateWorkspace rates;    // products = A = G X
+  Eigen::PartialPivLU<ComplexMatrix> lu;
+  Eigen::LLT<ComplexMatrix> llt;
+  std::vector<ComplexMatrix>* trace = nullptr;  // when set, receives X^0..X^K (training)
+};
+
+struct LearnedResult {
+  ComplexMatrix beamformer;
+  double sum_rate = 0.0;
+  Index best_step = 0;  // 0: the MMSE start
+};
+
+namespace internal {
+
+// |S X|_F^2 = Re tr(X^H G X), with G X already in `gx`.
+inline double user_space_power(const ComplexMatrix& x, const ComplexMatrix& gx) {
+  return (x.conjugate().cwiseProduct(gx)).sum().real();
+}
+
+// X^0: the MMSE beamformer in user space, (G + M sigma^2/P I)^{-1} with |w_m|^2 = P / M.
+inline void user_space_mmse(const LinkBudget& budget, LearnedWorkspace& work) {
+  const Index users = work.gram.rows();
+  work.system = work.gram;
+  work.system.diagonal().array() += static_cast<double>(users) * budget.noise_variance / budget.power;
+  work.llt.compute(work.system);
+  work.current.setIdentity(users, users);
+  work.llt.solveInPlace(work.current);
+  work.rates.products.noalias() = work.gram * work.current;
+  const double per_user = budget.power / static_cast<double>(users);
+  for (Index m = 0; m < users; ++m) {
+    const double norm2 = work.current.col(m).dot(work.rates.products.col(m)).real();
+    const double scale = norm2 > 0.0 ? std::sqrt(per_user / norm2) : 0.0;
+    work.current.col(m) *= scale;
+    work.rates.products.col(m) *= scale;
+  }
+}
+
+// Runs the K steps from work.gram; returns the best sum-rate, the best X in work.best.
+inline double run_learned(const LearnedBeamformer& model, LearnedWorkspace& work, Index& best_step) {
+  const LinkBudget& budget = model.budget;
+  const Index users = work.gram.rows();
+  user_space_mmse(budget, work);
+  powers_from_products(budget.noise_variance, work.rates);
+  double best_rate = rate_from_powers(work.rates);
+  work.best = work.current;
+  best_step = 0;
+  if (work.trace != nullptr) work.trace->push_back(work.current);
+  work.targets.setZero(users, users);
+  work.gains.resize(users);
+  for (Index k = 0; k < model.steps(); ++k) {
+    double gain_sum = 0.0;
+    for (Index m = 0; m < users; ++m) {
+      const Complex receiver = work.rates.products(m, m) / work.rates.total[m];
+      const double weight = work.rates.total[m] / work.rates.interference[m];
+      work.gains[m] = weight * std::norm(receiver);
+      work.targets(m, m) = weight * receiver;
+      gain_sum += work.gains[m];
+    }
+    const double mu = std::exp(model.log_mu_scale[k]) * budget.noise_variance * gain_sum / budget.power;
+    work.system.noalias() = work.gains.asDiagonal() * work.gram;
+    work.system.diagonal().array() += mu;
+    work.lu.compute(work.system);
+    work.update.noalias() = work.lu.solve(work.targets);
+    const double beta = model.extrapolation[k];
+    if (beta != 0.0) work.update += beta * (work.update - work.current);
+    work.rates.products.noalias() = work.gram * work.update;
+    const double power = user_space_power(work.update, work.rates.products);
+    const double scale = power > 0.0 ? std::sqrt(budget.power / power) : 0.0;
+    work.current = scale * work.update;
+    work.rates.products *= scale;
+    powers_from_products(budget.noise_variance, work.rates);
+    const double rate = rate_from_powers(work.rates);
+    if (work.trace != nullptr) work.trace->push_back(work.current);
+    if (rate > best_rate) {
+      best_rate = rate;
+      work.best = work.current;
+      best_step = k + 1;
+    }
+  }
+  return best_rate;
+}
+
+inline void require_model_channel(const LearnedBeamformer& model, ConstMatrixRef<Complex> channel, const char* where) {
+  require_channel(channel, where);
+  detail::require(channel.rows() == model.antennas && channel.cols() == model.users, where,
+                  "the channel is ", channel.rows(), " x ", channel.cols(), " but the model was trained for N = ",
+                  model.antennas, " antennas and M = ", model.users, " users");
+}
+
+}  // namespace internal
+
+// Applies the trained update to one channel: K cheap steps from MMSE, the best iterate returned.
+inline LearnedResult learned_beamform(const LearnedBeamformer& model, ConstMatrixRef<Complex> channel,
+                                      LearnedWorkspace& work) {
+  constexpr const char* where = "learned_beamform";
+  model.validate();
+  internal::require_model_channel(model, channel, where);
+  work.gram.resize(channel.cols(), channel.cols());
+  work.gram.noalias() = channel.adjoint() * channel;
+  LearnedResult result;
+  result.sum_rate = internal::run_learned(model, work, result.best_step);
+  result.beamformer.noalias() = channel * work.best;
+  fit_to_budget(result.beamformer, model.budget.power);  // rounding can leave |W|^2 ulps above P
+  result.sum_rate = internal::sum_rate_unchecked(channel, result.beamformer, model.budget.noise_variance, work.rates);
+  return result;
+}
+
+inline LearnedResult learned_beamform(const LearnedBeamformer& model, ConstMatrixRef<Complex> channel) {
+  LearnedWorkspace work;
+  return learned_beamform(model, channel, work);
+}
+
+// ---------------------------------------------------------------- training
+struct LearnedTrainingParameters {
+  Index steps = 6;                  // K, the unrolled steps (>= 1)
+  Index training_channels = 128;    // channels sampled once for training (>= 1)
+  Index iterations = 60;            // Adam iterations on theta for the sum-rate objective (>= 0)
+  Index warmup_iterations = 0;      // curriculum: Adam iterations on the MMSE surrogate first (>= 0)
+  double learning_rate = 0.05;      // Adam step on theta (> 0)
+  double finite_difference_step = 1e-4;  // central-difference step on theta (> 0)
+  std::uint64_t seed = 1;           // seed of the training channels
+
+  void validate() const {
+    constexpr const char* where = "LearnedTrainingParameters";
+    detail::require(steps >= 1 && steps <= 1000, where, "steps must lie in [1, 1000], got ", steps);
+    detail::require(training_channels >= 1, where, "training_channels must be >= 1");
+    detail::require(iterations >= 0, where, "iterations must be >= 0");
+    detail::require(warmup_iterations >= 0, where, "warmup_iterations must be >= 0");
+    detail::require(std::isfinite(learning_rate) && learning_rate > 0.0, where, "learning_rate must be finite and > 0");
+    detail::require(std::isfinite(finite_difference_step) && finite_difference_step > 0.0, where,
+                    "finite_difference_step must be finite and > 0");
+  }
+};
+
+struct LearnedTrainingReport {
+  double initial_objective = 0.0;  // mean Eq. 28 over the training channels with theta = 0
+  double final_objective = 0.0;    // the same with the trained theta
+};
+
+// The training objective: the mean over channels of Eq. 28 (sum over iterates 1..K of the
+// sum-rate) through the engine, or of sum_k sum_m MSE_m (the curriculum's surrogate).
+class LearnedObjective {
+ public:
+  LearnedObjective(const std::vector<ComplexMatrix>& channels, Index antennas, Index users, const LinkBudget& budget,
+                   Index steps)
+      : channels_(&channels), antennas_(antennas), users_(users), budget_(budget), steps_(steps) {
+    detail::require(!channels.empty(), "LearnedObjective", "channels must not be empty");
+    hamiltonians_.reserve(channels.size());
+    grams_.reserve(channels.size());
+    for (const ComplexMatrix& channel : channels) {
+      detail::require(channel.rows() == antennas && channel.cols() == users, "LearnedObjective",
+                      "every training channel must be N x M = ", antennas, " x ", users);
+      hamiltonians_.push_back(beamforming_hamiltonian(channel, budget));
+      grams_.push_back(channel.adjoint() * channel);
+    }
+    work_.trace = &trace_;
+  }
+
+  // The model that theta (log_mu_scale then extrapolation, 2K entries) stands for.
+  LearnedBeamformer model(ConstVectorRef<double> theta) const {
+    return LearnedBeamformer{antennas_, users_, budget_, theta.head(steps_), theta.tail(steps_)};
+  }
+
+  // Mean Eq. 28 (use_mse = false) or mean sum of MSEs (true) of the K iterates W^1..W^K.
+  double mean_objective(ConstVectorRef<double> theta, bool use_mse) {
+    const LearnedBeamformer current = model(theta);
+    double total = 0.0;
+    iterates_.resize(antennas_ * users_, steps_);
+    for (std::size_t c = 0; c < channels_->size(); ++c) {
+      const ComplexMatrix& channel = (*channels_)[c];
+      trace_.clear();
+      work_.gram = grams_[c];
+      Index best_step = 0;
+      internal::run_learned(current, work_, best_step);
+      for (Index k = 1; k <= steps_; ++k) {
+        Eigen::Map<ComplexMatrix> w(iterates_.col(k - 1).data(), antennas_, users_);
+        w.noalias() = channel * trace_[static_cast<std::size_t>(k)];
+        if (use_mse) total += sum_mse(channel, w, budget_.noise_variance, mse_work_);
+      }
+      if (!use_mse) total += k_iterate_sum_rate(hamiltonians_[c], iterates_, chain_work_);
+    }
+    return total / static_cast<double>(channels_->size());
+  }
+
+ private:
+  const std::vector<ComplexMatrix>* channels_;
+  Index antennas_;
+  Index users_;
+  LinkBudget budget_;
+  Index steps_;
+  std::vector<BeamformingHamiltonian> hamiltonians_;
+  std::vector<ComplexMatrix> grams_;
+  std::vector<ComplexMatrix> trace_;
+  LearnedWorkspace work_;
+  ComplexMatrix iterates_;
+  ChainWorkspace<Complex> chain_work_;
+  SumRateWorkspace mse_work_;
+};
+
+namespace internal {
+// theta -> the quantity to minimize (-Eq. 28 or the MSE sum), with a central-difference gradient.
+struct LearnedTrainingProblem {
+  LearnedObjective* objective;
+  bool use_mse;
+  double step;
+
+  double value(const Vector<double>& theta) {
+    const double mean = objective->mean_objective(theta, use_mse);
+    return use_mse ? mean : -mean;
+  }
+  double evaluate(const Vector<double>& theta) { return value(theta); }
+  void gradient(const Vector<double>& theta, Vector<double>& out) {
+    out = central_difference_gradient([&](const Vector<double>& t) { return value(t); }, theta, step);
+  }
+};
+}  // namespace internal
+
+// Trains theta for N x M channels at `budget` over `training_channels` seeded CN(0, 1) channels.
+inline LearnedBeamformer train_learned_beamformer(Index antennas, Index users, const LinkBudget& budget,
+                                                  const LearnedTrainingParameters& parameters,
+                                                  LearnedTrainingReport* report = nullptr) {
+  constexpr const char* where = "train_learned_beamformer";
+  detail::require(antennas >= 1 && users >= 1, where, "antennas and users must be >= 1");
+  budget.validate();
+  parameters.validate();
+  std::mt19937_64 rng(parameters.seed);
+  std::vector<ComplexMatrix> channels;
+  channels.reserve(static_cast<std::size_t>(parameters.training_channels));
+  for (Index c = 0; c < parameters.training_channels; ++c) channels.push_back(random_channel(antennas, users, rng));
+  LearnedObjective objective(channels, antennas, users, budget, parameters.steps);
+  Vector<double> theta = Vector<double>::Zero(2 * parameters.steps);
+  if (report != nullptr) report->initial_objective = objective.mean_objective(theta, false);
+  AdamParameters adam;
+  adam.learning_rate = parameters.learning_rate;
+  if (parameters.warmup_iterations > 0) {
+    internal::LearnedTrainingProblem warmup{&objective, true, parameters.finite_difference_step};
+    adam.max_iterations = parameters.warmup_iterations;
+    Adam(adam).optimize(warmup, theta);
+  }
+  if (parameters.iterations > 0) {
+    internal::LearnedTrainingProblem problem{&objective, false, parameters.finite_difference_step};
+    adam.max_iterations = parameters.iterations;
+    KeepBest<Vector<double>> best;
+    Adam(adam).optimize(problem, theta, best);
+    theta = best.best_x;  // the best theta seen on the training objective
+  }
+  // Keep theta inside the ranges validate() accepts.
+  for (Index i = 0; i < parameters.steps; ++i) theta[i] = std::clamp(theta[i], -30.0, 30.0);
+  for (Index i = parameters.steps; i < theta.size(); ++i) theta[i] = std::clamp(theta[i], -10.0, 10.0);
+  if (report != nullptr) report->final_objective = objective.mean_objective(theta, false);
+  LearnedBeamformer model = objective.model(theta);
+  model.validate();
+  return model;
+}
+
+// ---------------------------------------------------------------- save / load
+// A versioned text file:
+//     kspin-mimo-learned 1
+//     antennas N
+//     users M
+//     power P
+//     noise_variance sigma2
+//     steps K
+//     log_mu_scale t_0 .. t_{K-1}
+//     extrapolation t_0 .. t_{K-1}
+// Numbers are written with 17 significant digits, so a load returns the saved model exactly.
+inline constexpr int learned_file_version = 1;
+
+inline void save_learned_beamformer(const LearnedBeamformer& model, const std::string& path) {
+  model.validate();
+  std::ofstream out(path);
+  detail::require(static_cast<bool>(out), "save_learned_beamformer", "cannot open '", path, "' for writing");
+  out << std::setprecision(17);
+  out << "kspin-mimo-learned " << learned_file_version << '\n';
+  out << "antennas " << model.antennas << '\n' << "users " << model.users << '\n';
+  out << "power " << model.budget.power << '\n' << "noise_variance " << model.budget.noise_variance << '\n';
+  out << "steps " << model.steps() << '\n';
+  out << "log_mu_scale";
+  for (Index k = 0; k < model.steps(); ++k) out << ' ' << model.log_mu_scale[k];
+  out << "\nextrapolation";
+  for (Index k = 0; k < model.steps(); ++k) out << ' ' << model.extrapolation[k];
+  out << '\n';
+  out.close();
+  detail::require(!out.fail(), "save_learned_beamformer", "writing '", path, "' failed");
+}
+
+namespace internal {
+// The whole of `text` as a finite number, or nothing.
+inline std::optional<double> parse_finite_number(const std::string& text) {
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+// Reads "key v1 .. vn" from line `line` of `path`; errors name the file and the line.
+class LearnedFileReader {
+ public:
+  explicit LearnedFileReader(const std::string& path) : path_(path), in_(path) {
+    detail::require(static_cast<bool>(in_), "load_learned_beamformer", "cannot open '", path, "'");
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    detail::fail("load_learned_beamformer", path_, ":", line_, ": ", what);
+  }
+  std::vector<std::string> fields(const std::string& key, std::size_t count) {
+    std::string text;
+    ++line_;
+    if (!std::getline(in_, text)) fail("expected '" + key + "', found the end of the file");
+    std::istringstream words(text);
+    std::vector<std::string> parts;
+    for (std::string word; words >> word;) parts.push_back(word);
+    if (parts.empty() || parts[0] != key) fail("expected '" + key + "'");
+    if (parts.size() != count + 1) {
+      fail("'" + key + "' needs " + std::to_string(count) + " value(s), got " + std::to_string(parts.size() - 1));
+    }
+    parts.erase(parts.begin());
+    return parts;
+  }
+  double number(const std::string& key, const std::string& text) const {
+    const std::optional<double> value = parse_finite_number(text);
+    if (!value) fail("'" + key + "' has a bad number '" + text + "'");
+    return *value;
+  }
+  Index integer(const std::string& key, const std::string& text, Index low, Index high) const {
+    const double value = number(key, text);
+    if (value != std::floor(value) || value < static_cast<double>(low) || value > static_cast<double>(high)) {
+      fail("'" + key + "' must be an integer in [" + std::to_string(low) + ", " + std::to_string(high) + "], got " + text);
+    }
+    return static_cast<Index>(value);
+  }
+  void expect_end() {
+    std::string text;
+    while (std::getline(in_, text)) {
+      ++line_;
+      if (text.find_first_not_of(" \t\r") != std::string::npos) fail("unexpected content after the model");
+    }
+  }
+
+ private:
+  std::string path_;
+  std::ifstream in_;
+  Index line_ = 0;
+};
+}  // namespace internal
+
+inline LearnedBeamformer load_learned_beamformer(const std::string& path) {
+  internal::LearnedFileReader reader(path);
+  const std::vector<std::string> header = reader.fields("kspin-mimo-learned", 1);
+  if (header[0] != std::to_string(learned_file_version)) {
+    reader.fail("unsupported version '" + header[0] + "' (this kspin reads version " +
+                std::to_string(learned_file_version) + ")");
+  }
+  LearnedBeamformer model;
+  model.antennas = reader.integer("antennas", reader.fields("antennas", 1)[0], 1, 1 << 20);
+  model.users = reader.integer("users", reader.fields("users", 1)[0], 1, 1 << 20);
+  model.budget.power = reader.number("power", reader.fields("power", 1)[0]);
+  if (model.budget.power <= 0.0) reader.fail("'power' must be > 0");
+  model.budget.noise_variance = reader.number("noise_variance", reader.fields("noise_variance", 1)[0]);
+  if (model.budget.noise_variance <= 0.0) reader.fail("'noise_variance' must be > 0");
+  const Index steps = reader.integer("steps", reader.fields("steps", 1)[0], 1, 1000);
+  const std::size_t count = static_cast<std::size_t>(steps);
+  const std::vector<std::string> mu = reader.fields("log_mu_scale", count);
+  model.log_mu_scale.resize(steps);
+  for (std::size_t k = 0; k < count; ++k) {
+    model.log_mu_scale[static_cast<Index>(k)] = reader.number("log_mu_scale", mu[k]);
+    if (std::abs(model.log_mu_scale[static_cast<Index>(k)]) > 30.0) reader.fail("'log_mu_scale' entries must lie in [-30, 30]");
+  }
+  const std::vector<std::string> extrapolation = reader.fields("extrapolation", count);
+  model.extrapolation.resize(steps);
+  for (std::size_t k = 0; k < count; ++k) {
+    model.extrapolation[static_cast<Index>(k)] = reader.number("extrapolation", extrapolation[k]);
+    if (std::abs(model.extrapolation[static_cast<Index>(k)]) > 10.0) reader.fail("'extrapolation' entries must lie in [-10, 10]");
+  }
+  reader.expect_end();
+  model.validate();
+  return model;
+}
+
+}  // namespace kspin::mimo

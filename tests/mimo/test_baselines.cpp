@@ -1,0 +1,72 @@
+#include "support/helpers.hpp"
+
+#include <kspin/kspin.hpp>
+
+using namespace kspin;
+using namespace kspin::mimo;
+
+TEST_CASE("MRT ZF MMSE give every user P / M", "[mimo][baselines]") {
+  std::mt19937_64 rng(4);
+  const LinkBudget budget = LinkBudget::from_snr_db(10.0);
+  const ComplexMatrix s = random_channel(6, 4, rng);
+  for (const ComplexMatrix& w : {mrt_beamformer(s, budget), zf_beamformer(s, budget), mmse_beamformer(s, budget)}) {
+    REQUIRE(w.rows() == 6);
+    REQUIRE(w.cols() == 4);
+    for (Index m = 0; m < 4; ++m) CHECK(w.col(m).squaredNorm() == Approx(budget.power / 4.0));
+    CHECK(transmit_power(w) <= budget.power * (1.0 + 1e-12));
+  }
+  // MRT points each user's beam along its own channel.
+  const ComplexMatrix mrt = mrt_beamformer(s, budget);
+  for (Index m = 0; m < 4; ++m) CHECK(std::abs(s.col(m).dot(mrt.col(m))) == Approx(s.col(m).norm() * mrt.col(m).norm()));
+}
+
+TEST_CASE("ZF and ZF-WF null the interference", "[mimo][baselines]") {
+  std::mt19937_64 rng(8);
+  const LinkBudget budget = LinkBudget::from_snr_db(20.0);
+  for (Index n : {4, 8}) {
+    const ComplexMatrix s = random_channel(n, 4, rng);
+    for (const ComplexMatrix& w : {zf_beamformer(s, budget), zf_water_filling_beamformer(s, budget)}) {
+      const ComplexMatrix a = s.adjoint() * w;
+      double worst = 0.0;
+      for (Index m = 0; m < 4; ++m) {
+        for (Index i = 0; i < 4; ++i) {
+          if (i != m) worst = std::max(worst, std::norm(a(m, i)));
+        }
+      }
+      CHECK(worst < 1e-9);
+      CHECK(transmit_power(w) == Approx(budget.power));
+    }
+    // Water-filling is the best power split over the ZF directions.
+    CHECK(sum_rate(s, zf_water_filling_beamformer(s, budget)) >= sum_rate(s, zf_beamformer(s, budget)) - 1e-12);
+  }
+}
+
+TEST_CASE("water_filling fills to one level", "[mimo][baselines]") {
+  Vector<double> noise(4);
+  noise << 0.5, 3.0, 1.0, 10.0;
+  const Vector<double> p = water_filling(noise, 4.0);
+  CHECK(p.sum() == Approx(4.0));
+  // Active users share the level (0.5 + 1 + 3 + 4) / 3 = 2.8333; the 3.0 and 10.0 channels stay off.
+  CHECK(p[0] + 0.5 == Approx(p[2] + 1.0));
+  CHECK(p[1] == 0.0);
+  CHECK(p[3] == 0.0);
+  CHECK(water_filling(noise, 1000.0).minCoeff() > 0.0);
+  REQUIRE_INVALID(water_filling(noise, -1.0), "water_filling", "power");
+  REQUIRE_INVALID(water_filling(Vector<double>(0), 1.0), "water_filling", "noise_levels must not be empty");
+}
+
+TEST_CASE("baselines reject bad input", "[mimo][baselines][errors]") {
+  std::mt19937_64 rng(1);
+  const LinkBudget budget = LinkBudget::from_snr_db(10.0);
+  const ComplexMatrix wide = random_channel(2, 4, rng);
+  REQUIRE_INVALID(zf_beamformer(wide, budget), "zf_beamformer", "needs N >= M");
+  REQUIRE_INVALID(zf_water_filling_beamformer(wide, budget), "needs N >= M");
+  CHECK(transmit_power(mmse_beamformer(wide, budget)) == Approx(budget.power));  // MMSE works for M > N
+  ComplexMatrix dependent = random_channel(4, 2, rng);
+  dependent.col(1) = dependent.col(0);
+  REQUIRE_INVALID(zf_beamformer(dependent, budget), "singular");
+  REQUIRE_INVALID(mrt_beamformer(wide, LinkBudget{-2.0, 1.0}), "LinkBudget", "power");
+  ComplexMatrix nan_channel = wide;
+  nan_channel(0, 0) = Complex(0.0, std::nan(""));
+  REQUIRE_INVALID(mmse_beamformer(nan_channel, budget), "mmse_beamformer", "NaN");
+}

@@ -1,0 +1,137 @@
+#include "support/helpers.hpp"
+
+#include <kspin/kspin.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+using namespace kspin;
+using namespace kspin::mimo;
+
+namespace {
+LearnedTrainingParameters small_training() {
+  LearnedTrainingParameters parameters;
+  parameters.steps = 3;
+  parameters.training_channels = 8;
+  parameters.iterations = 6;
+  return parameters;
+}
+
+std::string temporary_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("kspin_mimo_test_" + name)).string();
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+}
+}  // namespace
+
+TEST_CASE("training raises the mean Eq. 28 objective and is reproducible", "[mimo][learned]") {
+  const LinkBudget budget = LinkBudget::from_snr_db(10.0);
+  LearnedTrainingReport report;
+  const LearnedBeamformer model = train_learned_beamformer(4, 4, budget, small_training(), &report);
+  CHECK(report.final_objective > report.initial_objective);
+  CHECK(model.steps() == 3);
+  const LearnedBeamformer again = train_learned_beamformer(4, 4, budget, small_training());
+  CHECK(again.log_mu_scale == model.log_mu_scale);
+  CHECK(again.extrapolation == model.extrapolation);
+  // The curriculum (MMSE-surrogate warm-up) changes the path of training.
+  LearnedTrainingParameters curriculum = small_training();
+  curriculum.warmup_iterations = 3;
+  const LearnedBeamformer warmed = train_learned_beamformer(4, 4, budget, curriculum);
+  CHECK(warmed.log_mu_scale != model.log_mu_scale);
+}
+
+TEST_CASE("the training objective is Eq. 28 of the unrolled iterates", "[mimo][learned]") {
+  std::mt19937_64 rng(3);
+  const LinkBudget budget = LinkBudget::from_snr_db(20.0);
+  const std::vector<ComplexMatrix> channels{random_channel(3, 3, rng), random_channel(3, 3, rng)};
+  LearnedObjective objective(channels, 3, 3, budget, 2);
+  Vector<double> theta(4);
+  theta << 0.3, -0.2, 0.5, 0.1;
+  // Unroll by hand: K = 1 and K = 2 prefixes of the same update give W^1 and W^2.
+  const LearnedBeamformer model = objective.model(theta);
+  double expected = 0.0;
+  for (const ComplexMatrix& s : channels) {
+    LearnedWorkspace work;
+    std::vector<ComplexMatrix> trace;
+    work.trace = &trace;
+    learned_beamform(model, s, work);
+    REQUIRE(trace.size() == 3);
+    for (std::size_t k = 1; k < trace.size(); ++k) {
+      const ComplexMatrix w = s * trace[k];
+      CHECK(transmit_power(w) == Approx(budget.power));
+      expected += sum_rate(s, w);
+    }
+  }
+  CHECK(objective.mean_objective(theta, false) == Approx(expected / 2.0).epsilon(1e-12));
+}
+
+TEST_CASE("the learned beamformer is feasible and at least MMSE", "[mimo][learned]") {
+  std::mt19937_64 rng(13);
+  const LinkBudget budget = LinkBudget::from_snr_db(20.0);
+  const LearnedBeamformer model = LearnedBeamformer::untrained(4, 4, budget, 4);
+  LearnedWorkspace work;
+  for (int c = 0; c < 5; ++c) {
+    const ComplexMatrix s = random_channel(4, 4, rng);
+    const LearnedResult result = learned_beamform(model, s, work);
+    CHECK(transmit_power(result.beamformer) <= budget.power);
+    CHECK(result.sum_rate == Approx(sum_rate(s, result.beamformer)).epsilon(1e-10));
+    CHECK(result.sum_rate >= sum_rate(s, mmse_beamformer(s, budget)) - 1e-9);
+  }
+  REQUIRE_INVALID(learned_beamform(model, random_channel(4, 3, rng)), "learned_beamform", "trained for N = 4");
+  ComplexMatrix nan_channel = random_channel(4, 4, rng);
+  nan_channel(0, 0) = Complex(std::nan(""), 1.0);
+  REQUIRE_INVALID(learned_beamform(model, nan_channel), "channel (S) contains NaN");
+}
+
+TEST_CASE("learned parameters save and load exactly", "[mimo][learned]") {
+  const LinkBudget budget = LinkBudget::from_snr_db(10.0);
+  const LearnedBeamformer model = train_learned_beamformer(3, 2, budget, small_training());
+  const std::string path = temporary_path("roundtrip.txt");
+  save_learned_beamformer(model, path);
+  const LearnedBeamformer loaded = load_learned_beamformer(path);
+  CHECK(loaded.antennas == 3);
+  CHECK(loaded.users == 2);
+  CHECK(loaded.budget.power == model.budget.power);
+  CHECK(loaded.log_mu_scale == model.log_mu_scale);
+  CHECK(loaded.extrapolation == model.extrapolation);
+  std::remove(path.c_str());
+}
+
+TEST_CASE("a bad model file is an error naming the file and line", "[mimo][learned][errors]") {
+  const std::string path = temporary_path("bad.txt");
+  const std::string good_head = "kspin-mimo-learned 1\nantennas 4\nusers 4\npower 10\nnoise_variance 1\nsteps 2\n";
+  write_file(path, "kspin-mimo-learned 2\n");
+  REQUIRE_INVALID(load_learned_beamformer(path), path + ":1:", "unsupported version '2'");
+  write_file(path, "something else\n");
+  REQUIRE_INVALID(load_learned_beamformer(path), path + ":1:", "expected 'kspin-mimo-learned'");
+  write_file(path, "kspin-mimo-learned 1\nantennas 4\nusers 4\npower abc\n");
+  REQUIRE_INVALID(load_learned_beamformer(path), path + ":4:", "'power' has a bad number 'abc'");
+  write_file(path, good_head + "log_mu_scale 0.1\n");
+  REQUIRE_INVALID(load_learned_beamformer(path), path + ":7:", "'log_mu_scale' needs 2 value(s), got 1");
+  write_file(path, good_head + "log_mu_scale 0.1 0.2\n");
+  REQUIRE_INVALID(load_learned_beamformer(path), path + ":8:", "expected 'extrapolation', found the end of the file");
+  write_file(path, good_head + "log_mu_scale 0.1 nan\nextrapolation 0 0\n");
+  REQUIRE_INVALID(load_learned_beamformer(path), path + ":7:", "bad number 'nan'");
+  write_file(path, good_head + "log_mu_scale 0.1 0.2\nextrapolation 0 0\nmore\n");
+  REQUIRE_INVALID(load_learned_beamformer(path), path + ":9:", "unexpected content");
+  write_file(path, "kspin-mimo-learned 1\nantennas 2.5\n");
+  REQUIRE_INVALID(load_learned_beamformer(path), path + ":2:", "'antennas' must be an integer");
+  std::remove(path.c_str());
+  REQUIRE_INVALID(load_learned_beamformer(path), "cannot open '" + path + "'");
+}
+
+TEST_CASE("learned-mode parameters are validated", "[mimo][learned][errors]") {
+  LearnedTrainingParameters parameters;
+  parameters.steps = 0;
+  REQUIRE_INVALID(parameters.validate(), "LearnedTrainingParameters", "steps");
+  parameters = {};
+  parameters.finite_difference_step = 0.0;
+  REQUIRE_INVALID(train_learned_beamformer(2, 2, LinkBudget{}, parameters), "finite_difference_step");
+  LearnedBeamformer model = LearnedBeamformer::untrained(2, 2, LinkBudget{}, 2);
+  model.extrapolation.resize(3);
+  REQUIRE_INVALID(model.validate(), "LearnedBeamformer", "extrapolation must have K = 2");
+}
