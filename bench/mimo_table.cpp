@@ -5,7 +5,7 @@
 // kspin_learned >= 98% of WMMSE's at <= 1/10 of its time.
 //
 // Usage: mimo_table [--sizes 4,8,16,32] [--snrs 10,20] [--samples 500] [--samples-32 100]
-//                   [--methods LIST] [--seed N] [--slsqp-max-seconds T] [--steps K]
+//                   [--methods LIST] [--seed N] [--slsqp-max-seconds T] [--repetitions R] [--steps K]
 #include "../examples/mimo/mimo_methods.hpp"
 
 #include <iomanip>
@@ -26,8 +26,10 @@ const char* const usage =
     "  --methods LIST         subset of mrt,zf,mmse,zf_wf,wmmse,slsqp,kspin_solve,kspin_learned (default all)\n"
     "  --seed N               seed of the channels (default 1)\n"
     "  --slsqp-max-seconds T  SLSQP time limit per channel, 0 = none (default 0)\n"
+    "  --repetitions R        a method whose pass over the channels takes < 1 s is timed R times,\n"
+    "                         the fastest pass reported (default 3)\n"
     "  --steps K              kspin_learned unrolled steps (default 4)\n"
-    "  --train-iterations I   kspin_learned Adam iterations on theta (default 30)\n";
+    "  --train-iterations I   kspin_learned Adam iterations on theta (default 60)\n";
 
 std::vector<double> parse_list(const std::string& flag, const std::string& text, double low, double high) {
   std::vector<double> values;
@@ -57,12 +59,13 @@ int main(int argc, char** argv) {
   std::vector<double> sizes{4, 8, 16, 32};
   std::vector<double> snrs{10, 20};
   Index samples = 500, samples_32 = 100;
+  Index repetitions = 3;
   std::uint64_t seed = 1;
   std::vector<std::string> methods = programs::method_names();
   programs::MethodSettings settings;
   settings.training.steps = 4;
   settings.training.training_channels = 64;
-  settings.training.iterations = 30;
+  settings.training.iterations = 60;
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string flag = argv[i];
@@ -86,6 +89,8 @@ int main(int argc, char** argv) {
         seed = static_cast<std::uint64_t>(programs::parse_integer(flag, value, 0, 1LL << 62));
       } else if (flag == "--slsqp-max-seconds") {
         settings.slsqp.max_seconds = programs::parse_real(flag, value, 0, 1e6);
+      } else if (flag == "--repetitions") {
+        repetitions = programs::parse_integer(flag, value, 1, 100);
       } else if (flag == "--steps") {
         settings.training.steps = programs::parse_integer(flag, value, 1, 100);
       } else if (flag == "--train-iterations") {
@@ -116,8 +121,9 @@ int main(int argc, char** argv) {
       for (double snr : snrs) {
         const Index n = static_cast<Index>(size);
         const Index count = n >= 32 ? samples_32 : samples;
-        const programs::Comparison result = programs::compare_methods(n, n, snr, count, seed, methods, settings);
-        std::cout << "| " << n << " | " << snr << " | " << count << " |";
+        const programs::Comparison result =
+            programs::compare_methods(n, n, snr, count, seed, methods, settings, repetitions, 1.0);
+        std::cout << std::defaultfloat << std::setprecision(6) << "| " << n << " | " << snr << " | " << count << " |";
         for (const std::string& name : methods) std::cout << ' ' << cell(result.methods.at(name)) << " |";
         std::cout << std::fixed;
         if (has_wmmse && has_solve) {

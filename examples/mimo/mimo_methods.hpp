@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -70,9 +71,11 @@ struct Comparison {
 };
 
 // Runs every chosen method on `samples` CN(0, 1) channels drawn from `seed` (the learned model
-// trains on other channels, from a seed derived from `seed`).
+// trains on other channels, from a seed derived from `seed`). Every method is deterministic, so
+// a repeated pass gives the same beamformers and only its time differs.
 inline Comparison compare_methods(Index antennas, Index users, double snr_db, Index samples, std::uint64_t seed,
-                                  const std::vector<std::string>& methods, MethodSettings settings) {
+                                  const std::vector<std::string>& methods, MethodSettings settings,
+                                  Index timing_repetitions = 1, double repeat_below_seconds = 1.0) {
   using Clock = std::chrono::steady_clock;
   const LinkBudget budget = LinkBudget::from_snr_db(snr_db);
   std::mt19937_64 rng(seed);
@@ -108,6 +111,12 @@ inline Comparison compare_methods(Index antennas, Index users, double snr_db, In
   SumRateWorkspace rate_work;
   for (const std::string& name : methods) {
     MethodStats stats;
+    double fastest_loop = std::numeric_limits<double>::infinity();
+    // A loop over the channels that takes under `repeat_below_seconds` is repeated
+    // `timing_repetitions` times and its fastest pass is reported (a preempted call on a shared
+    // machine would otherwise dominate the mean of microsecond-scale methods).
+    for (Index pass = 0; pass < timing_repetitions; ++pass) {
+    stats = MethodStats{};
     for (const ComplexMatrix& channel : channels) {
       ComplexMatrix w;
       const Clock::time_point start = Clock::now();
@@ -132,6 +141,10 @@ inline Comparison compare_methods(Index antennas, Index users, double snr_db, In
       stats.sum_rate += sum_rate(channel, w, budget.noise_variance, rate_work);
       stats.worst_power_ratio = std::max(stats.worst_power_ratio, transmit_power(w) / budget.power);
     }
+    fastest_loop = std::min(fastest_loop, stats.seconds);
+    if (stats.seconds >= repeat_below_seconds) break;
+    }
+    stats.seconds = fastest_loop;
     stats.sum_rate /= static_cast<double>(samples);
     stats.seconds /= static_cast<double>(samples);
     comparison.methods[name] = stats;

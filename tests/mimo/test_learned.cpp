@@ -135,3 +135,18 @@ TEST_CASE("learned-mode parameters are validated", "[mimo][learned][errors]") {
   model.extrapolation.resize(3);
   REQUIRE_INVALID(model.validate(), "LearnedBeamformer", "extrapolation must have K = 2");
 }
+
+TEST_CASE("a user with a zero channel takes the explicit-product path of the learned step", "[mimo][learned]") {
+  std::mt19937_64 rng(17);
+  const LinkBudget budget = LinkBudget::from_snr_db(10.0);
+  ComplexMatrix s = random_channel(4, 4, rng);
+  s.col(2).setZero();  // user 2 receives nothing: u_2 = 0 and d_2 = 0
+  LearnedBeamformer model = LearnedBeamformer::untrained(4, 4, budget, 3);
+  model.extrapolation.setConstant(0.5);
+  LearnedWorkspace work;
+  const LearnedResult result = learned_beamform(model, s, work);
+  CHECK(result.beamformer.allFinite());
+  CHECK(transmit_power(result.beamformer) <= budget.power);
+  CHECK(result.sum_rate == Approx(sum_rate(s, result.beamformer)).epsilon(1e-10));
+  CHECK(result.sum_rate >= sum_rate(s, mmse_beamformer(s, budget)) - 1e-9);
+}

@@ -1,5 +1,5 @@
 // kspin/mimo/learned.hpp - the K-spin beamformer, learned mode (App. F.2): a small parametric
-// update W^{k+1} = f_theta(S, W^k, W^{k-1}) unrolled K steps from the MMSE beamformer W^0,
+// update W^{k+1} = f_theta(S, W^k) unrolled K steps from the MMSE beamformer W^0,
 // trained once over sampled channels to maximize Eq. 28, sum_{k=1..K} R(W^k) (evaluated through
 // the engine, objective.hpp), then applied to new channels in K cheap steps.
 //
@@ -11,10 +11,12 @@
 //       mu_k = exp(theta_mu[k]) * sigma^2 sum_m v_m |u_m|^2 / P
 //     which is S^H-times the N-space step (S D S^H + mu I) W~ = S diag(v u) of WMMSE; with
 //     theta_mu = 0 it is the closed-form mu of Christensen et al.;
-//   learned extrapolation  Y = X~ + theta_x[k] (X~ - X^k),  then  X^{k+1} = Y sqrt(P / |S Y|^2)
+//   learned over-relaxation  Y = X~ + theta_x[k] (X~ - X^k),  then  X^{k+1} = Y sqrt(P / |S Y|^2)
 //     (|S Y|_F^2 = Re tr(Y^H G Y)), the power sphere Tr(W W^H) = P.
-// Each step costs an M x M LU and three M x M products: no eigendecomposition and no bisection,
-// which is what makes it cheaper than a WMMSE iteration. theta = (theta_mu, theta_x), 2K numbers.
+// Each step costs an M x M Cholesky factorization and its inverse (G X~ follows from the inverse
+// without a product): no eigendecomposition and no bisection, which is what makes it cheaper
+// than a WMMSE iteration.
+// theta = (theta_mu, theta_x), 2K numbers.
 // Training: the core engine's Adam on theta with central-difference gradients of the mean of
 // -Eq. 28 over a fixed, seeded set of training channels (theta is small; the gradient with
 // respect to W inside each step is analytic, the one with respect to theta is numerical). The
@@ -28,7 +30,6 @@
 #include "kspin/mimo/objective.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/LU>
 
 #include <cstdint>
 #include <fstream>
@@ -79,12 +80,12 @@ struct LearnedWorkspace {
   ComplexMatrix gram;        // G = S^H S
   ComplexMatrix current;     // X^k
   ComplexMatrix update;      // X~, then Y
-  ComplexMatrix system;      // D G + mu I
+  ComplexMatrix system;      // D^{1/2} G D^{1/2} + mu I, then G X~
   ComplexMatrix targets;     // diag(v u)
   ComplexMatrix best;        // the best X so far
   Vector<double> gains;      // d_m = v_m |u_m|^2
+  Vector<double> roots;      // sqrt(d_m)
   SumRateWorkspace rates;    // products = A = G X
-  Eigen::PartialPivLU<ComplexMatrix> lu;
   Eigen::LLT<ComplexMatrix> llt;
   std::vector<ComplexMatrix>* trace = nullptr;  // when set, receives X^0..X^K (training)
 };
@@ -142,13 +143,36 @@ inline double run_learned(const LearnedBeamformer& model, LearnedWorkspace& work
       gain_sum += work.gains[m];
     }
     const double mu = std::exp(model.log_mu_scale[k]) * budget.noise_variance * gain_sum / budget.power;
-    work.system.noalias() = work.gains.asDiagonal() * work.gram;
+    // (D G + mu I) X~ = diag(v u) in the Hermitian form X~ = D^{1/2} (D^{1/2} G D^{1/2} + mu I)^{-1}
+    // D^{-1/2} diag(v u): one Cholesky factorization. Column i of D^{-1/2} diag(v u) is
+    // e_i sqrt(v_i) u_i / |u_i|; a user with u_i = 0 has a zero column (its target is 0).
+    work.roots = work.gains.cwiseSqrt();
+    work.system.noalias() = work.roots.asDiagonal() * work.gram * work.roots.asDiagonal();
     work.system.diagonal().array() += mu;
-    work.lu.compute(work.system);
-    work.update.noalias() = work.lu.solve(work.targets);
+    work.llt.compute(work.system);  // the factorization keeps its own copy: work.system is free again
+    work.update.setIdentity(users, users);
+    work.llt.solveInPlace(work.update);  // M^{-1}, M = D^{1/2} G D^{1/2} + mu I
+    // With every d_m well above 0, D^{1/2} G D^{1/2} M^{-1} = I - mu M^{-1} gives
+    //     G X~ = D^{-1/2} (I - mu M^{-1}) D^{-1/2} diag(v u)
+    // without a product with G; otherwise G X~ is formed explicitly below.
+    const bool direct = work.roots.minCoeff() > 1e-6 * work.roots.maxCoeff();
+    for (Index i = 0; i < users; ++i) {
+      const Complex c = work.roots[i] > 0.0 ? work.targets(i, i) / work.roots[i] : Complex(0.0);
+      for (Index m = 0; m < users; ++m) {
+        const Complex inverse = work.update(m, i);
+        if (direct) work.system(m, i) = ((m == i ? 1.0 : 0.0) - mu * inverse) * c / work.roots[m];
+        work.update(m, i) = work.roots[m] * inverse * c;
+      }
+    }
     const double beta = model.extrapolation[k];
     if (beta != 0.0) work.update += beta * (work.update - work.current);
-    work.rates.products.noalias() = work.gram * work.update;
+    if (direct) {
+      // G Y = (1 + beta) G X~ - beta G X^k, and G X^k is the current A.
+      if (beta != 0.0) work.system = (1.0 + beta) * work.system - beta * work.rates.products;
+      work.rates.products.swap(work.system);
+    } else {
+      work.rates.products.noalias() = work.gram * work.update;
+    }
     const double power = user_space_power(work.update, work.rates.products);
     const double scale = power > 0.0 ? std::sqrt(budget.power / power) : 0.0;
     work.current = scale * work.update;
@@ -186,7 +210,6 @@ inline LearnedResult learned_beamform(const LearnedBeamformer& model, ConstMatri
   result.sum_rate = internal::run_learned(model, work, result.best_step);
   result.beamformer.noalias() = channel * work.best;
   fit_to_budget(result.beamformer, model.budget.power);  // rounding can leave |W|^2 ulps above P
-  result.sum_rate = internal::sum_rate_unchecked(channel, result.beamformer, model.budget.noise_variance, work.rates);
   return result;
 }
 
