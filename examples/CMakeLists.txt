@@ -12,3 +12,8 @@ target_link_libraries(kspin-maxcut PRIVATE kspin::kspin kspin_warnings)
 if(KSPIN_INSTALL)
   install(TARGETS kspin-maxcut RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+
+# Massive-MIMO beamforming (App. F): every method side by side; the SLSQP baseline needs NLopt.
+find_package(NLopt REQUIRED)
+add_executable(kspin-mimo mimo/kspin_mimo.cpp)
+target_link_libraries(kspin-mimo PRIVATE kspin::kspin kspin_warnings NLopt::nlopt)
