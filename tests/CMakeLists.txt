@@ -75,3 +75,14 @@ add_test(NAME "package: add_subdirectory(kspin) in a parent project"
           -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/subdirectory
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/subdirectory-check -DCXX=${CMAKE_CXX_COMPILER}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check.cmake)
+
+# ---------------------------------------------------------------- kspin::rl (include/kspin/rl/)
+add_executable(kspin_rl_tests
+  main.cpp
+  rl/test_random.cpp
+  rl/nn/test_mlp.cpp
+  rl/nn/test_adam.cpp
+  rl/nn/test_serialize.cpp)
+target_include_directories(kspin_rl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kspin_rl_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
+catch_discover_tests(kspin_rl_tests TEST_PREFIX "rl: ")

@@ -2,3 +2,4 @@
 #pragma once
 
 #include "kspin/core/core.hpp"
+#include "kspin/rl/rl.hpp"

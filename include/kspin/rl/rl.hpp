@@ -1,0 +1,7 @@
+// kspin/rl/rl.hpp - reinforcement learning with the H-term (Sections 3-4, App. A-C): neural
+// networks, policies, environments and the tabular check of App. B.
+#pragma once
+
+#include "kspin/rl/common.hpp"
+#include "kspin/rl/random.hpp"
+#include "kspin/rl/nn/nn.hpp"
