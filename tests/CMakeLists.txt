@@ -82,7 +82,9 @@ add_executable(kspin_rl_tests
   rl/test_random.cpp
   rl/nn/test_mlp.cpp
   rl/nn/test_adam.cpp
-  rl/nn/test_serialize.cpp)
+  rl/nn/test_serialize.cpp
+  rl/policy/test_gaussian.cpp
+  rl/policy/test_deterministic.cpp)
 target_include_directories(kspin_rl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kspin_rl_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
 catch_discover_tests(kspin_rl_tests TEST_PREFIX "rl: ")

@@ -5,3 +5,4 @@
 #include "kspin/rl/common.hpp"
 #include "kspin/rl/random.hpp"
 #include "kspin/rl/nn/nn.hpp"
+#include "kspin/rl/policy/policy.hpp"
