@@ -6,3 +6,4 @@
 #include "kspin/rl/random.hpp"
 #include "kspin/rl/nn/nn.hpp"
 #include "kspin/rl/policy/policy.hpp"
+#include "kspin/rl/env/env.hpp"

@@ -1,0 +1,100 @@
+// The environment interface and vectorized stepping (kspin/rl/env/environment.hpp).
+#include "support/helpers.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace kspin;
+using namespace kspin::rl;
+
+namespace {
+struct NotAnEnvironment {
+  using State = int;
+};
+}  // namespace
+
+static_assert(!Environment<NotAnEnvironment>);
+static_assert(!HasEnvironmentSpec<NotAnEnvironment>);
+
+TEST_CASE("a vector environment steps copies seeded like single ones", "[rl][env][vector]") {
+  PendulumParameters parameters;
+  parameters.max_episode_steps = 7;
+  VectorEnvironment<PendulumParameters> env = make_vector_environment(parameters, 3);
+  reset(env, 42);
+  std::vector<PendulumState> singles(3);
+  Matrix<double> single_observations(3, 3);
+  for (Index i = 0; i < 3; ++i)
+    reset(parameters, singles[static_cast<std::size_t>(i)], mix_seed(42, static_cast<std::uint64_t>(i)),
+          single_observations.col(i));
+  CHECK(env.observations == single_observations);
+  Matrix<double> actions(1, 3);
+  std::vector<double> returns(3, 0.0);
+  for (int t = 0; t < 7; ++t) {
+    actions << 0.5 * t, -1.0, 2.0;
+    step(env, actions);
+    for (Index i = 0; i < 3; ++i) {
+      Vector<double> observation(3);
+      const StepResult result = step(parameters, singles[static_cast<std::size_t>(i)], actions.col(i), observation);
+      returns[static_cast<std::size_t>(i)] += result.reward;
+      CHECK(env.rewards[i] == result.reward);
+      CHECK(env.truncated[static_cast<std::size_t>(i)] == result.truncated);
+      if (result.truncated) {
+        CHECK(env.final_observations.col(i) == observation);
+      } else {
+        CHECK(env.observations.col(i) == observation);
+      }
+    }
+  }
+  // every copy truncated at step 7 and started a new episode from its own stream
+  REQUIRE(env.finished.size() == 3);
+  for (const FinishedEpisode& episode : env.finished) {
+    CHECK(episode.length == 7);
+    CHECK_FALSE(episode.terminated);
+    CHECK(episode.episode_return == Approx(returns[static_cast<std::size_t>(episode.environment)]).epsilon(1e-14));
+  }
+  for (Index i = 0; i < 3; ++i) {
+    Vector<double> observation(3);
+    reset(parameters, singles[static_cast<std::size_t>(i)], observation);
+    CHECK(env.observations.col(i) == observation);
+  }
+  CHECK(env.steps_taken == 21);
+  CHECK(env.running_lengths[0] == 0);
+}
+
+TEST_CASE("the same seed gives the same vectorized trajectory", "[rl][env][vector]") {
+  auto run = [](std::uint64_t seed) {
+    VectorEnvironment<BlackmailerParameters> env = make_vector_environment(BlackmailerParameters{}, 4);
+    reset(env, seed);
+    Matrix<double> actions = Matrix<double>::Constant(1, 4, 0.2);
+    Vector<double> total = Vector<double>::Zero(4);
+    std::size_t episodes = 0;
+    for (int t = 0; t < 200; ++t) {
+      step(env, actions);
+      total += env.rewards;
+      episodes += env.finished.size();
+      env.finished.clear();
+    }
+    return std::make_pair(total, episodes);
+  };
+  CHECK(run(3) == run(3));
+  CHECK(run(3).second != run(4).second);
+}
+
+TEST_CASE("a vector environment terminates and resets copies independently", "[rl][env][vector]") {
+  VectorEnvironment<ShortestPathParameters> env = make_vector_environment(ShortestPathParameters{}, 2);
+  reset(env, 0);
+  Matrix<double> actions(1, 2);
+  actions << ShortestPathParameters::go, ShortestPathParameters::stay;
+  step(env, actions);
+  CHECK(env.terminated[0]);
+  CHECK_FALSE(env.terminated[1]);
+  CHECK(env.final_observations(0, 0) == 0.0);  // the terminal state ...
+  CHECK(env.observations(0, 0) == 1.0);        // ... then the next episode's start
+  REQUIRE(env.finished.size() == 1);
+  CHECK(env.finished[0].terminated);
+  CHECK(env.finished[0].episode_return == 1.0);
+  REQUIRE_INVALID(step(env, Matrix<double>::Zero(1, 3)), "step (VectorEnvironment)", "actions must be 1 x 2");
+  REQUIRE_INVALID(make_vector_environment(ShortestPathParameters{}, 0), "make_vector_environment", "count must be >= 1");
+  ShortestPathParameters bad;
+  bad.max_episode_steps = 0;
+  REQUIRE_INVALID(make_vector_environment(bad, 1), "ShortestPathParameters", "max_episode_steps");
+}
