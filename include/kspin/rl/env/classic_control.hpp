@@ -67,14 +67,7 @@ struct PendulumParameters {
 };
 
 inline EnvironmentSpec spec(const PendulumParameters& p) {
-  EnvironmentSpec s;
-  s.name = "Pendulum-v1";
-  s.observation_size = 3;
-  s.action_size = 1;
-  s.action_low = Vector<double>::Constant(1, -p.max_torque);
-  s.action_high = Vector<double>::Constant(1, p.max_torque);
-  s.max_episode_steps = p.max_episode_steps;
-  return s;
+  return box_action_spec("Pendulum-v1", 3, -p.max_torque, p.max_torque, p.max_episode_steps);
 }
 
 // Python's float modulo (the result takes the divisor's sign), as in angle_normalize().
@@ -105,11 +98,6 @@ inline void reset(const PendulumParameters& p, PendulumState& s, OutVector<doubl
   s.theta_dot = uniform(s.rng, -p.initial_speed_bound, p.initial_speed_bound);
   detail::start_episode(s.clock);
   observe(p, s, observation);
-}
-
-inline void reset(const PendulumParameters& p, PendulumState& s, std::uint64_t seed, OutVector<double> observation) {
-  s.rng.reseed(seed);
-  reset(p, s, observation);
 }
 
 inline StepResult step(const PendulumParameters& p, PendulumState& s, const InVector<double>& action,
@@ -170,14 +158,7 @@ struct MountainCarContinuousParameters {
 };
 
 inline EnvironmentSpec spec(const MountainCarContinuousParameters& p) {
-  EnvironmentSpec s;
-  s.name = "MountainCarContinuous-v0";
-  s.observation_size = 2;
-  s.action_size = 1;
-  s.action_low = Vector<double>::Constant(1, p.min_action);
-  s.action_high = Vector<double>::Constant(1, p.max_action);
-  s.max_episode_steps = p.max_episode_steps;
-  return s;
+  return box_action_spec("MountainCarContinuous-v0", 2, p.min_action, p.max_action, p.max_episode_steps);
 }
 
 inline void observe(const MountainCarContinuousParameters&, const MountainCarState& s, OutVector<double> observation) {
@@ -191,12 +172,6 @@ inline void reset(const MountainCarContinuousParameters& p, MountainCarState& s,
   s.velocity = 0;
   detail::start_episode(s.clock);
   observe(p, s, observation);
-}
-
-inline void reset(const MountainCarContinuousParameters& p, MountainCarState& s, std::uint64_t seed,
-                  OutVector<double> observation) {
-  s.rng.reseed(seed);
-  reset(p, s, observation);
 }
 
 inline StepResult step(const MountainCarContinuousParameters& p, MountainCarState& s, const InVector<double>& action,

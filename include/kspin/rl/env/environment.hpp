@@ -43,6 +43,23 @@ struct EnvironmentSpec {
   Index max_episode_steps = 0;      // truncation limit
 };
 
+// A spec with one continuous action dimension per entry of [low, high].
+inline EnvironmentSpec box_action_spec(std::string name, Index observation_size, const Vector<double>& low,
+                                       const Vector<double>& high, Index max_episode_steps) {
+  return {std::move(name), observation_size, low.size(), low, high, 0, max_episode_steps};
+}
+inline EnvironmentSpec box_action_spec(std::string name, Index observation_size, double low, double high,
+                                       Index max_episode_steps) {
+  return box_action_spec(std::move(name), observation_size, Vector<double>::Constant(1, low),
+                         Vector<double>::Constant(1, high), max_episode_steps);
+}
+// A spec with one discrete action in {0, ..., count - 1}, passed as action[0].
+inline EnvironmentSpec discrete_action_spec(std::string name, Index observation_size, Index count,
+                                            Index max_episode_steps) {
+  return {std::move(name), observation_size, 1, Vector<double>::Zero(1),
+          Vector<double>::Constant(1, static_cast<double>(count - 1)), count, max_episode_steps};
+}
+
 // Episode bookkeeping shared by the environments' states.
 struct EpisodeClock {
   Index elapsed_steps = 0;
@@ -128,6 +145,15 @@ inline void require_finite_field(double value, const char* where, const char* na
 }
 
 }  // namespace detail
+
+// The seeded reset of every environment whose State keeps its random stream in `Rng rng`:
+// reseed, then the continuing reset. An environment may define its own instead.
+template <class P>
+  requires HasEnvironmentState<P> && HasContinuingReset<P> && requires(typename P::State& s) { s.rng.reseed(0); }
+void reset(const P& parameters, typename P::State& state, std::uint64_t seed, OutVector<double> observation) {
+  state.rng.reseed(seed);
+  reset(parameters, state, observation);
+}
 
 // ---------------------------------------------------------------- vectorized stepping
 struct FinishedEpisode {

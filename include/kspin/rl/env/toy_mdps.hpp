@@ -23,7 +23,7 @@ namespace kspin::rl {
 // reward b. Fig. 3a: c = 0; Fig. 4a: c > (1 - gamma) b. Observation: [1] (the only live state).
 struct ShortestPathState {
   EpisodeClock clock;
-  Rng rng;  // unused (deterministic MDP); kept so every state has the same shape
+  Rng rng;  // unused (a deterministic MDP); seeded like every other environment's
 };
 
 struct ShortestPathParameters {
@@ -42,25 +42,13 @@ struct ShortestPathParameters {
 };
 
 inline EnvironmentSpec spec(const ShortestPathParameters& p) {
-  EnvironmentSpec s;
-  s.name = "ShortestPath";
-  s.observation_size = 1;
-  s.action_size = 1;
-  s.action_low = Vector<double>::Zero(1);
-  s.action_high = Vector<double>::Ones(1);
-  s.action_count = 2;
-  s.max_episode_steps = p.max_episode_steps;
-  return s;
+  return discrete_action_spec("ShortestPath", 1, 2, p.max_episode_steps);
 }
 
 inline void reset(const ShortestPathParameters&, ShortestPathState& s, OutVector<double> observation) {
   detail::require_observation_size(observation.size(), 1, "reset (ShortestPath)");
   detail::start_episode(s.clock);
   observation[0] = 1.0;
-}
-inline void reset(const ShortestPathParameters& p, ShortestPathState& s, std::uint64_t seed, OutVector<double> observation) {
-  s.rng.reseed(seed);
-  reset(p, s, observation);
 }
 
 inline StepResult step(const ShortestPathParameters& p, ShortestPathState& s, const InVector<double>& action,
@@ -101,24 +89,13 @@ struct BlackmailerParameters {
 };
 
 inline EnvironmentSpec spec(const BlackmailerParameters& p) {
-  EnvironmentSpec s;
-  s.name = "Blackmailer";
-  s.observation_size = 1;
-  s.action_size = 1;
-  s.action_low = Vector<double>::Constant(1, p.min_demand);
-  s.action_high = Vector<double>::Ones(1);
-  s.max_episode_steps = p.max_episode_steps;
-  return s;
+  return box_action_spec("Blackmailer", 1, p.min_demand, 1.0, p.max_episode_steps);
 }
 
 inline void reset(const BlackmailerParameters&, BlackmailerState& s, OutVector<double> observation) {
   detail::require_observation_size(observation.size(), 1, "reset (Blackmailer)");
   detail::start_episode(s.clock);
   observation[0] = 1.0;
-}
-inline void reset(const BlackmailerParameters& p, BlackmailerState& s, std::uint64_t seed, OutVector<double> observation) {
-  s.rng.reseed(seed);
-  reset(p, s, observation);
 }
 
 inline StepResult step(const BlackmailerParameters& p, BlackmailerState& s, const InVector<double>& action,
@@ -180,15 +157,7 @@ inline bool in_cone(const OptimalStoppingParameters& p, double x, double y) {
 }
 
 inline EnvironmentSpec spec(const OptimalStoppingParameters& p) {
-  EnvironmentSpec s;
-  s.name = "OptimalStopping";
-  s.observation_size = 2;
-  s.action_size = 1;
-  s.action_low = Vector<double>::Zero(1);
-  s.action_high = Vector<double>::Ones(1);
-  s.action_count = 2;
-  s.max_episode_steps = p.max_episode_steps;
-  return s;
+  return discrete_action_spec("OptimalStopping", 2, 2, p.max_episode_steps);
 }
 
 inline void reset(const OptimalStoppingParameters& p, OptimalStoppingState& s, OutVector<double> observation) {
@@ -200,11 +169,6 @@ inline void reset(const OptimalStoppingParameters& p, OptimalStoppingState& s, O
   detail::start_episode(s.clock);
   observation[0] = s.x;
   observation[1] = s.y;
-}
-inline void reset(const OptimalStoppingParameters& p, OptimalStoppingState& s, std::uint64_t seed,
-                  OutVector<double> observation) {
-  s.rng.reseed(seed);
-  reset(p, s, observation);
 }
 
 inline StepResult step(const OptimalStoppingParameters& p, OptimalStoppingState& s, const InVector<double>& action,
