@@ -87,7 +87,8 @@ add_executable(kspin_rl_tests
   rl/policy/test_deterministic.cpp
   rl/env/test_environment.cpp
   rl/env/test_classic_control.cpp
-  rl/env/test_toy_mdps.cpp)
+  rl/env/test_toy_mdps.cpp
+  rl/tabular/test_app_b.cpp)
 target_include_directories(kspin_rl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kspin_rl_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
 catch_discover_tests(kspin_rl_tests TEST_PREFIX "rl: ")

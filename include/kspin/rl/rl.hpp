@@ -7,3 +7,4 @@
 #include "kspin/rl/nn/nn.hpp"
 #include "kspin/rl/policy/policy.hpp"
 #include "kspin/rl/env/env.hpp"
+#include "kspin/rl/tabular/tabular.hpp"
