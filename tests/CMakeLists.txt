@@ -92,3 +92,8 @@ add_executable(kspin_rl_tests
 target_include_directories(kspin_rl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kspin_rl_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
 catch_discover_tests(kspin_rl_tests TEST_PREFIX "rl: ")
+
+add_executable(kspin_rl_allocation_tests main.cpp rl/test_allocations.cpp)
+target_include_directories(kspin_rl_allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kspin_rl_allocation_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
+catch_discover_tests(kspin_rl_allocation_tests TEST_PREFIX "rl: ")

@@ -55,8 +55,11 @@ Eigen::Ref<const Matrix<S>> actor_actions(const DeterministicActor<S>& actor, De
   const Index batch = y.cols();
   if (ws.actions.rows() != y.rows() || ws.actions.cols() < batch) ws.actions.resize(y.rows(), batch);
   Eigen::Block<Matrix<S>, Eigen::Dynamic, Eigen::Dynamic, true> actions = ws.actions.leftCols(batch);
-  actions = (y.array().colwise() * (S(0.5) * (actor.high - actor.low)).array()).colwise() +
-            (S(0.5) * (actor.high + actor.low)).array();
+  for (Index i = 0; i < y.rows(); ++i) {  // row by row: no temporary for the box vectors
+    const S half_range = S(0.5) * (actor.high[i] - actor.low[i]);
+    const S center = S(0.5) * (actor.high[i] + actor.low[i]);
+    actions.row(i) = (y.row(i).array() * half_range + center).matrix();
+  }
   return ws.actions.leftCols(batch);
 }
 
@@ -71,7 +74,7 @@ void accumulate_actor_gradient(const DeterministicActor<S>& actor, Deterministic
                   actor.low.size(), " x ", batch, ", got ", d_actions.rows(), " x ", d_actions.cols());
   if (ws.d_output.rows() != d_actions.rows() || ws.d_output.cols() < batch) ws.d_output.resize(d_actions.rows(), batch);
   Eigen::Block<Matrix<S>, Eigen::Dynamic, Eigen::Dynamic, true> d_output = ws.d_output.leftCols(batch);
-  d_output = d_actions.array().colwise() * (S(0.5) * (actor.high - actor.low)).array();
+  for (Index i = 0; i < d_actions.rows(); ++i) d_output.row(i) = d_actions.row(i) * (S(0.5) * (actor.high[i] - actor.low[i]));
   backward(actor.network, ws.network, d_output, gradient);
 }
 
