@@ -88,7 +88,9 @@ add_executable(kspin_rl_tests
   rl/env/test_environment.cpp
   rl/env/test_classic_control.cpp
   rl/env/test_toy_mdps.cpp
-  rl/tabular/test_app_b.cpp)
+  rl/tabular/test_app_b.cpp
+  rl/hterm/test_segment_buffer.cpp
+  rl/hterm/test_h_gradient.cpp)
 target_include_directories(kspin_rl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kspin_rl_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
 catch_discover_tests(kspin_rl_tests TEST_PREFIX "rl: ")

@@ -8,3 +8,4 @@
 #include "kspin/rl/policy/policy.hpp"
 #include "kspin/rl/env/env.hpp"
 #include "kspin/rl/tabular/tabular.hpp"
+#include "kspin/rl/hterm/hterm.hpp"

@@ -1,0 +1,73 @@
+// kspin/rl/hterm/h_gradient.hpp - the H-term's gradient for an actor (Sec. 3.2, Eq. 5-6, 29):
+// the glue between a segment batch from D2, core's estimator and a policy's backward pass.
+//
+// The actor maximizes J - lambda H (Eq. 6), i.e. minimizes  -J + lambda H. With the step weights
+// w^i_j = (1/N') sum_{k>=j} gamma^k R(mu^i_k) of kspin/core/estimator.hpp,
+//     grad H^ = -sum_{i,j} w^i_j grad log pi(a^i_j | s^i_j)          (Eq. 5)
+// so lambda grad H^ is the gradient of  sum_{i,j} (-lambda w^i_j) log pi(a^i_j | s^i_j): one
+// weighted log-probability backward pass over the K N' steps of the batch. These functions ADD
+// lambda grad H^ into the actor's loss gradient (the direction an Adam step descends).
+// For a deterministic actor, log pi is that of N(a; mu_theta(s), delta^2 I) (Eq. 29).
+#pragma once
+
+#include "kspin/core/estimator.hpp"
+#include "kspin/rl/common.hpp"
+#include "kspin/rl/hterm/segment_buffer.hpp"
+#include "kspin/rl/policy/deterministic.hpp"
+#include "kspin/rl/policy/gaussian.hpp"
+
+#include <cmath>
+
+namespace kspin::rl {
+
+struct HTermParameters {
+  double lambda = 0.125;   // importance of the H-term (Table 4: 2^-3), > 0
+  double gamma = 0.99;     // discount inside a segment (Table 4: 0.99 PPO, 0.995 DDPG), in (0, 1]
+  Index segments = 32;     // N' segments per update, >= 1
+  double delta = 0.1;      // std of Eq. 29's Gaussian around a deterministic action, > 0
+
+  void validate() const {
+    constexpr const char* where = "HTermParameters";
+    detail::require(std::isfinite(lambda) && lambda > 0, where, "lambda must be finite and > 0");
+    detail::require(std::isfinite(gamma) && gamma > 0 && gamma <= 1, where, "gamma must lie in (0, 1]");
+    detail::require(segments >= 1, where, "segments must be >= 1, got ", segments);
+    detail::require(std::isfinite(delta) && delta > 0, where, "delta must be finite and > 0");
+  }
+};
+
+// The Monte Carlo H^ itself: -(1/N') sum_i sum_k gamma^k R(mu^i_k), for logging (Fig. 6).
+inline double segment_energy(const SegmentBatch& batch, double gamma) {
+  const Matrix<double> weights = hamiltonian_step_weights(batch.rewards, gamma);
+  return -weights.row(0).sum();
+}
+
+namespace detail {
+// -lambda w^i_j flattened in the batch's column order (i K + j).
+inline Vector<double> h_term_log_prob_weights(const SegmentBatch& batch, const HTermParameters& parameters) {
+  parameters.validate();
+  const Matrix<double> weights = hamiltonian_step_weights(batch.rewards, parameters.gamma);
+  return -parameters.lambda * Eigen::Map<const Vector<double>>(weights.data(), weights.size());
+}
+}  // namespace detail
+
+// ADDS lambda grad H^ (Eq. 5) for a Gaussian policy into `gradient`.
+inline void accumulate_h_term_gradient(const GaussianPolicy<double>& policy, GaussianPolicyWorkspace<double>& ws,
+                                       const SegmentBatch& batch, const HTermParameters& parameters,
+                                       GaussianPolicyGradient<double>& gradient) {
+  const Vector<double> weights = detail::h_term_log_prob_weights(batch, parameters);
+  policy_mean(policy, ws, batch.observations);
+  accumulate_log_prob_gradient(policy, ws, batch.actions, weights, gradient);
+}
+
+// ADDS lambda grad H^ for a deterministic actor with Eq. 29's pi~_{theta, delta} into `gradient`.
+inline void accumulate_h_term_gradient(const DeterministicActor<double>& actor, DeterministicActorWorkspace<double>& ws,
+                                       const SegmentBatch& batch, const HTermParameters& parameters,
+                                       OutVector<double> gradient) {
+  const Vector<double> weights = detail::h_term_log_prob_weights(batch, parameters);
+  const Eigen::Ref<const Matrix<double>> mean = actor_actions(actor, ws, batch.observations);
+  Matrix<double> d_mean(mean.rows(), mean.cols());
+  fixed_std_log_prob_mean_gradient(mean, parameters.delta, batch.actions, weights, d_mean);
+  accumulate_actor_gradient(actor, ws, d_mean, gradient);
+}
+
+}  // namespace kspin::rl

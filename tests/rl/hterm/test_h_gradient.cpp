@@ -1,0 +1,101 @@
+// The H-term gradient for actors (kspin/rl/hterm/h_gradient.hpp) against core's Eq. 5 estimator
+// fed with per-step scores from central differences.
+#include "support/helpers.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace kspin;
+using namespace kspin::rl;
+using namespace kspin::testing;
+
+namespace {
+SegmentBatch random_batch(Index k, Index segments, Index observation_size, Index action_size, std::uint64_t seed) {
+  std::mt19937_64 gen(seed);
+  SegmentBatch batch;
+  batch.observations = random_matrix<double>(observation_size, k * segments, gen);
+  batch.actions = random_matrix<double>(action_size, k * segments, gen, -1.5, 1.5);
+  batch.rewards = random_matrix<double>(k, segments, gen, -2.0, 1.0);
+  return batch;
+}
+// Column i K + j = grad_theta log pi(a_ij | s_ij) by central differences of log_prob(column, theta).
+template <class LogProb> Matrix<double> scores_by_differences(const SegmentBatch& batch, const Vector<double>& theta,
+                                                              LogProb&& log_prob) {
+  Matrix<double> scores(theta.size(), batch.observations.cols());
+  for (Index column = 0; column < batch.observations.cols(); ++column)
+    scores.col(column) = central_difference_gradient([&](const Vector<double>& x) { return log_prob(column, x); }, theta);
+  return scores;
+}
+}  // namespace
+
+TEST_CASE("the Gaussian policy's H-term gradient equals lambda times Eq. 5", "[rl][hterm]") {
+  GaussianPolicy<double> policy = make_gaussian_policy(MlpArchitecture{3, {4}, 2}, 1, -0.2);
+  std::mt19937_64 gen(2);
+  policy.mean_network.parameters = random_vector<double>(policy.mean_network.parameter_count(), gen);
+  const Index k = 4, segments = 3;
+  const SegmentBatch batch = random_batch(k, segments, 3, 2, 3);
+  HTermParameters parameters;
+  parameters.gamma = 0.9;
+  GaussianPolicyWorkspace<double> ws;
+  GaussianPolicyGradient<double> gradient = zero_gradient(policy);
+  accumulate_h_term_gradient(policy, ws, batch, parameters, gradient);
+
+  // scores s_ij = grad log pi(a_ij | s_ij) over (network parameters, log_std), by central differences
+  const Index network_size = policy.mean_network.parameter_count();
+  Vector<double> theta(network_size + 2);
+  theta << policy.mean_network.parameters, policy.log_std;
+  const Matrix<double> scores = scores_by_differences(batch, theta, [&](Index column, const Vector<double>& x) {
+    GaussianPolicy<double> copy = policy;
+    copy.mean_network.parameters = x.head(network_size);
+    copy.log_std = x.tail(2);
+    GaussianPolicyWorkspace<double> local;
+    const Matrix<double> mean = policy_mean(copy, local, batch.observations.col(column));
+    Vector<double> out(1);
+    diagonal_gaussian_log_prob(mean, copy.log_std, batch.actions.col(column), out);
+    return out[0];
+  });
+  const Vector<double> expected = parameters.lambda * hamiltonian_policy_gradient(batch.rewards, scores, parameters.gamma);
+  Vector<double> got(theta.size());
+  got << gradient.mean_network, gradient.log_std;
+  CHECK((got - expected).norm() <= 1e-7 * std::max(1.0, expected.norm()));
+  CHECK(segment_energy(batch, 0.9) == Approx(-hamiltonian_step_weights(batch.rewards, 0.9).row(0).sum()));
+}
+
+TEST_CASE("the deterministic actor's H-term gradient equals lambda times Eq. 5 with Eq. 29's Gaussian", "[rl][hterm]") {
+  const Vector<double> low = Vector<double>::Constant(1, -2.0), high = Vector<double>::Constant(1, 2.0);
+  DeterministicActor<double> actor = make_deterministic_actor<double>(MlpArchitecture{3, {5}, 1}, low, high, 4);
+  std::mt19937_64 gen(5);
+  actor.network.parameters = random_vector<double>(actor.network.parameter_count(), gen);
+  const Index k = 5, segments = 2;
+  const SegmentBatch batch = random_batch(k, segments, 3, 1, 6);
+  HTermParameters parameters;
+  parameters.gamma = 0.995;
+  parameters.delta = 0.3;
+  DeterministicActorWorkspace<double> ws;
+  Vector<double> gradient = Vector<double>::Zero(actor.network.parameter_count());
+  accumulate_h_term_gradient(actor, ws, batch, parameters, gradient);
+  const Vector<double> log_delta = Vector<double>::Constant(1, std::log(0.3));
+  const Matrix<double> scores =
+      scores_by_differences(batch, actor.network.parameters, [&](Index column, const Vector<double>& x) {
+        DeterministicActor<double> copy = actor;
+        copy.network.parameters = x;
+        DeterministicActorWorkspace<double> local;
+        const Matrix<double> mean = actor_actions(copy, local, batch.observations.col(column));
+        Vector<double> out(1);
+        diagonal_gaussian_log_prob(mean, log_delta, batch.actions.col(column), out);
+        return out[0];
+      });
+  const Vector<double> expected = parameters.lambda * hamiltonian_policy_gradient(batch.rewards, scores, parameters.gamma);
+  CHECK((gradient - expected).norm() <= 1e-7 * std::max(1.0, expected.norm()));
+}
+
+TEST_CASE("bad H-term parameters are rejected", "[rl][hterm]") {
+  HTermParameters p;
+  p.lambda = 0;
+  REQUIRE_INVALID(p.validate(), "HTermParameters", "lambda must be finite and > 0");
+  p = {};
+  p.delta = -1;
+  REQUIRE_INVALID(p.validate(), "delta must be finite and > 0");
+  p = {};
+  p.segments = 0;
+  REQUIRE_INVALID(p.validate(), "segments must be >= 1");
+}
