@@ -6,3 +6,6 @@ endif()
 
 add_executable(kspin-quickstart quickstart/quickstart.cpp)
 target_link_libraries(kspin-quickstart PRIVATE kspin::kspin kspin_warnings)
+
+add_executable(kspin-rl rl/kspin_rl.cpp)
+target_link_libraries(kspin-rl PRIVATE kspin::kspin kspin_warnings)

@@ -90,7 +90,9 @@ add_executable(kspin_rl_tests
   rl/env/test_toy_mdps.cpp
   rl/tabular/test_app_b.cpp
   rl/hterm/test_segment_buffer.cpp
-  rl/hterm/test_h_gradient.cpp)
+  rl/hterm/test_h_gradient.cpp
+  rl/train/test_gae.cpp
+  rl/train/test_running_stats.cpp)
 target_include_directories(kspin_rl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kspin_rl_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
 catch_discover_tests(kspin_rl_tests TEST_PREFIX "rl: ")
@@ -99,3 +101,14 @@ add_executable(kspin_rl_allocation_tests main.cpp rl/test_allocations.cpp)
 target_include_directories(kspin_rl_allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kspin_rl_allocation_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
 catch_discover_tests(kspin_rl_allocation_tests TEST_PREFIX "rl: ")
+if(KSPIN_BUILD_EXAMPLES)
+  add_test(NAME "rl: kspin-rl toy shortest-path with and without H" COMMAND kspin-rl toy --problem shortest-path --json)
+  set_tests_properties("rl: kspin-rl toy shortest-path with and without H" PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"problem\": \"shortest-path\", \"gamma\": 1, \"initial_values\": 12, \"without_h\": {\"terminal_fraction\": 0.416667}, \"with_h\": {\"terminal_fraction\": 0.583333}, \"with_paper_h\": {\"terminal_fraction\": 1.000000}}")
+  add_test(NAME "rl: kspin-rl rejects a bad gamma" COMMAND kspin-rl toy --problem blackmailer --gamma 1.5)
+  set_tests_properties("rl: kspin-rl rejects a bad gamma" PROPERTIES
+    PASS_REGULAR_EXPRESSION "kspin-rl: --gamma must be a number in \\(0, 1\\], got '1.5'")
+  add_test(NAME "rl: kspin-rl rejects an unknown command" COMMAND kspin-rl train)
+  set_tests_properties("rl: kspin-rl rejects an unknown command" PROPERTIES
+    PASS_REGULAR_EXPRESSION "kspin-rl: unknown command 'train'")
+endif()

@@ -9,3 +9,4 @@
 #include "kspin/rl/env/env.hpp"
 #include "kspin/rl/tabular/tabular.hpp"
 #include "kspin/rl/hterm/hterm.hpp"
+#include "kspin/rl/train/train.hpp"

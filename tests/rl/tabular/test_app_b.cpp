@@ -183,7 +183,7 @@ OptimalStoppingGrid stopping_grid(double radius) {
 }
 }  // namespace
 
-TEST_CASE("App. B.1 (c): without H continue inside radius (1 - alpha) c and stop outside; stop in the cone", "[rl][tabular][app-b]") {
+TEST_CASE("App. B.1 (c): without H continue inside radius (1 - alpha) c and stop outside and in the cone", "[rl][tabular][app-b]") {
   const OptimalStoppingParameters parameters;  // alpha = 0.5, c = 1: radius 0.5
   const OptimalStoppingGrid grid = stopping_grid(1.9);  // points 1.9, 0.95, 0.475, ...
   const FiniteMdp mdp = optimal_stopping_mdp(parameters, grid);

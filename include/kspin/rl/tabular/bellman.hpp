@@ -241,6 +241,26 @@ inline bool policy_terminates(const FiniteMdp& mdp, const std::vector<Index>& po
   return true;
 }
 
+// Whether the policy's action at `state` reaches a terminal state in one step with probability 1.
+inline bool terminates_immediately(const FiniteMdp& mdp, const std::vector<Index>& policy, Index state) {
+  if (mdp.is_terminal(state)) return true;
+  for (const FiniteTransition& t : mdp.outcomes(state, policy[static_cast<std::size_t>(state)]))
+    if (t.probability > 0 && !mdp.is_terminal(t.next)) return false;
+  return true;
+}
+
+// The fraction of live states at which the policy terminates at once (App. B's "terminating
+// policy": go to 0, demand a = 1, jump to 0).
+inline double immediate_termination_fraction(const FiniteMdp& mdp, const std::vector<Index>& policy) {
+  double live = 0, terminating = 0;
+  for (Index s = 0; s < mdp.state_count; ++s) {
+    if (mdp.is_terminal(s)) continue;
+    live += 1;
+    terminating += terminates_immediately(mdp, policy, s) ? 1 : 0;
+  }
+  return live > 0 ? terminating / live : 1.0;
+}
+
 // ---------------------------------------------------------------- Q-learning
 struct QLearningParameters {
   double gamma = 1.0;           // discount, in (0, 1]

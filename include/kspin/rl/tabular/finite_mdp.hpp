@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace kspin::rl {
@@ -157,6 +158,27 @@ inline FiniteMdp optimal_stopping_mdp(const OptimalStoppingParameters& p, const 
   }
   mdp.start_state = optimal_stopping_state(grid, 0, 0);
   return mdp;
+}
+
+// The App. B examples by name ("shortest-path", "blackmailer", "optimal-stopping") with the
+// figures' parameters: b = 1 and c = 0 for gamma = 1 (Fig. 3a), c = 2 (1 - gamma) b > (1 - gamma) b
+// for gamma < 1 (Fig. 4a); demands 1, 0.9001, ..., 0.001; alpha = 0.5, c = 1, a cone of
+// half-width pi/8 around angle 0, 8 rays of 12 points from radius 1.9.
+inline FiniteMdp app_b_mdp(std::string_view problem, double gamma) {
+  constexpr const char* where = "app_b_mdp";
+  detail::require(std::isfinite(gamma) && gamma > 0 && gamma <= 1, where, "gamma must lie in (0, 1], got ", gamma);
+  if (problem == "shortest-path") {
+    ShortestPathParameters p;
+    p.c = gamma < 1 ? 2.0 * (1.0 - gamma) * p.b : 0.0;
+    return shortest_path_mdp(p);
+  }
+  if (problem == "blackmailer") return blackmailer_mdp(BlackmailerParameters{});
+  if (problem == "optimal-stopping") {
+    OptimalStoppingGrid grid;
+    grid.radius = 1.9;
+    return optimal_stopping_mdp(OptimalStoppingParameters{}, grid, gamma);
+  }
+  detail::fail(where, "unknown problem '", problem, "' (expected shortest-path, blackmailer or optimal-stopping)");
 }
 
 }  // namespace kspin::rl
