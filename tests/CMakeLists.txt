@@ -112,3 +112,5 @@ if(KSPIN_BUILD_EXAMPLES)
   set_tests_properties("rl: kspin-rl rejects an unknown command" PROPERTIES
     PASS_REGULAR_EXPRESSION "kspin-rl: unknown command 'train'")
 endif()
+kspin_compile_fail_test(environment_without_step environment_without_step.cpp
+  "an environment needs .StepResult step")

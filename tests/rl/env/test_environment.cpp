@@ -12,8 +12,50 @@ struct NotAnEnvironment {
 };
 }  // namespace
 
+// A user's environment in its own namespace: a random walk on the integers that terminates at +-3.
+namespace user_walk {
+struct WalkState {
+  int position = 0;
+  kspin::rl::EpisodeClock clock;
+  kspin::rl::Rng rng;
+};
+struct WalkParameters {
+  using State = WalkState;
+  void validate() const {}
+};
+inline kspin::rl::EnvironmentSpec spec(const WalkParameters&) {
+  return kspin::rl::discrete_action_spec("Walk", 1, 1, 50);
+}
+inline void reset(const WalkParameters&, WalkState& s, kspin::rl::OutVector<double> observation) {
+  s.position = 0;
+  s.clock = {0, true};
+  observation[0] = 0;
+}
+inline kspin::rl::StepResult step(const WalkParameters&, WalkState& s, const kspin::rl::InVector<double>&,
+                                  kspin::rl::OutVector<double> observation) {
+  s.position += kspin::rl::uniform01(s.rng) < 0.5 ? -1 : 1;
+  observation[0] = s.position;
+  ++s.clock.elapsed_steps;
+  kspin::rl::StepResult result{-1.0, std::abs(s.position) == 3, s.clock.elapsed_steps >= 50};
+  return result;
+}
+}  // namespace user_walk
+
 static_assert(!Environment<NotAnEnvironment>);
 static_assert(!HasEnvironmentSpec<NotAnEnvironment>);
+static_assert(Environment<user_walk::WalkParameters>);  // the seeded reset comes from kspin::rl
+
+TEST_CASE("an environment from another namespace gets the seeded reset and vector stepping", "[rl][env][vector]") {
+  auto run = [](std::uint64_t seed) {
+    VectorEnvironment<user_walk::WalkParameters> env = make_vector_environment(user_walk::WalkParameters{}, 2);
+    reset(env, seed);
+    const Matrix<double> actions = Matrix<double>::Zero(1, 2);
+    for (int t = 0; t < 100; ++t) step(env, actions);
+    return env.finished.size();
+  };
+  CHECK(run(5) == run(5));
+  CHECK(run(5) > 0);
+}
 
 TEST_CASE("a vector environment steps copies seeded like single ones", "[rl][env][vector]") {
   PendulumParameters parameters;

@@ -70,6 +70,20 @@ struct EpisodeClock {
 template <class P>
 concept HasEnvironmentState = requires { typename P::State; };
 template <class P>
+concept HasContinuingReset = requires(const P& p, typename P::State& s, OutVector<double> o) { reset(p, s, o); };
+
+// The seeded reset of every environment whose State keeps its random stream in `Rng rng`:
+// reseed, then the continuing reset. An environment may define its own instead. (Declared
+// before the concepts below so that they and the templates of this header find it for
+// environments of any namespace.)
+template <class P>
+  requires HasEnvironmentState<P> && HasContinuingReset<P> && requires(typename P::State& s) { s.rng.reseed(0); }
+void reset(const P& parameters, typename P::State& state, std::uint64_t seed, OutVector<double> observation) {
+  state.rng.reseed(seed);
+  reset(parameters, state, observation);
+}
+
+template <class P>
 concept HasEnvironmentSpec = requires(const P& p) {
   { spec(p) } -> std::same_as<EnvironmentSpec>;
 };
@@ -77,8 +91,6 @@ template <class P>
 concept HasSeededReset = requires(const P& p, typename P::State& s, std::uint64_t seed, OutVector<double> o) {
   reset(p, s, seed, o);
 };
-template <class P>
-concept HasContinuingReset = requires(const P& p, typename P::State& s, OutVector<double> o) { reset(p, s, o); };
 template <class P>
 concept HasStep = requires(const P& p, typename P::State& s, InVector<double> a, OutVector<double> o) {
   { step(p, s, a, o) } -> std::same_as<StepResult>;
@@ -145,15 +157,6 @@ inline void require_finite_field(double value, const char* where, const char* na
 }
 
 }  // namespace detail
-
-// The seeded reset of every environment whose State keeps its random stream in `Rng rng`:
-// reseed, then the continuing reset. An environment may define its own instead.
-template <class P>
-  requires HasEnvironmentState<P> && HasContinuingReset<P> && requires(typename P::State& s) { s.rng.reseed(0); }
-void reset(const P& parameters, typename P::State& state, std::uint64_t seed, OutVector<double> observation) {
-  state.rng.reseed(seed);
-  reset(parameters, state, observation);
-}
 
 // ---------------------------------------------------------------- vectorized stepping
 struct FinishedEpisode {
