@@ -103,7 +103,7 @@ void h_term_gradient(benchmark::State& state) {
   const Index k = state.range(0), segments = 32;
   const rl::GaussianPolicy<double> policy = rl::make_gaussian_policy(rl::MlpArchitecture{3, {64, 64}, 1}, 1);
   rl::SegmentBatch batch{random_matrix<double>(3, k * segments, 2), random_matrix<double>(1, k * segments, 3),
-                         random_matrix<double>(k, segments, 4)};
+                         random_matrix<double>(k, segments, 4), Matrix<double>::Zero(k, segments)};
   rl::GaussianPolicyWorkspace<double> ws;
   rl::GaussianPolicyGradient<double> gradient = rl::zero_gradient(policy);
   const rl::HTermParameters parameters;

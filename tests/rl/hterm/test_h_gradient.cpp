@@ -88,6 +88,54 @@ TEST_CASE("the deterministic actor's H-term gradient equals lambda times Eq. 5 w
   CHECK((gradient - expected).norm() <= 1e-7 * std::max(1.0, expected.norm()));
 }
 
+TEST_CASE("the off-policy correction weights rewards by clipped per-decision ratios", "[rl][hterm]") {
+  SegmentBatch batch;
+  batch.rewards = Matrix<double>::Ones(2, 1);
+  batch.log_probs = Matrix<double>::Zero(2, 1);
+  Vector<double> current(2);
+  current << 0.5, -0.2;  // ratios e^0.5 and e^-0.2
+  HTermParameters parameters;
+  parameters.correction = OffPolicyCorrection::clipped_importance;
+  parameters.ratio_clip = 10.0;
+  Matrix<double> corrected = corrected_segment_rewards(batch, parameters, current);
+  CHECK(corrected(0, 0) == Approx(std::exp(0.5)).epsilon(1e-15));
+  CHECK(corrected(1, 0) == Approx(std::exp(0.3)).epsilon(1e-15));
+  parameters.ratio_clip = 1.2;
+  corrected = corrected_segment_rewards(batch, parameters, current);
+  CHECK(corrected(0, 0) == 1.2);
+  CHECK(corrected(1, 0) == Approx(1.2 * std::exp(-0.2)).epsilon(1e-15));
+  parameters.correction = OffPolicyCorrection::none;
+  CHECK(corrected_segment_rewards(batch, parameters, current) == batch.rewards);
+
+  // through the policy: the corrected gradient equals the uncorrected one on pre-weighted rewards
+  GaussianPolicy<double> policy = make_gaussian_policy(MlpArchitecture{3, {4}, 1}, 2, -0.5);
+  std::mt19937_64 gen(7);
+  policy.mean_network.parameters = random_vector<double>(policy.mean_network.parameter_count(), gen);
+  SegmentBatch segments = random_batch(3, 4, 3, 1, 8);
+  GaussianPolicyWorkspace<double> ws;
+  Vector<double> log_pi(12);
+  diagonal_gaussian_log_prob(Matrix<double>(policy_mean(policy, ws, segments.observations)), policy.log_std,
+                             segments.actions, log_pi);
+  segments.log_probs = Eigen::Map<const Matrix<double>>(log_pi.data(), 3, 4) + random_matrix<double>(3, 4, gen, -0.3, 0.3);
+  HTermParameters corrected_parameters;
+  corrected_parameters.correction = OffPolicyCorrection::clipped_importance;
+  corrected_parameters.ratio_clip = 1.1;
+  GaussianPolicyGradient<double> with_correction = zero_gradient(policy);
+  accumulate_h_term_gradient(policy, ws, segments, corrected_parameters, with_correction);
+  SegmentBatch reweighted = segments;
+  reweighted.rewards = corrected_segment_rewards(segments, corrected_parameters, log_pi);
+  GaussianPolicyGradient<double> reference = zero_gradient(policy);
+  accumulate_h_term_gradient(policy, ws, reweighted, HTermParameters{}, reference);
+  CHECK((with_correction.mean_network - reference.mean_network).norm() <= 1e-12 * std::max(1.0, reference.mean_network.norm()));
+  CHECK((with_correction.log_std - reference.log_std).norm() <= 1e-12 * std::max(1.0, reference.log_std.norm()));
+  // and on-policy segments (ratios 1) change nothing
+  segments.log_probs = Eigen::Map<const Matrix<double>>(log_pi.data(), 3, 4);
+  GaussianPolicyGradient<double> on_policy = zero_gradient(policy), plain = zero_gradient(policy);
+  accumulate_h_term_gradient(policy, ws, segments, corrected_parameters, on_policy);
+  accumulate_h_term_gradient(policy, ws, segments, HTermParameters{}, plain);
+  CHECK((on_policy.mean_network - plain.mean_network).norm() <= 1e-12 * std::max(1.0, plain.mean_network.norm()));
+}
+
 TEST_CASE("bad H-term parameters are rejected", "[rl][hterm]") {
   HTermParameters p;
   p.lambda = 0;
@@ -98,4 +146,7 @@ TEST_CASE("bad H-term parameters are rejected", "[rl][hterm]") {
   p = {};
   p.segments = 0;
   REQUIRE_INVALID(p.validate(), "segments must be >= 1");
+  p = {};
+  p.ratio_clip = 0;
+  REQUIRE_INVALID(p.validate(), "ratio_clip must be finite and > 0");
 }

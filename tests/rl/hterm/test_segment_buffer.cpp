@@ -15,12 +15,12 @@ SegmentBufferParameters parameters_with(Index k, Index capacity) {
   return p;
 }
 
-// Step t of a stream: observation (t, -t), action (10 t), reward t.
+// Step t of a stream: observation (t, -t), action (10 t), reward t, behaviour log-probability -t / 100.
 void record(SegmentBuffer& buffer, Index stream, int t, bool end = false) {
   Vector<double> observation(2), action(1);
   observation << t, -t;
   action << 10.0 * t;
-  record_step(buffer, stream, observation, action, static_cast<double>(t), end);
+  record_step(buffer, stream, observation, action, static_cast<double>(t), end, -t / 100.0);
 }
 
 std::vector<double> stored_first_rewards(const SegmentBuffer& buffer) {
@@ -96,6 +96,7 @@ TEST_CASE("sampling is seeded and normalizes rewards as configured", "[rl][segme
   for (Index j = 0; j < 16; ++j) {
     CHECK(first.actions(0, j) == 10.0 * first.observations(0, j));
     CHECK(first.rewards(j % 2, j / 2) == first.observations(0, j));
+    CHECK(first.log_probs(j % 2, j / 2) == -first.observations(0, j) / 100.0);
   }
   buffer.parameters.reward_normalization = RewardNormalization::min_max;
   Rng c(1);
@@ -132,6 +133,7 @@ TEST_CASE("bad segment buffer input is rejected", "[rl][segments]") {
   REQUIRE_INVALID(record_step(buffer, 0, Vector<double>::Zero(3), action, 0.0, false), "observation must have 2 entries");
   REQUIRE_INVALID(record_step(buffer, 0, observation, Vector<double>::Zero(2), 0.0, false), "action must have 1 entries");
   REQUIRE_INVALID(record_step(buffer, 0, observation, action, std::nan(""), false), "reward is NaN");
+  REQUIRE_INVALID(record_step(buffer, 0, observation, action, 0.0, false, std::nan("")), "behaviour_log_prob is NaN");
   record(buffer, 0, 1);
   record(buffer, 0, 2);
   REQUIRE_INVALID(sample_segments(buffer, 0, rng, batch), "count must be >= 1");

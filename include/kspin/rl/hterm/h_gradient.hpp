@@ -8,6 +8,13 @@
 // weighted log-probability backward pass over the K N' steps of the batch. These functions ADD
 // lambda grad H^ into the actor's loss gradient (the direction an Adam step descends).
 // For a deterministic actor, log pi is that of N(a; mu_theta(s), delta^2 I) (Eq. 29).
+//
+// Off-policy correction. Eq. 5 averages over segments drawn from pi_theta, but D2 holds segments
+// of older policies mu. With OffPolicyCorrection::clipped_importance each reward R(mu^i_k) is
+// weighted by the per-decision ratio c^i_k = prod_{m<=k} min(ratio_clip, pi(a^i_m|s^i_m) /
+// mu(a^i_m|s^i_m)) (term k of Eq. 5 depends on the segment's first k+1 steps only), which is
+// exact importance sampling when no ratio is clipped; the ratios are held constant in the
+// gradient. The default, none, is the paper's literal Eq. 5.
 #pragma once
 
 #include "kspin/core/estimator.hpp"
@@ -16,15 +23,20 @@
 #include "kspin/rl/policy/deterministic.hpp"
 #include "kspin/rl/policy/gaussian.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace kspin::rl {
+
+enum class OffPolicyCorrection { none, clipped_importance };
 
 struct HTermParameters {
   double lambda = 0.125;   // importance of the H-term (Table 4: 2^-3), > 0
   double gamma = 0.99;     // discount inside a segment (Table 4: 0.99 PPO, 0.995 DDPG), in (0, 1]
   Index segments = 32;     // N' segments per update, >= 1
   double delta = 0.1;      // std of Eq. 29's Gaussian around a deterministic action, > 0
+  OffPolicyCorrection correction = OffPolicyCorrection::none;
+  double ratio_clip = 1.0; // c-bar of clipped_importance, > 0
 
   void validate() const {
     constexpr const char* where = "HTermParameters";
@@ -32,6 +44,7 @@ struct HTermParameters {
     detail::require(std::isfinite(gamma) && gamma > 0 && gamma <= 1, where, "gamma must lie in (0, 1]");
     detail::require(segments >= 1, where, "segments must be >= 1, got ", segments);
     detail::require(std::isfinite(delta) && delta > 0, where, "delta must be finite and > 0");
+    detail::require(std::isfinite(ratio_clip) && ratio_clip > 0, where, "ratio_clip must be finite and > 0");
   }
 };
 
@@ -41,11 +54,33 @@ inline double segment_energy(const SegmentBatch& batch, double gamma) {
   return -weights.row(0).sum();
 }
 
+// The rewards Eq. 5 is applied to: the batch's, times the per-decision clipped importance weights
+// c^i_k when the correction is on. current_log_probs: log pi(a | s) of every step (K N', column order).
+inline Matrix<double> corrected_segment_rewards(const SegmentBatch& batch, const HTermParameters& parameters,
+                                                const InVector<double>& current_log_probs) {
+  parameters.validate();
+  if (parameters.correction == OffPolicyCorrection::none) return batch.rewards;
+  constexpr const char* where = "corrected_segment_rewards";
+  const Index k = batch.rewards.rows();
+  detail::require(batch.log_probs.rows() == k && batch.log_probs.cols() == batch.rewards.cols(), where,
+                  "the batch has no behaviour log-probabilities of its shape");
+  detail::require(current_log_probs.size() == batch.rewards.size(), where, "current_log_probs must have ",
+                  batch.rewards.size(), " entries");
+  Matrix<double> rewards = batch.rewards;
+  for (Index i = 0; i < rewards.cols(); ++i) {
+    double weight = 1;
+    for (Index j = 0; j < k; ++j) {
+      weight *= std::min(parameters.ratio_clip, std::exp(current_log_probs[i * k + j] - batch.log_probs(j, i)));
+      rewards(j, i) *= weight;
+    }
+  }
+  return rewards;
+}
+
 namespace detail {
 // -lambda w^i_j flattened in the batch's column order (i K + j).
-inline Vector<double> h_term_log_prob_weights(const SegmentBatch& batch, const HTermParameters& parameters) {
-  parameters.validate();
-  const Matrix<double> weights = hamiltonian_step_weights(batch.rewards, parameters.gamma);
+inline Vector<double> h_term_log_prob_weights(const Matrix<double>& rewards, const HTermParameters& parameters) {
+  const Matrix<double> weights = hamiltonian_step_weights(rewards, parameters.gamma);
   return -parameters.lambda * Eigen::Map<const Vector<double>>(weights.data(), weights.size());
 }
 }  // namespace detail
@@ -54,8 +89,12 @@ inline Vector<double> h_term_log_prob_weights(const SegmentBatch& batch, const H
 inline void accumulate_h_term_gradient(const GaussianPolicy<double>& policy, GaussianPolicyWorkspace<double>& ws,
                                        const SegmentBatch& batch, const HTermParameters& parameters,
                                        GaussianPolicyGradient<double>& gradient) {
-  const Vector<double> weights = detail::h_term_log_prob_weights(batch, parameters);
-  policy_mean(policy, ws, batch.observations);
+  parameters.validate();
+  const Eigen::Ref<const Matrix<double>> mean = policy_mean(policy, ws, batch.observations);
+  Vector<double> current(batch.rewards.size());
+  if (parameters.correction != OffPolicyCorrection::none) diagonal_gaussian_log_prob(mean, policy.log_std, batch.actions, current);
+  const Vector<double> weights =
+      detail::h_term_log_prob_weights(corrected_segment_rewards(batch, parameters, current), parameters);
   accumulate_log_prob_gradient(policy, ws, batch.actions, weights, gradient);
 }
 
@@ -63,8 +102,14 @@ inline void accumulate_h_term_gradient(const GaussianPolicy<double>& policy, Gau
 inline void accumulate_h_term_gradient(const DeterministicActor<double>& actor, DeterministicActorWorkspace<double>& ws,
                                        const SegmentBatch& batch, const HTermParameters& parameters,
                                        OutVector<double> gradient) {
-  const Vector<double> weights = detail::h_term_log_prob_weights(batch, parameters);
+  parameters.validate();
   const Eigen::Ref<const Matrix<double>> mean = actor_actions(actor, ws, batch.observations);
+  Vector<double> current(batch.rewards.size());
+  if (parameters.correction != OffPolicyCorrection::none)
+    diagonal_gaussian_log_prob(mean, Vector<double>::Constant(mean.rows(), std::log(parameters.delta)), batch.actions,
+                               current);
+  const Vector<double> weights =
+      detail::h_term_log_prob_weights(corrected_segment_rewards(batch, parameters, current), parameters);
   Matrix<double> d_mean(mean.rows(), mean.cols());
   fixed_std_log_prob_mean_gradient(mean, parameters.delta, batch.actions, weights, d_mean);
   accumulate_actor_gradient(actor, ws, d_mean, gradient);

@@ -13,6 +13,8 @@
 //   reward_normalization - applied to the rewards of a sampled batch: none (the paper's literal
 //                          Eq. 5), min-max over the buffer's rewards, or division by the running
 //                          standard deviation of every reward recorded (PPO's reward scaling).
+// Every step also keeps the log-probability of its action under the policy that took it, for
+// the off-policy correction of kspin/rl/hterm/h_gradient.hpp.
 // Steps arrive per stream (one stream per environment copy) through record_step(); a sampled batch
 // has the estimator's layout (kspin/core/estimator.hpp): rewards K x N', observations and actions
 // with column i K + j = step j of segment i.
@@ -56,6 +58,7 @@ struct SegmentStaging {
   Matrix<double> observations;  // observation_size x K
   Matrix<double> actions;       // action_size x K
   Vector<double> rewards;       // K
+  Vector<double> log_probs;     // K: log mu(a | s) of the behaviour policy
   Index count = 0;
 };
 
@@ -66,6 +69,7 @@ struct SegmentBuffer {
   Matrix<double> observations;   // observation_size x (K capacity); segment i: columns [i K, i K + K)
   Matrix<double> actions;        // action_size x (K capacity)
   Matrix<double> rewards;        // K x capacity
+  Matrix<double> log_probs;      // K x capacity: behaviour log-probabilities
   Vector<double> segment_returns;  // sum_k gamma^k R_k per stored segment
   Index size = 0;                // segments stored
   Index next = 0;                // most_recent: the slot written next
@@ -80,6 +84,7 @@ struct SegmentBatch {
   Matrix<double> observations;  // observation_size x (K N')
   Matrix<double> actions;       // action_size x (K N')
   Matrix<double> rewards;       // K x N' (normalized as the buffer's parameters say)
+  Matrix<double> log_probs;     // K x N': log mu(a | s) recorded with each step
 };
 
 inline SegmentBuffer make_segment_buffer(const SegmentBufferParameters& parameters, Index observation_size,
@@ -96,12 +101,14 @@ inline SegmentBuffer make_segment_buffer(const SegmentBufferParameters& paramete
   buffer.observations = Matrix<double>::Zero(observation_size, k * parameters.capacity);
   buffer.actions = Matrix<double>::Zero(action_size, k * parameters.capacity);
   buffer.rewards = Matrix<double>::Zero(k, parameters.capacity);
+  buffer.log_probs = Matrix<double>::Zero(k, parameters.capacity);
   buffer.segment_returns = Vector<double>::Zero(parameters.capacity);
   buffer.staging.resize(static_cast<std::size_t>(streams));
   for (SegmentStaging& s : buffer.staging) {
     s.observations = Matrix<double>::Zero(observation_size, k);
     s.actions = Matrix<double>::Zero(action_size, k);
     s.rewards = Vector<double>::Zero(k);
+    s.log_probs = Vector<double>::Zero(k);
   }
   return buffer;
 }
@@ -129,6 +136,7 @@ inline void store_segment(SegmentBuffer& buffer, const SegmentStaging& staging) 
   buffer.observations.middleCols(slot * k, k) = staging.observations;
   buffer.actions.middleCols(slot * k, k) = staging.actions;
   buffer.rewards.col(slot) = staging.rewards;
+  buffer.log_probs.col(slot) = staging.log_probs;
   buffer.segment_returns[slot] = segment_return;
   buffer.size = std::min(buffer.size + 1, p.capacity);
 }
@@ -141,6 +149,7 @@ inline void drop_oldest(SegmentStaging& staging, Index steps) {
       staging.observations.col(j) = staging.observations.col(j + steps);
       staging.actions.col(j) = staging.actions.col(j + steps);
       staging.rewards[j] = staging.rewards[j + steps];
+      staging.log_probs[j] = staging.log_probs[j + steps];
     }
   }
   staging.count = std::max<Index>(keep, 0);
@@ -149,10 +158,12 @@ inline void drop_oldest(SegmentStaging& staging, Index steps) {
 }  // namespace detail
 
 // Records one step of `stream`: the observation the action was taken in, the action, the reward,
-// and whether the episode ended with this step (terminated or truncated). Forms a segment every
-// `stride` steps once K steps are staged.
+// whether the episode ended with this step (terminated or truncated) and log mu(a | s) of the
+// policy that acted (only read by the off-policy correction). Forms a segment every `stride`
+// steps once K steps are staged.
 inline void record_step(SegmentBuffer& buffer, Index stream, const InVector<double>& observation,
-                        const InVector<double>& action, double reward, bool episode_end) {
+                        const InVector<double>& action, double reward, bool episode_end,
+                        double behaviour_log_prob = 0.0) {
   constexpr const char* where = "record_step";
   detail::require(stream >= 0 && stream < static_cast<Index>(buffer.staging.size()), where, "stream must lie in [0, ",
                   buffer.staging.size(), "), got ", stream);
@@ -163,10 +174,12 @@ inline void record_step(SegmentBuffer& buffer, Index stream, const InVector<doub
   detail::require_finite(observation, where, "observation");
   detail::require_finite(action, where, "action");
   detail::require_finite_scalar(reward, where, "reward");
+  detail::require_finite_scalar(behaviour_log_prob, where, "behaviour_log_prob");
   SegmentStaging& staging = buffer.staging[static_cast<std::size_t>(stream)];
   staging.observations.col(staging.count) = observation;
   staging.actions.col(staging.count) = action;
   staging.rewards[staging.count] = reward;
+  staging.log_probs[staging.count] = behaviour_log_prob;
   ++staging.count;
   // Welford's running mean and variance of the rewards
   buffer.reward_count += 1;
@@ -190,11 +203,13 @@ inline void sample_segments(const SegmentBuffer& buffer, Index count, Rng& rng, 
   batch.observations.resize(buffer.observation_size, k * count);
   batch.actions.resize(buffer.action_size, k * count);
   batch.rewards.resize(k, count);
+  batch.log_probs.resize(k, count);
   for (Index i = 0; i < count; ++i) {
     const Index slot = static_cast<Index>(uniform_index(rng, static_cast<std::uint64_t>(buffer.size)));
     batch.observations.middleCols(i * k, k) = buffer.observations.middleCols(slot * k, k);
     batch.actions.middleCols(i * k, k) = buffer.actions.middleCols(slot * k, k);
     batch.rewards.col(i) = buffer.rewards.col(slot);
+    batch.log_probs.col(i) = buffer.log_probs.col(slot);
   }
   switch (buffer.parameters.reward_normalization) {
     case RewardNormalization::none: break;
