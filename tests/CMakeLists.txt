@@ -2,8 +2,14 @@ find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
 # One executable per include/ folder; its sources mirror include/kspin/<folder>/.
-add_executable(kspin_core_tests
-  main.cpp
+function(kspin_test_executable folder)
+  add_executable(kspin_${folder}_tests main.cpp ${ARGN})
+  target_include_directories(kspin_${folder}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(kspin_${folder}_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
+  catch_discover_tests(kspin_${folder}_tests TEST_PREFIX "${folder}: ")
+endfunction()
+
+kspin_test_executable(core
   core/test_error.cpp
   core/test_transfer.cpp
   core/test_graph.cpp
@@ -16,10 +22,16 @@ add_executable(kspin_core_tests
   core/test_estimator.cpp
   core/test_optimize.cpp
   core/test_finite_difference.cpp
-  core/test_paper_example.cpp)
-target_include_directories(kspin_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(kspin_core_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
-catch_discover_tests(kspin_core_tests TEST_PREFIX "core: ")
+  core/test_paper_example.cpp
+  core/test_random.cpp)
+
+kspin_test_executable(maxcut
+  maxcut/test_graph_io.cpp
+  maxcut/test_cut.cpp
+  maxcut/test_search.cpp
+  maxcut/test_replica.cpp
+  maxcut/test_solver.cpp
+  maxcut/test_reduction.cpp)
 
 # Replaces global operator new and makes Eigen throw on heap allocation: its own executable.
 add_executable(kspin_core_allocation_tests main.cpp core/test_allocations.cpp)
@@ -62,6 +74,45 @@ if(KSPIN_BUILD_EXAMPLES)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_matches.cmake)
 endif()
 
+# The Max-Cut command line on the embedded Petersen graph (its maximum cut is 12).
+if(KSPIN_BUILD_EXAMPLES)
+  set(MAXCUT_DATA ${CMAKE_CURRENT_SOURCE_DIR}/maxcut/data)
+  function(kspin_cli_test name code regex)
+    cmake_parse_arguments(ARG "" "THEN_REGEX" "COMMAND;THEN" ${ARGN})
+    string(REPLACE ";" "\\;" command_list "${ARG_COMMAND}")
+    string(REPLACE ";" "\\;" then_list "${ARG_THEN}")
+    add_test(NAME "${name}" COMMAND ${CMAKE_COMMAND} -DCOMMAND=${command_list} -DEXPECT_CODE=${code}
+             -DEXPECT_REGEX=${regex} -DTHEN=${then_list} -DTHEN_REGEX=${ARG_THEN_REGEX}
+             -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect.cmake)
+  endfunction()
+  kspin_cli_test("maxcut-cli: solves the Petersen graph with --json" 0
+    "\\{\"instance\": \"petersen\", \"n\": 10, \"m\": 15, \"cut\": 12, \"time_s\": [0-9.e-]+, .*\"seed\": 7"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --json --seed 7 --time-limit 5 --move-limit 2000)
+  kspin_cli_test("maxcut-cli: prints progress then the final cut" 0
+    "best cut [0-9]+ at [0-9.]+ s\n.*cut 12 \\(best found at"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --time-limit 5 --move-limit 2000)
+  kspin_cli_test("maxcut-cli: reads a 0-based edge list" 0 "cut 12 "
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen-edges0.txt --format edges0 --time-limit 5
+            --move-limit 2000 --threads 2)
+  kspin_cli_test("maxcut-cli: --solution then --evaluate recounts the same cut" 0 "cut 12 "
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --time-limit 5 --move-limit 2000
+            --solution ${CMAKE_CURRENT_BINARY_DIR}/petersen.partition
+    THEN $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --evaluate ${CMAKE_CURRENT_BINARY_DIR}/petersen.partition
+    THEN_REGEX "^cut 12\n$")
+  kspin_cli_test("maxcut-cli: the ablations run" 0 "cut 12 .*; 4 trials, 0 tabu moves"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --polish none --replicas 1 --trial-limit 1)
+  kspin_cli_test("maxcut-cli: a malformed file names its line" 2
+    "kspin-maxcut: kspin: [^\n]*malformed.txt:4: vertex id 'x' is not an integer"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/malformed.txt)
+  kspin_cli_test("maxcut-cli: a partition of the wrong size is rejected" 2
+    "short.partition: has 3 spins, the graph has 10 vertices"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --evaluate ${MAXCUT_DATA}/short.partition)
+  kspin_cli_test("maxcut-cli: rejects a bad argument" 2 "kspin-maxcut: --threads must lie in \\[1, 1024\\], got 0"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --threads 0)
+  kspin_cli_test("maxcut-cli: rejects a missing file" 2 "kspin-maxcut: kspin: /nonexistent.txt: cannot open"
+    COMMAND $<TARGET_FILE:kspin-maxcut> /nonexistent.txt)
+endif()
+
 # Packaging: install this build into a scratch prefix, then configure, build and run a project
 # outside the tree that finds it with find_package(kspin).
 if(KSPIN_INSTALL)
@@ -77,8 +128,7 @@ add_test(NAME "package: add_subdirectory(kspin) in a parent project"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check.cmake)
 
 # ---------------------------------------------------------------- kspin::rl (include/kspin/rl/)
-add_executable(kspin_rl_tests
-  main.cpp
+kspin_test_executable(rl
   rl/test_random.cpp
   rl/nn/test_mlp.cpp
   rl/nn/test_adam.cpp
@@ -93,24 +143,21 @@ add_executable(kspin_rl_tests
   rl/hterm/test_h_gradient.cpp
   rl/train/test_gae.cpp
   rl/train/test_running_stats.cpp)
-target_include_directories(kspin_rl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(kspin_rl_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
-catch_discover_tests(kspin_rl_tests TEST_PREFIX "rl: ")
 
 add_executable(kspin_rl_allocation_tests main.cpp rl/test_allocations.cpp)
 target_include_directories(kspin_rl_allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kspin_rl_allocation_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
 catch_discover_tests(kspin_rl_allocation_tests TEST_PREFIX "rl: ")
+
 if(KSPIN_BUILD_EXAMPLES)
-  add_test(NAME "rl: kspin-rl toy shortest-path with and without H" COMMAND kspin-rl toy --problem shortest-path --json)
-  set_tests_properties("rl: kspin-rl toy shortest-path with and without H" PROPERTIES
-    PASS_REGULAR_EXPRESSION "\"problem\": \"shortest-path\", \"gamma\": 1, \"initial_values\": 12, \"without_h\": {\"terminal_fraction\": 0.416667}, \"with_h\": {\"terminal_fraction\": 0.583333}, \"with_paper_h\": {\"terminal_fraction\": 1.000000}}")
-  add_test(NAME "rl: kspin-rl rejects a bad gamma" COMMAND kspin-rl toy --problem blackmailer --gamma 1.5)
-  set_tests_properties("rl: kspin-rl rejects a bad gamma" PROPERTIES
-    PASS_REGULAR_EXPRESSION "kspin-rl: --gamma must be a number in \\(0, 1\\], got '1.5'")
-  add_test(NAME "rl: kspin-rl rejects an unknown command" COMMAND kspin-rl train)
-  set_tests_properties("rl: kspin-rl rejects an unknown command" PROPERTIES
-    PASS_REGULAR_EXPRESSION "kspin-rl: unknown command 'train'")
+  kspin_cli_test("rl-cli: kspin-rl toy shortest-path with and without H" 0
+    "\"problem\": \"shortest-path\", \"gamma\": 1, \"initial_values\": 12, \"without_h\": {\"terminal_fraction\": 0.416667}, \"with_h\": {\"terminal_fraction\": 0.583333}, \"with_paper_h\": {\"terminal_fraction\": 1.000000}}"
+    COMMAND $<TARGET_FILE:kspin-rl> toy --problem shortest-path --json)
+  kspin_cli_test("rl-cli: kspin-rl rejects a bad gamma" 2
+    "kspin-rl: --gamma must be a number in \\(0, 1\\], got '1.5'"
+    COMMAND $<TARGET_FILE:kspin-rl> toy --problem blackmailer --gamma 1.5)
+  kspin_cli_test("rl-cli: kspin-rl rejects an unknown command" 2 "kspin-rl: unknown command 'train'"
+    COMMAND $<TARGET_FILE:kspin-rl> train)
 endif()
 kspin_compile_fail_test(environment_without_step environment_without_step.cpp
   "an environment needs .StepResult step")

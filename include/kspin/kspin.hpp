@@ -2,4 +2,5 @@
 #pragma once
 
 #include "kspin/core/core.hpp"
+#include "kspin/maxcut/maxcut.hpp"
 #include "kspin/rl/rl.hpp"
