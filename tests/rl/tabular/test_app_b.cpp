@@ -281,9 +281,8 @@ TEST_CASE("Q-learning on the blackmailer follows value iteration's picture", "[r
   p.h_term.mode = HTermMode::paper_divergent;
   const QLearningResult high_h = q_learning(mdp, 20.0, p);
   CHECK(mdp.action_values[static_cast<std::size_t>(high_h.policy[1])] == 1.0);
-  p.h_term.mode = HTermMode::none;
-  const QLearningResult high = q_learning(mdp, 20.0, p);
-  CHECK(mdp.action_values[static_cast<std::size_t>(high.policy[1])] < 1.0);  // still exploiting the optimism
+  // Without H at gamma = 1 every demand has Q*(1, a) = 1: sampled Q-learning ends among tied
+  // actions, so which one it picks from Q0 = 20 depends on the seed and is not asserted.
 }
 
 TEST_CASE("bad tabular input is rejected", "[rl][tabular]") {
