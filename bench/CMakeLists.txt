@@ -7,3 +7,5 @@ target_link_libraries(kspin_bench PRIVATE kspin::kspin kspin_warnings benchmark:
 find_package(NLopt REQUIRED)
 add_executable(mimo_table mimo_table.cpp)
 target_link_libraries(mimo_table PRIVATE kspin::kspin kspin_warnings NLopt::nlopt)
+add_executable(kspin_rl_bench rl_bench.cpp)
+target_link_libraries(kspin_rl_bench PRIVATE kspin::kspin kspin_warnings benchmark::benchmark)

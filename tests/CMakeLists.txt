@@ -182,3 +182,37 @@ if(KSPIN_BUILD_EXAMPLES)
                        "is for N = 3, M = 3, not N = 4, M = 4")
   set_tests_properties("mimo: kspin-mimo rejects a model for another size" PROPERTIES FIXTURES_REQUIRED mimo_model)
 endif()
+# ---------------------------------------------------------------- kspin::rl (include/kspin/rl/)
+kspin_test_executable(rl
+  rl/test_random.cpp
+  rl/nn/test_mlp.cpp
+  rl/nn/test_adam.cpp
+  rl/nn/test_serialize.cpp
+  rl/policy/test_gaussian.cpp
+  rl/policy/test_deterministic.cpp
+  rl/env/test_environment.cpp
+  rl/env/test_classic_control.cpp
+  rl/env/test_toy_mdps.cpp
+  rl/tabular/test_app_b.cpp
+  rl/hterm/test_segment_buffer.cpp
+  rl/hterm/test_h_gradient.cpp
+  rl/train/test_gae.cpp
+  rl/train/test_running_stats.cpp)
+
+add_executable(kspin_rl_allocation_tests main.cpp rl/test_allocations.cpp)
+target_include_directories(kspin_rl_allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kspin_rl_allocation_tests PRIVATE kspin::kspin kspin_warnings Catch2::Catch2)
+catch_discover_tests(kspin_rl_allocation_tests TEST_PREFIX "rl: ")
+
+if(KSPIN_BUILD_EXAMPLES)
+  kspin_cli_test("rl-cli: kspin-rl toy shortest-path with and without H" 0
+    "\"problem\": \"shortest-path\", \"gamma\": 1, \"initial_values\": 12, \"without_h\": {\"terminal_fraction\": 0.416667}, \"with_h\": {\"terminal_fraction\": 0.583333}, \"with_paper_h\": {\"terminal_fraction\": 1.000000}}"
+    COMMAND $<TARGET_FILE:kspin-rl> toy --problem shortest-path --json)
+  kspin_cli_test("rl-cli: kspin-rl rejects a bad gamma" 2
+    "kspin-rl: --gamma must be a number in \\(0, 1\\], got '1.5'"
+    COMMAND $<TARGET_FILE:kspin-rl> toy --problem blackmailer --gamma 1.5)
+  kspin_cli_test("rl-cli: kspin-rl rejects an unknown command" 2 "kspin-rl: unknown command 'train'"
+    COMMAND $<TARGET_FILE:kspin-rl> train)
+endif()
+kspin_compile_fail_test(environment_without_step environment_without_step.cpp
+  "an environment needs .StepResult step")

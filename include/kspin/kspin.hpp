@@ -4,3 +4,4 @@
 #include "kspin/core/core.hpp"
 #include "kspin/maxcut/maxcut.hpp"
 #include "kspin/mimo/mimo.hpp"
+#include "kspin/rl/rl.hpp"
