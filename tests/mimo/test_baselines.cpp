@@ -13,7 +13,7 @@ TEST_CASE("MRT ZF MMSE give every user P / M", "[mimo][baselines]") {
     REQUIRE(w.rows() == 6);
     REQUIRE(w.cols() == 4);
     for (Index m = 0; m < 4; ++m) CHECK(w.col(m).squaredNorm() == Approx(budget.power / 4.0));
-    CHECK(transmit_power(w) <= budget.power * (1.0 + 1e-12));
+    CHECK(transmit_power(w) <= budget.power);
   }
   // MRT points each user's beam along its own channel.
   const ComplexMatrix mrt = mrt_beamformer(s, budget);
@@ -35,6 +35,7 @@ TEST_CASE("ZF and ZF-WF null the interference", "[mimo][baselines]") {
       }
       CHECK(worst < 1e-9);
       CHECK(transmit_power(w) == Approx(budget.power));
+      CHECK(transmit_power(w) <= budget.power);
     }
     // Water-filling is the best power split over the ZF directions.
     CHECK(sum_rate(s, zf_water_filling_beamformer(s, budget)) >= sum_rate(s, zf_beamformer(s, budget)) - 1e-12);

@@ -25,13 +25,15 @@ inline void require_problem(ConstMatrixRef<Complex> channel, const LinkBudget& b
   budget.validate();
 }
 
-// Scales every nonzero column to |w_m|^2 = P / M (a zero column, from a zero channel, stays zero).
+// Scales every nonzero column to |w_m|^2 = P / M (a zero column, from a zero channel, stays
+// zero), and the total onto the budget should rounding leave it a step above P.
 inline void equal_power_columns(MatrixRef<Complex> directions, double power) {
   const double per_user = power / static_cast<double>(directions.cols());
   for (Index m = 0; m < directions.cols(); ++m) {
     const double norm = directions.col(m).norm();
     if (norm > 0.0) directions.col(m) *= std::sqrt(per_user) / norm;
   }
+  fit_to_budget(directions, power);
 }
 
 // S (S^H S + regularization I)^{-1}; throws when the Gram matrix is singular.
@@ -121,6 +123,7 @@ inline ComplexMatrix zf_water_filling_beamformer(ConstMatrixRef<Complex> channel
   for (Index m = 0; m < w.cols(); ++m) noise_levels[m] = budget.noise_variance * w.col(m).squaredNorm();
   const Vector<double> powers = water_filling(noise_levels, budget.power);
   for (Index m = 0; m < w.cols(); ++m) w.col(m) *= std::sqrt(powers[m]) / w.col(m).norm();
+  fit_to_budget(w, budget.power);
   return w;
 }
 
