@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <string_view>
 #include <thread>
@@ -155,8 +156,7 @@ void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutS
     }
   };
 
-  const Rng seeds = Rng::stream(p.seed, static_cast<std::uint64_t>(worker));
-  Rng seed_source = seeds;
+  Rng seed_source = Rng::stream(p.seed, static_cast<std::uint64_t>(worker));
   std::unique_ptr<ReplicaRelaxation> relaxation;
   if (p.start == StartKind::kspin) relaxation = std::make_unique<ReplicaRelaxation>(graph, p.relaxation);
   CutState state(adjacency);
