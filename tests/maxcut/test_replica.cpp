@@ -61,6 +61,30 @@ TEST_CASE("the relaxed replicas alone cut an even cycle completely", "[maxcut][r
   }
 }
 
+TEST_CASE("a stop predicate ends the relaxation early and still rounds every replica", "[maxcut][replica]") {
+  const Graph graph = testing::random_graph(30, 0.2, 4, testing::Weights::unit);
+  ReplicaRelaxationParameters p;
+  p.replicas = 3;
+  p.batch = 2;
+  p.steps = 50;
+  ReplicaRelaxation relaxation(graph, p);
+  std::vector<Spins> full, stopped;
+  int asked = 0;
+  relaxation.run(5, full, [&] { return ++asked > 1000; });
+  CHECK(asked == 51);  // asked at every point Adam evaluates (50 steps, then the end point)
+  asked = 0;
+  relaxation.run(5, stopped, [&] { return ++asked >= 3; });
+  CHECK(asked == 3);  // stopped after two steps
+  REQUIRE(stopped.size() == 6);
+  for (const Spins& spins : stopped) {
+    REQUIRE(spins.size() == 30);
+    for (const auto s : spins) REQUIRE((s == 1 || s == -1));
+  }
+  std::vector<Spins> again;
+  relaxation.run(5, again, [] { return false; });
+  CHECK(again == full);  // a predicate that never fires changes nothing
+}
+
 TEST_CASE("ReplicaRelaxationParameters::validate names the field", "[maxcut][replica]") {
   ReplicaRelaxationParameters p;
   p.replicas = 0;

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <limits>
 #include <memory>
 #include <utility>
@@ -134,6 +135,14 @@ class ReplicaRelaxation {
   // at b K + k). Returns the final energy of Eq. 15 summed over the batch (without the entropy
   // term).
   double run(std::uint64_t seed, std::vector<Spins>& rounded) {
+    return run(seed, rounded, [] { return false; });
+  }
+
+  // As above, but `should_stop()` is asked at every point Adam evaluates; when it says true the
+  // relaxation ends there and the current replicas are rounded (an anytime solver's deadline).
+  template <class ShouldStop>
+    requires std::predicate<ShouldStop&>
+  double run(std::uint64_t seed, std::vector<Spins>& rounded, ShouldStop&& should_stop) {
     const Index rows = problem_.hamiltonian().size();
     const Index n = rows / parameters_.batch;
     const Index k_count = parameters_.replicas;
@@ -149,7 +158,8 @@ class ReplicaRelaxation {
     AdamParameters adam;
     adam.learning_rate = parameters_.learning_rate;
     adam.max_iterations = steps;
-    Adam(adam).optimize(problem_, theta_, schedule);
+    StopWhen<std::remove_reference_t<ShouldStop>> deadline{&should_stop};
+    Adam(adam).optimize(problem_, theta_, schedule, deadline);
     *temperature_ = 0;
     const double energy = problem_.evaluate(theta_);
     rounded.resize(static_cast<std::size_t>(parameters_.batch * k_count));
@@ -163,6 +173,11 @@ class ReplicaRelaxation {
   }
 
  private:
+  template <class Predicate> struct StopWhen {
+    Predicate* predicate;
+    template <class X> bool on_step(const StepInfo<X>&) { return (*predicate)(); }
+  };
+
   struct AnnealingSchedule {
     double* temperature;
     double initial, final;

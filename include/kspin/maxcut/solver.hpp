@@ -172,7 +172,7 @@ void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutS
     start_cut = -std::numeric_limits<double>::infinity();
     const std::uint64_t trial_seed = seed_source();
     if (relaxation) {
-      relaxation->run(trial_seed, rounded);
+      relaxation->run(trial_seed, rounded, out_of_time);
     } else {
       Rng rng(trial_seed);
       rounded.resize(static_cast<std::size_t>(p.relaxation.batch * p.relaxation.replicas));
