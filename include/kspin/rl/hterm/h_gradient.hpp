@@ -85,33 +85,47 @@ inline Vector<double> h_term_log_prob_weights(const Matrix<double>& rewards, con
 }
 }  // namespace detail
 
-// ADDS lambda grad H^ (Eq. 5) for a Gaussian policy into `gradient`.
-inline void accumulate_h_term_gradient(const GaussianPolicy<double>& policy, GaussianPolicyWorkspace<double>& ws,
-                                       const SegmentBatch& batch, const HTermParameters& parameters,
-                                       GaussianPolicyGradient<double>& gradient) {
+// ADDS lambda grad H^ (Eq. 5) for a Gaussian policy into `gradient`. The weights of Eq. 5 are
+// formed in double; a float policy receives the batch and the weights rounded to float.
+template <class S>
+void accumulate_h_term_gradient(const GaussianPolicy<S>& policy, GaussianPolicyWorkspace<S>& ws,
+                                const SegmentBatch& batch, const HTermParameters& parameters,
+                                GaussianPolicyGradient<S>& gradient) {
   parameters.validate();
-  const Eigen::Ref<const Matrix<double>> mean = policy_mean(policy, ws, batch.observations);
+  const Matrix<S> observations = batch.observations.template cast<S>();
+  const Matrix<S> actions = batch.actions.template cast<S>();
+  const Eigen::Ref<const Matrix<S>> mean = policy_mean(policy, ws, observations);
   Vector<double> current(batch.rewards.size());
-  if (parameters.correction != OffPolicyCorrection::none) diagonal_gaussian_log_prob(mean, policy.log_std, batch.actions, current);
-  const Vector<double> weights =
-      detail::h_term_log_prob_weights(corrected_segment_rewards(batch, parameters, current), parameters);
-  accumulate_log_prob_gradient(policy, ws, batch.actions, weights, gradient);
+  if (parameters.correction != OffPolicyCorrection::none) {
+    Vector<S> log_probs(batch.rewards.size());
+    diagonal_gaussian_log_prob(mean, policy.log_std, actions, log_probs);
+    current = log_probs.template cast<double>();
+  }
+  const Vector<S> weights =
+      detail::h_term_log_prob_weights(corrected_segment_rewards(batch, parameters, current), parameters).template cast<S>();
+  accumulate_log_prob_gradient(policy, ws, actions, weights, gradient);
 }
 
 // ADDS lambda grad H^ for a deterministic actor with Eq. 29's pi~_{theta, delta} into `gradient`.
-inline void accumulate_h_term_gradient(const DeterministicActor<double>& actor, DeterministicActorWorkspace<double>& ws,
-                                       const SegmentBatch& batch, const HTermParameters& parameters,
-                                       OutVector<double> gradient) {
+template <class S>
+void accumulate_h_term_gradient(const DeterministicActor<S>& actor, DeterministicActorWorkspace<S>& ws,
+                                const SegmentBatch& batch, const HTermParameters& parameters,
+                                OutVector<S> gradient) {
   parameters.validate();
-  const Eigen::Ref<const Matrix<double>> mean = actor_actions(actor, ws, batch.observations);
+  const Matrix<S> observations = batch.observations.template cast<S>();
+  const Matrix<S> actions = batch.actions.template cast<S>();
+  const Eigen::Ref<const Matrix<S>> mean = actor_actions(actor, ws, observations);
   Vector<double> current(batch.rewards.size());
-  if (parameters.correction != OffPolicyCorrection::none)
-    diagonal_gaussian_log_prob(mean, Vector<double>::Constant(mean.rows(), std::log(parameters.delta)), batch.actions,
-                               current);
-  const Vector<double> weights =
-      detail::h_term_log_prob_weights(corrected_segment_rewards(batch, parameters, current), parameters);
-  Matrix<double> d_mean(mean.rows(), mean.cols());
-  fixed_std_log_prob_mean_gradient(mean, parameters.delta, batch.actions, weights, d_mean);
+  if (parameters.correction != OffPolicyCorrection::none) {
+    Vector<S> log_probs(batch.rewards.size());
+    diagonal_gaussian_log_prob(mean, Vector<S>::Constant(mean.rows(), static_cast<S>(std::log(parameters.delta))), actions,
+                               log_probs);
+    current = log_probs.template cast<double>();
+  }
+  const Vector<S> weights =
+      detail::h_term_log_prob_weights(corrected_segment_rewards(batch, parameters, current), parameters).template cast<S>();
+  Matrix<S> d_mean(mean.rows(), mean.cols());
+  fixed_std_log_prob_mean_gradient(mean, parameters.delta, actions, weights, d_mean);
   accumulate_actor_gradient(actor, ws, d_mean, gradient);
 }
 
