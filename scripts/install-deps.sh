@@ -2,7 +2,8 @@
 # Installs the Debian packages kspin needs to build, test and benchmark (Debian 12).
 # Run it as root, or as a user who may use sudo.
 set -euo pipefail
-packages=(cmake g++ make libeigen3-dev catch2 libbenchmark-dev libnlopt-dev)
+# gnuplot-nox: the RL plot script (scripts/plot_returns.sh) renders PNGs with it.
+packages=(cmake g++ make libeigen3-dev catch2 libbenchmark-dev libnlopt-dev gnuplot-nox)
 sudo=""
 if [ "$(id -u)" -ne 0 ]; then
   if ! command -v sudo >/dev/null 2>&1; then

@@ -6,14 +6,29 @@
 //       initial value the fraction of live states where the final policy terminates at once, and
 //       with --json one final line {"problem", "gamma", "without_h": {"terminal_fraction"}, ...}
 //       where terminal_fraction averages over the sweep.
-// Bad arguments: a message on stderr and exit code 2.
+//
+//   kspin-rl train --env {pendulum,mountaincar} --algo {ppo,ppo+h,ddpg,ddpg+h} --steps N --seeds S
+//                  [--threads T] [--config FILE] [--out DIR] [--first-seed K] [--checkpoint-every S] [--json]
+//       Trains S seeds (K, K + 1, ...) for N environment steps each (kspin/rl/algo/runner.hpp),
+//       evaluating the deterministic policy on >= 10 episodes along the way; prints progress on
+//       stderr and a summary over seeds (mean, std, IQM, 95% bootstrap CI of the final returns).
+//       --config reads `key = value` hyperparameters (bench/configs/); --out writes per-seed CSVs,
+//       checkpoints, curve.csv and summary.json, and a rerun with the same --out resumes.
+// Bad arguments: a message on stderr and exit code 2; a failure while running (e.g. an output
+// directory that cannot be written): a message and exit code 1.
 #include <kspin/kspin.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace {
@@ -24,7 +39,18 @@ const char* const usage =
     "usage: kspin-rl toy --problem {shortest-path,blackmailer,optimal-stopping} [--gamma G] [--json]\n"
     "  --problem P  the App. B MDP\n"
     "  --gamma G    discount in (0, 1] (default 1: Fig. 3; < 1: Fig. 4)\n"
-    "  --json       print one JSON line at the end\n";
+    "  --json       print one JSON line at the end\n"
+    "       kspin-rl train --env {pendulum,mountaincar} --algo {ppo,ppo+h,ddpg,ddpg+h} --steps N --seeds S\n"
+    "                      [--threads T] [--config FILE] [--out DIR] [--first-seed K] [--checkpoint-every S]\n"
+    "                      [--json]\n"
+    "  --steps N       environment steps per seed (or `steps = N` in the config)\n"
+    "  --seeds S       number of seeds\n"
+    "  --threads T     seeds trained at once (default 1)\n"
+    "  --config FILE   `key = value` hyperparameters, e.g. bench/configs/pendulum-ppo.cfg\n"
+    "  --out DIR       CSV logs, checkpoints, curve.csv, summary.json; rerunning resumes\n"
+    "  --first-seed K  seeds K, K + 1, ... (default 1)\n"
+    "  --checkpoint-every S  seconds between checkpoints with --out (default 30; 0: every iteration)\n"
+    "  --json          print one JSON line at the end\n";
 
 struct ToyOptions {
   std::string problem;
@@ -99,6 +125,168 @@ int run_toy(const ToyOptions& options) {
   return 0;
 }
 
+// ---------------------------------------------------------------- train
+struct TrainOptions {
+  std::string env, algo, config, out;
+  kspin::Index steps = 0, seeds = 0, threads = 1, first_seed = 1;
+  double checkpoint_every_s = 30;
+  bool json = false;
+};
+
+kspin::Index parse_count(const std::string& flag, const std::string& text, kspin::Index low) {
+  kspin::Index value = 0;
+  if (!rl::parse_config_value(text, value) || value < low)
+    throw std::invalid_argument(flag + " must be an integer >= " + std::to_string(low) + ", got '" + text + "'");
+  return value;
+}
+
+TrainOptions parse_train(int argc, char** argv) {
+  TrainOptions o;
+  for (int i = 2; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--json") {
+      o.json = true;
+      continue;
+    }
+    if (flag != "--env" && flag != "--algo" && flag != "--steps" && flag != "--seeds" && flag != "--threads" &&
+        flag != "--config" && flag != "--out" && flag != "--first-seed" && flag != "--checkpoint-every")
+      throw std::invalid_argument("unknown option: " + flag);
+    if (i + 1 >= argc) throw std::invalid_argument(flag + " needs a value");
+    const std::string value = argv[++i];
+    if (flag == "--env") {
+      if (value != "pendulum" && value != "mountaincar")
+        throw std::invalid_argument("--env must be pendulum or mountaincar, got '" + value + "'");
+      o.env = value;
+    } else if (flag == "--algo") {
+      if (value != "ppo" && value != "ppo+h" && value != "ddpg" && value != "ddpg+h")
+        throw std::invalid_argument("--algo must be ppo, ppo+h, ddpg or ddpg+h, got '" + value + "'");
+      o.algo = value;
+    } else if (flag == "--steps") {
+      o.steps = parse_count(flag, value, 1);
+    } else if (flag == "--seeds") {
+      o.seeds = parse_count(flag, value, 1);
+    } else if (flag == "--threads") {
+      o.threads = parse_count(flag, value, 1);
+    } else if (flag == "--first-seed") {
+      o.first_seed = parse_count(flag, value, 0);
+    } else if (flag == "--checkpoint-every") {
+      if (!rl::parse_config_value(value, o.checkpoint_every_s) || o.checkpoint_every_s < 0)
+        throw std::invalid_argument("--checkpoint-every must be a number of seconds >= 0, got '" + value + "'");
+    } else if (flag == "--config") {
+      o.config = value;
+    } else {
+      o.out = value;
+    }
+  }
+  if (o.env.empty()) throw std::invalid_argument("train needs --env");
+  if (o.algo.empty()) throw std::invalid_argument("train needs --algo");
+  if (o.seeds == 0) throw std::invalid_argument("train needs --seeds");
+  return o;
+}
+
+bool is_run_key(std::string_view key) {
+  rl::RunParameters run;
+  bool found = false;
+  visit_fields(run, [&](const char* name, auto&) { found = found || key == name; });
+  return found;
+}
+
+std::string json_number(double value) {
+  if (!std::isfinite(value)) return "null";
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
+}
+
+// make(parameters, seed) builds one seed's trainer from the final parameters.
+template <class Env, class Parameters, class Make>
+int train_with(const TrainOptions& o, const Env& env, Parameters parameters, const rl::ConfigFile& file, Make&& make) {
+  rl::RunParameters run;
+  rl::apply_config(run, file, [](std::string_view key) { return !is_run_key(key); });
+  rl::apply_config(parameters, file, is_run_key);
+  const bool with_h = o.algo.ends_with("+h");
+  for (const rl::ConfigEntry& e : file.entries)
+    if (e.key == "use_h_term" && (e.value == "true") != with_h)
+      throw std::invalid_argument(file.source + ":" + std::to_string(e.line) + ": use_h_term = " + e.value +
+                                  " contradicts --algo " + o.algo);
+  parameters.use_h_term = with_h;
+  if (o.steps > 0) run.steps = o.steps;
+  if (o.steps == 0 && std::none_of(file.entries.begin(), file.entries.end(),
+                                   [](const rl::ConfigEntry& e) { return e.key == "steps"; }))
+    throw std::invalid_argument("train needs --steps (or `steps = N` in the config)");
+  run.seeds = o.seeds;
+  run.threads = o.threads;
+  run.first_seed = o.first_seed;
+  run.checkpoint_interval_s = o.checkpoint_every_s;
+  parameters.total_steps = run.steps;
+  parameters.validate();
+  run.validate();
+  const std::string env_name = rl::spec(env).name;
+  const std::string kind = o.algo + " " + env_name;
+  std::string config_text = "# kspin-rl train: the configuration of this output directory\nenv = " + env_name +
+                            "\nalgo = " + o.algo + "\n" + rl::format_config(run) + rl::format_config(parameters);
+  std::fprintf(stderr, "kspin-rl train: %s on %s, %lld steps x %lld seeds, %lld thread(s)\n", o.algo.c_str(),
+               env_name.c_str(), static_cast<long long>(run.steps), static_cast<long long>(run.seeds),
+               static_cast<long long>(run.threads));
+  const auto progress = [&](const rl::RunProgress& p) {
+    std::fprintf(stderr, "seed %llu: evaluation %lld/%lld at %lld steps: return %.2f +- %.2f (%.1f s)\n",
+                 static_cast<unsigned long long>(p.seed), static_cast<long long>(p.evaluation),
+                 static_cast<long long>(run.evaluations), static_cast<long long>(p.environment_steps),
+                 p.record.mean_return, p.record.std_return, p.seconds);
+  };
+  const auto make_trainer = [&](std::uint64_t seed) { return make(parameters, seed); };
+  const std::vector<rl::SeedResult> results =
+      rl::run_seeds(make_trainer, env, run, kind, config_text, std::filesystem::path(o.out), progress);
+  std::vector<double> finals;
+  double seconds = 0, goal = 0;
+  kspin::Index reaching = 0;  // seeds whose deterministic policy ends at the goal in >= half the episodes
+  for (const rl::SeedResult& r : results) {
+    if (r.resumed) std::fprintf(stderr, "seed %llu: continued from %s\n", static_cast<unsigned long long>(r.seed), o.out.c_str());
+    finals.push_back(r.final_evaluation.mean_return);
+    seconds += r.seconds;
+    goal += r.final_evaluation.goal_fraction;
+    reaching += r.final_evaluation.goal_fraction >= 0.5;
+  }
+  const rl::SampleSummary s = rl::summarize(finals, 12345);
+  const double n = static_cast<double>(results.size());
+  std::printf("%s on %s: final return over %zu seeds: mean %.2f, std %.2f, IQM %.2f, 95%% CI [%.2f, %.2f]; "
+              "%.2f s per seed\n",
+              o.algo.c_str(), env_name.c_str(), results.size(), s.mean, s.std, s.iqm, s.ci95_low, s.ci95_high, seconds / n);
+  std::ostringstream json;
+  json << "{\"env\": \"" << o.env << "\", \"algo\": \"" << o.algo << "\", \"steps\": " << run.steps
+       << ", \"seeds\": " << results.size() << ", \"first_seed\": " << run.first_seed << ", \"final_returns\": [";
+  for (std::size_t i = 0; i < finals.size(); ++i) json << (i ? ", " : "") << json_number(finals[i]);
+  json << "], \"mean\": " << json_number(s.mean) << ", \"std\": " << json_number(s.std)
+       << ", \"variance\": " << json_number(s.variance) << ", \"iqm\": " << json_number(s.iqm) << ", \"ci95\": ["
+       << json_number(s.ci95_low) << ", " << json_number(s.ci95_high) << "], \"goal_fraction\": " << json_number(goal / n)
+       << ", \"seeds_reaching_goal\": " << reaching
+       << ", \"evaluation_episodes\": " << run.evaluation_episodes << ", \"seconds_per_seed\": " << json_number(seconds / n)
+       << "}";
+  if (!o.out.empty()) {
+    rl::write_curve_csv(results, std::filesystem::path(o.out) / "curve.csv");
+    std::ofstream(std::filesystem::path(o.out) / "summary.json") << json.str() << '\n';
+  }
+  if (o.json) std::printf("%s\n", json.str().c_str());
+  return 0;
+}
+
+template <class Env> int train_on(const TrainOptions& o, const Env& env, const rl::ConfigFile& file) {
+  if (o.algo == "ppo" || o.algo == "ppo+h") {
+    return train_with(o, env, rl::PpoParameters{}, file, [&](const rl::PpoParameters& p, std::uint64_t seed) {
+      return rl::make_ppo_trainer<float>(env, p, seed);
+    });
+  }
+  throw std::invalid_argument("--algo " + o.algo + " is not built yet");
+}
+
+int run_train(const TrainOptions& o) {
+  rl::ConfigFile file{"(no config)", {}};
+  if (!o.config.empty()) file = rl::read_config(o.config);
+  if (o.env == "pendulum") return train_on(o, rl::PendulumParameters{}, file);
+  return train_on(o, rl::MountainCarContinuousParameters{}, file);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -110,9 +298,15 @@ int main(int argc, char** argv) {
     if (argc < 2) throw std::invalid_argument("missing command");
     const std::string command = argv[1];
     if (command == "toy") return run_toy(parse_toy(argc, argv));
-    throw std::invalid_argument("unknown command '" + command + "' (this build has: toy)");
+    if (command == "train") return run_train(parse_train(argc, argv));
+    throw std::invalid_argument("unknown command '" + command + "' (commands: toy, train)");
   } catch (const std::invalid_argument& error) {
-    std::cerr << "kspin-rl: " << error.what() << '\n' << usage;
+    std::string_view message = error.what();
+    if (message.starts_with("kspin: ")) message.remove_prefix(7);  // the library's own prefix
+    std::cerr << "kspin-rl: " << message << '\n' << usage;
     return 2;
+  } catch (const std::exception& error) {  // e.g. an output directory that cannot be written
+    std::cerr << "kspin-rl: " << error.what() << '\n';
+    return 1;
   }
 }

@@ -1,5 +1,5 @@
 // kspin/rl/rl.hpp - reinforcement learning with the H-term (Sections 3-4, App. A-C): neural
-// networks, policies, environments and the tabular check of App. B.
+// networks, policies, environments, the tabular check of App. B, and the training algorithms.
 #pragma once
 
 #include "kspin/rl/common.hpp"
@@ -10,3 +10,4 @@
 #include "kspin/rl/tabular/tabular.hpp"
 #include "kspin/rl/hterm/hterm.hpp"
 #include "kspin/rl/train/train.hpp"
+#include "kspin/rl/algo/algo.hpp"

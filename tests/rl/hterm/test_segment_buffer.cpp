@@ -111,6 +111,10 @@ TEST_CASE("sampling is seeded and normalizes rewards as configured", "[rl][segme
   double variance = 0;
   for (double r : all) variance += (r - mean) * (r - mean) / static_cast<double>(all.size() - 1);
   CHECK((scaled.rewards - first.rewards / std::sqrt(variance)).norm() <= 1e-12);
+  buffer.parameters.reward_normalization = RewardNormalization::running_standardize;
+  Rng e(1);
+  sample_segments(buffer, 8, e, scaled);
+  CHECK((scaled.rewards - ((first.rewards.array() - mean) / std::sqrt(variance)).matrix()).norm() <= 1e-12);
 }
 
 TEST_CASE("bad segment buffer input is rejected", "[rl][segments]") {

@@ -164,7 +164,7 @@ inline constexpr std::pair<const char*, SegmentSelection> segment_selection_name
     {"most_recent", SegmentSelection::most_recent}, {"highest_return", SegmentSelection::highest_return}};
 inline constexpr std::pair<const char*, RewardNormalization> reward_normalization_names[] = {
     {"none", RewardNormalization::none}, {"min_max", RewardNormalization::min_max},
-    {"running_std", RewardNormalization::running_std}};
+    {"running_std", RewardNormalization::running_std}, {"running_standardize", RewardNormalization::running_standardize}};
 inline constexpr std::pair<const char*, OffPolicyCorrection> off_policy_correction_names[] = {
     {"none", OffPolicyCorrection::none}, {"clipped_importance", OffPolicyCorrection::clipped_importance}};
 }  // namespace detail
@@ -211,10 +211,11 @@ template <Configurable P> std::string config_keys(P& parameters) {
   return keys;
 }
 
-// Sets the fields the file names, then calls parameters.validate(). An entry whose key
-// `ignore(key)` accepts is skipped (a caller's own keys, e.g. the runner's).
+// Sets the fields the file names, then calls validate(); on any error `target` is left as it
+// was. An entry whose key `ignore(key)` accepts is skipped (a caller's own keys, e.g. the runner's).
 template <Configurable P, class Ignore>
-void apply_config(P& parameters, const ConfigFile& file, Ignore&& ignore) {
+void apply_config(P& target, const ConfigFile& file, Ignore&& ignore) {
+  P parameters = target;
   for (const ConfigEntry& entry : file.entries) {
     if (ignore(std::string_view(entry.key))) continue;
     const std::string where = file.source + ":" + std::to_string(entry.line);
@@ -235,6 +236,7 @@ void apply_config(P& parameters, const ConfigFile& file, Ignore&& ignore) {
     if (message.starts_with("kspin: ")) message.remove_prefix(7);
     detail::fail(file.source, message);
   }
+  target = std::move(parameters);
 }
 template <Configurable P> void apply_config(P& parameters, const ConfigFile& file) {
   apply_config(parameters, file, [](std::string_view) { return false; });

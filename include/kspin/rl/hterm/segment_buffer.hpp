@@ -12,7 +12,13 @@
 //                          (default K: disjoint segments; 1: every window).
 //   reward_normalization - applied to the rewards of a sampled batch: none (the paper's literal
 //                          Eq. 5), min-max over the buffer's rewards, or division by the running
-//                          standard deviation of every reward recorded (PPO's reward scaling).
+//                          standard deviation of every reward recorded (PPO's reward scaling), or
+//                          running_standardize: (R - running mean) / running std. Subtracting a
+//                          constant b from every reward changes H^ by b sum_k gamma^k, which does
+//                          not depend on the policy, so Eq. 5's expected gradient is unchanged:
+//                          a baseline that only removes variance (with all-negative rewards, as in
+//                          Pendulum, the plain estimator pushes the log-probability of every
+//                          sampled action down).
 // Every step also keeps the log-probability of its action under the policy that took it, for
 // the off-policy correction of kspin/rl/hterm/h_gradient.hpp.
 // Steps arrive per stream (one stream per environment copy) through record_step(); a sampled batch
@@ -31,7 +37,7 @@
 namespace kspin::rl {
 
 enum class SegmentSelection { most_recent, highest_return };
-enum class RewardNormalization { none, min_max, running_std };
+enum class RewardNormalization { none, min_max, running_std, running_standardize };
 
 struct SegmentBufferParameters {
   Index segment_length = 16;  // K (Table 4), >= 1
@@ -223,9 +229,12 @@ inline void sample_segments(const SegmentBuffer& buffer, Index count, Rng& rng, 
       }
       break;
     }
-    case RewardNormalization::running_std: {
+    case RewardNormalization::running_std:
+    case RewardNormalization::running_standardize: {
       const double variance = buffer.reward_count > 1 ? buffer.reward_m2 / (buffer.reward_count - 1) : 0.0;
       const double scale = std::sqrt(variance);
+      if (buffer.parameters.reward_normalization == RewardNormalization::running_standardize)
+        batch.rewards.array() -= buffer.reward_mean;
       if (scale > 0) batch.rewards /= scale;
       break;
     }

@@ -1,0 +1,152 @@
+// Tests for kspin/rl/algo/checkpoint.hpp and state_io.hpp: named, shape-checked records.
+#include "rl/algo/support.hpp"
+#include "support/helpers.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+using namespace kspin;
+using namespace kspin::rl;
+
+TEST_CASE("a checkpoint reads back every record bit for bit", "[rl][checkpoint]") {
+  testing::TemporaryDirectory dir("checkpoint_roundtrip");
+  const std::string path = (dir.path / "state.bin").string();
+  Matrix<double> m(2, 3);
+  m << 1, 2, 3, 4, 5, 0.1 + 0.2;
+  const Vector<float> v = Vector<float>::LinSpaced(5, -1.0f, 1.0f);
+  Rng rng(42);
+  rng();
+  const std::vector<Index> counts{3, 1, 4};
+  {
+    CheckpointWriter out(path, "test");
+    out.write("matrix", m);
+    out.write("vector", v);
+    out.write("real", 2.5);
+    out.write("count", std::int64_t{-7});
+    out.write("flag", true);
+    out.write_bytes("rng", rng);
+    out.write_bytes("counts", counts);
+    out.commit();
+  }
+  CHECK_FALSE(std::filesystem::exists(path + ".tmp"));
+  CheckpointReader in(path, "test");
+  Matrix<double> m2;
+  Vector<float> v2;
+  double real = 0;
+  std::int64_t count = 0;
+  bool flag = false;
+  Rng rng2(0);
+  std::vector<Index> counts2;
+  in.read("matrix", m2, 2, 3);
+  in.read("vector", v2, 5);
+  in.read("real", real);
+  in.read("count", count);
+  in.read("flag", flag);
+  in.read_bytes("rng", rng2);
+  in.read_bytes("counts", counts2, 3);
+  in.finish();
+  CHECK(m2 == m);
+  CHECK(v2 == v);
+  CHECK(real == 2.5);
+  CHECK(count == -7);
+  CHECK(flag);
+  CHECK(rng2() == rng());  // the stream continues where it was saved
+  CHECK(counts2 == counts);
+}
+
+TEST_CASE("a checkpoint of another kind, shape or length is refused", "[rl][checkpoint]") {
+  testing::TemporaryDirectory dir("checkpoint_refused");
+  const std::string path = (dir.path / "state.bin").string();
+  {
+    CheckpointWriter out(path, "ppo Pendulum-v1");
+    out.write("weights", Vector<double>::Ones(4).eval());
+    out.write("steps", std::int64_t{10});
+    out.commit();
+  }
+  REQUIRE_INVALID(CheckpointReader(path, "ddpg Pendulum-v1"), path, "not a checkpoint of this kind", "ppo Pendulum-v1");
+  Vector<double> w;
+  {
+    CheckpointReader in(path, "ppo Pendulum-v1");
+    REQUIRE_INVALID(in.read("weights", w, 5), "record 'weights' has shape 4 x 1", "expected 5 x 1", "another configuration");
+  }
+  {
+    CheckpointReader in(path, "ppo Pendulum-v1");
+    REQUIRE_INVALID(in.read("bias", w, 4), "expected record 'bias', found 'weights'");
+  }
+  {
+    CheckpointReader in(path, "ppo Pendulum-v1");
+    in.read("weights", w, 4);
+    REQUIRE_INVALID(in.finish(), "more records than this configuration reads");
+  }
+  {
+    CheckpointReader in(path, "ppo Pendulum-v1");
+    Vector<float> as_float;
+    REQUIRE_INVALID(in.read("weights", as_float, 4), "type");
+  }
+  // truncated files (a kill can not make one, but a disk can)
+  const std::uintmax_t size = std::filesystem::file_size(path);
+  for (const std::uintmax_t keep : {std::uintmax_t{5}, size / 2, size - 4}) {
+    std::filesystem::resize_file(path, keep);
+    REQUIRE_THROWS_AS(
+        [&] {
+          CheckpointReader in(path, "ppo Pendulum-v1");
+          std::int64_t steps = 0;
+          in.read("weights", w, 4);
+          in.read("steps", steps);
+          in.finish();
+        }(),
+        std::invalid_argument);
+  }
+  REQUIRE_INVALID(CheckpointReader((dir.path / "missing.bin").string(), "x"), "cannot open the checkpoint");
+}
+
+TEST_CASE("an unfinished checkpoint writer leaves no file", "[rl][checkpoint]") {
+  testing::TemporaryDirectory dir("checkpoint_unfinished");
+  const std::string path = (dir.path / "state.bin").string();
+  { CheckpointWriter out(path, "test"); out.write("x", 1.0); }  // destroyed without commit()
+  CHECK_FALSE(std::filesystem::exists(path));
+  CHECK_FALSE(std::filesystem::exists(path + ".tmp"));
+}
+
+TEST_CASE("state_io round-trips a segment buffer and a vector environment", "[rl][checkpoint]") {
+  testing::TemporaryDirectory dir("checkpoint_state_io");
+  const std::string path = (dir.path / "state.bin").string();
+  SegmentBufferParameters sp;
+  sp.segment_length = 3;
+  sp.capacity = 4;
+  SegmentBuffer buffer = make_segment_buffer(sp, 1, 1, 2);
+  VectorEnvironment<reach_target::Parameters> env = make_vector_environment(reach_target::Parameters{}, 2);
+  reset(env, 9);
+  for (int t = 0; t < 7; ++t) {
+    const Matrix<double> actions = Matrix<double>::Constant(1, 2, 0.1 * t - 0.3);
+    for (Index c = 0; c < 2; ++c)
+      record_step(buffer, c, env.observations.col(c), actions.col(c), -0.5 * t, false, -1.0 * t);
+    step(env, actions);
+  }
+  {
+    CheckpointWriter out(path, "io");
+    save_segment_buffer(out, "d2", buffer);
+    save_vector_environment(out, "env", env);
+    out.commit();
+  }
+  SegmentBuffer loaded_buffer = make_segment_buffer(sp, 1, 1, 2);
+  VectorEnvironment<reach_target::Parameters> loaded_env = make_vector_environment(reach_target::Parameters{}, 2);
+  CheckpointReader in(path, "io");
+  load_segment_buffer(in, "d2", loaded_buffer);
+  load_vector_environment(in, "env", loaded_env);
+  in.finish();
+  CHECK(loaded_buffer.size == buffer.size);
+  CHECK(loaded_buffer.rewards == buffer.rewards);
+  CHECK(loaded_buffer.staging[1].count == buffer.staging[1].count);
+  CHECK(loaded_buffer.staging[1].actions == buffer.staging[1].actions);
+  CHECK(loaded_env.observations == env.observations);
+  // both continue identically: same observations and rewards step after step
+  for (int t = 0; t < 30; ++t) {
+    const Matrix<double> actions = Matrix<double>::Constant(1, 2, 0.05 * t - 0.7);
+    step(env, actions);
+    step(loaded_env, actions);
+    REQUIRE(loaded_env.observations == env.observations);
+    REQUIRE(loaded_env.rewards == env.rewards);
+  }
+}
