@@ -198,7 +198,8 @@ kspin_test_executable(rl
   rl/hterm/test_h_gradient.cpp
   rl/train/test_gae.cpp
   rl/train/test_running_stats.cpp
-  rl/algo/test_replay.cpp)
+  rl/algo/test_replay.cpp
+  rl/algo/test_ddpg.cpp)
 
 add_executable(kspin_rl_allocation_tests main.cpp rl/test_allocations.cpp)
 target_include_directories(kspin_rl_allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
