@@ -365,8 +365,8 @@ TEST_CASE("the H-term changes the actor update and only it", "[rl][ddpg][hterm]"
 TEST_CASE("DDPG learns the tracking task far beyond a random policy", "[rl][ddpg][learning]") {
   const track::TrackParameters env;
   DdpgParameters p;
-  p.actor_hidden = {16, 16};
-  p.critic_hidden = {32, 32};
+  p.actor_hidden = {16};
+  p.critic_hidden = {16, 16};
   p.actor_learning_rate = 3e-3;
   p.critic_learning_rate = 3e-3;
   p.gamma = 0.5;
@@ -380,12 +380,12 @@ TEST_CASE("DDPG learns the tracking task far beyond a random policy", "[rl][ddpg
   DdpgTrainer<track::TrackParameters> t = make_ddpg_trainer(env, p, 1);
   const auto act = [&](InMatrix<double> o, OutMatrix<double> a) { act_deterministic(t, o, a); };
   const EvaluationRecord before = evaluate_policy(env, 20, 99, act);
-  for (int i = 0; i < 4; ++i) train_iteration(t);
+  for (int i = 0; i < 3; ++i) train_iteration(t);
   const EvaluationRecord after = evaluate_policy(env, 20, 99, act);
   // random actions: about -6.7; the untrained actor (mu ~ 0): about -3.3; mu(x) = x: 0
   CHECK(before.mean_return < -2.0);
   CHECK(after.mean_return > -0.5);
-  CHECK(t.updates == 2000 - 200 + 1);
+  CHECK(t.updates == 1500 - 200 + 1);
 }
 
 TEST_CASE("DDPG rejects bad input", "[rl][ddpg]") {
