@@ -14,8 +14,8 @@
 //
 // Exploration: uniform random actions for the first warmup_steps environment steps, then
 // mu_theta(s) + N(0, (noise_std * half_range)^2), clipped to the action box.
-// Scalar: the networks are Mlp<S>, S = float by default (Eigen's float tanh/relu and products
-// are about twice as fast as double); the replay buffer, D2 and the environments stay in double.
+// Scalar: the networks are Mlp<S>, S = float by default (bench/configs/pendulum-ddpg.cfg, 10k
+// steps: 6.5 s in float, 10.2 s in double); the replay buffer, D2 and the environments stay in double.
 #pragma once
 
 #include "kspin/rl/algo/checkpoint.hpp"
@@ -136,9 +136,12 @@ struct DdpgParameters {
     h_term.validate();  // anything the flat checks above missed
     segments.validate();
   }
-
-  ReplayParameters replay() const { return {replay_capacity, use_per, per_alpha, per_beta0, per_epsilon}; }
 };
+
+// The replay buffer's parameters of a DDPG configuration.
+inline ReplayParameters replay_parameters(const DdpgParameters& p) {
+  return {p.replay_capacity, p.use_per, p.per_alpha, p.per_beta0, p.per_epsilon};
+}
 
 // Every field, the nested H-term and segment-buffer parameters flat with prefixes h_ and segment_.
 template <class V> void visit_fields(DdpgParameters& p, V&& visit) {
@@ -323,7 +326,7 @@ DdpgTrainer<Env, S> make_ddpg_trainer(const Env& environment, const DdpgParamete
   t.critic_adam = make_adam_state<S>(t.critic.parameter_count());
   t.actor_optimizer.learning_rate = parameters.actor_learning_rate;
   t.critic_optimizer.learning_rate = parameters.critic_learning_rate;
-  t.replay = make_replay_buffer(parameters.replay(), o, a);
+  t.replay = make_replay_buffer(replay_parameters(parameters), o, a);
   if (parameters.use_h_term) t.segments = make_segment_buffer(parameters.segments, o, a, n);
   t.exploration_rng.reseed(mix_seed(seed, 3));
   t.replay_rng.reseed(mix_seed(seed, 4));
