@@ -202,7 +202,9 @@ kspin_test_executable(rl
   rl/algo/test_checkpoint.cpp
   rl/algo/test_statistics.cpp
   rl/algo/test_ppo.cpp
-  rl/algo/test_runner.cpp)
+  rl/algo/test_runner.cpp
+  rl/algo/test_replay.cpp
+  rl/algo/test_ddpg.cpp)
 
 add_executable(kspin_rl_allocation_tests main.cpp rl/test_allocations.cpp)
 target_include_directories(kspin_rl_allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
