@@ -9,11 +9,18 @@
 //   pendulum_step                   one Pendulum-v1 step
 //   vector_pendulum_step/<N>        one step of N Pendulum copies (with auto-reset)
 //   h_term_gradient/<K>             lambda grad H^ of a 64x64 Gaussian policy over N' = 32 segments of K
+//   ppo_iteration_pendulum/<H>      one PPO rollout + update with bench/configs/pendulum-ppo.cfg's
+//                                   settings (4 x 1024 steps, 2 epochs of 16 minibatches of 256),
+//                                   float networks; H = 1: PPO+H. items/s = environment steps/s,
+//                                   counter updates/s = minibatch steps/s
+//   ddpg_update_pendulum/<H>        one DDPG update with bench/configs/pendulum-ddpg.cfg's settings
+//                                   (64x64, batch 128, PER), float; H = 1: DDPG+H (items/s = updates/s)
 #include <kspin/kspin.hpp>
 
 #include <benchmark/benchmark.h>
 
 #include <random>
+#include <string>
 
 namespace {
 
@@ -114,6 +121,42 @@ void h_term_gradient(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * k * segments);
 }
 
+// The benchmarks' configurations, read from bench/configs/ (the runner's keys, e.g. steps, skipped).
+template <class P> P bench_config(const char* name) {
+  P p;
+  rl::apply_config(p, rl::read_config(std::string(KSPIN_SOURCE_DIR) + "/bench/configs/" + name), rl::is_run_parameter);
+  return p;
+}
+
+void ppo_iteration_pendulum(benchmark::State& state) {
+  rl::PpoParameters p = bench_config<rl::PpoParameters>("pendulum-ppo.cfg");
+  p.total_steps = 300000;
+  p.use_h_term = state.range(0) == 1;
+  rl::PpoTrainer<rl::PendulumParameters, float> trainer = rl::make_ppo_trainer(rl::PendulumParameters{}, p, 1);
+  rl::train_iteration(trainer);  // warm: buffers sized, D2 filled
+  for (auto _ : state) {
+    rl::train_iteration(trainer);
+    trainer.episode_log.clear();
+    benchmark::DoNotOptimize(trainer.policy.mean_network.parameters.data());
+  }
+  state.SetItemsProcessed(state.iterations() * p.rollout_size());
+  state.counters["updates/s"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * p.epochs * (p.rollout_size() / p.minibatch_size)), benchmark::Counter::kIsRate);
+}
+
+void ddpg_update_pendulum(benchmark::State& state) {
+  rl::DdpgParameters p = bench_config<rl::DdpgParameters>("pendulum-ddpg.cfg");
+  p.per_beta_steps = 50000;
+  p.use_h_term = state.range(0) == 1;
+  rl::DdpgTrainer<rl::PendulumParameters, float> trainer = rl::make_ddpg_trainer(rl::PendulumParameters{}, p, 1);
+  rl::train_iteration(trainer);  // 1000 steps: replay and D2 hold data
+  for (auto _ : state) {
+    rl::ddpg_update(trainer);
+    benchmark::DoNotOptimize(trainer.actor.network.parameters.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 }  // namespace
 
 BENCHMARK(mlp_forward_backward)->Arg(64)->Arg(256)->Arg(1024)->Unit(benchmark::kMicrosecond);
@@ -122,5 +165,7 @@ BENCHMARK(mlp_gemm_reference)->Arg(64)->Arg(256)->Arg(1024)->Unit(benchmark::kMi
 BENCHMARK(pendulum_step)->Unit(benchmark::kNanosecond);
 BENCHMARK(vector_pendulum_step)->Arg(4)->Arg(64)->Unit(benchmark::kMicrosecond);
 BENCHMARK(h_term_gradient)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
+BENCHMARK(ppo_iteration_pendulum)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(ddpg_update_pendulum)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

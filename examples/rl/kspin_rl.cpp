@@ -184,13 +184,6 @@ TrainOptions parse_train(int argc, char** argv) {
   return o;
 }
 
-bool is_run_key(std::string_view key) {
-  rl::RunParameters run;
-  bool found = false;
-  visit_fields(run, [&](const char* name, auto&) { found = found || key == name; });
-  return found;
-}
-
 std::string json_number(double value) {
   if (!std::isfinite(value)) return "null";
   std::ostringstream out;
@@ -203,8 +196,8 @@ std::string json_number(double value) {
 template <class Env, class Parameters, class Make>
 int train_with(const TrainOptions& o, const Env& env, Parameters parameters, const rl::ConfigFile& file, Make&& make) {
   rl::RunParameters run;
-  rl::apply_config(run, file, [](std::string_view key) { return !is_run_key(key); });
-  rl::apply_config(parameters, file, is_run_key);
+  rl::apply_config(run, file, [](std::string_view key) { return !rl::is_run_parameter(key); });
+  rl::apply_config(parameters, file, rl::is_run_parameter);
   const bool with_h = o.algo.ends_with("+h");
   for (const rl::ConfigEntry& e : file.entries)
     if (e.key == "use_h_term" && (e.value == "true") != with_h)
@@ -219,7 +212,8 @@ int train_with(const TrainOptions& o, const Env& env, Parameters parameters, con
   run.threads = o.threads;
   run.first_seed = o.first_seed;
   run.checkpoint_interval_s = o.checkpoint_every_s;
-  parameters.total_steps = run.steps;
+  if constexpr (requires { parameters.total_steps; }) parameters.total_steps = run.steps;        // PPO's annealing
+  if constexpr (requires { parameters.per_beta_steps; }) parameters.per_beta_steps = run.steps;  // DDPG's PER beta
   parameters.validate();
   run.validate();
   const std::string env_name = rl::spec(env).name;
@@ -277,7 +271,9 @@ template <class Env> int train_on(const TrainOptions& o, const Env& env, const r
       return rl::make_ppo_trainer<float>(env, p, seed);
     });
   }
-  throw std::invalid_argument("--algo " + o.algo + " is not built yet");
+  return train_with(o, env, rl::DdpgParameters{}, file, [&](const rl::DdpgParameters& p, std::uint64_t seed) {
+    return rl::make_ddpg_trainer<float>(env, p, seed);
+  });
 }
 
 int run_train(const TrainOptions& o) {

@@ -265,7 +265,7 @@ TEST_CASE("DdpgParameters validate names the field and round-trip through config
 
   // the shipped Pendulum config names only known keys and valid values
   DdpgParameters pendulum;
-  apply_config(pendulum, read_config(cfg_path()));
+  apply_config(pendulum, read_config(cfg_path()), is_run_parameter);  // `steps` is the runner's
   CHECK(pendulum.gamma == 0.99);
   CHECK_FALSE(pendulum.use_h_term);
   std::istringstream bad("tau = 0\n");

@@ -21,6 +21,7 @@
 #include "kspin/rl/algo/checkpoint.hpp"
 #include "kspin/rl/algo/config.hpp"
 #include "kspin/rl/algo/replay.hpp"
+#include "kspin/rl/algo/state_io.hpp"
 #include "kspin/rl/algo/training.hpp"
 #include "kspin/rl/common.hpp"
 #include "kspin/rl/env/environment.hpp"
@@ -67,7 +68,8 @@ struct DdpgParameters {
   double per_alpha = 0.6;              // >= 0
   double per_beta0 = 0.4;              // in [0, 1], annealed linearly to 1 over per_beta_steps
   double per_epsilon = 1e-6;           // > 0
-  Index per_beta_steps = 1000000;      // environment steps over which beta reaches 1, >= 1
+  Index per_beta_steps = 1000000;      // environment steps over which beta reaches 1, >= 1 (the runner
+                                       // sets it to its `steps`, so no config key)
   // the H-term (Sec. 3.2): lambda 2^-3 and K = 16 (Table 4), |D2| = 1000 (Sec. 4)
   bool use_h_term = false;
   HTermParameters h_term = default_h_term();
@@ -167,7 +169,6 @@ template <class V> void visit_fields(DdpgParameters& p, V&& visit) {
   visit("per_alpha", p.per_alpha);
   visit("per_beta0", p.per_beta0);
   visit("per_epsilon", p.per_epsilon);
-  visit("per_beta_steps", p.per_beta_steps);
   visit("use_h_term", p.use_h_term);
   visit("h_lambda", p.h_term.lambda);
   visit("h_gamma", p.h_term.gamma);
@@ -485,66 +486,6 @@ template <class Env, class S> void train_iteration(DdpgTrainer<Env, S>& t) {
 }
 
 // ---------------------------------------------------------------- checkpoints
-namespace detail {
-template <class S> void save_adam(CheckpointWriter& out, const AdamState<S>& adam, const std::string& name) {
-  out.write(name + ".first", adam.first);
-  out.write(name + ".second", adam.second);
-  out.write(name + ".steps", static_cast<std::int64_t>(adam.steps));
-}
-template <class S> void load_adam(CheckpointReader& in, AdamState<S>& adam, const std::string& name) {
-  in.read(name + ".first", adam.first, adam.first.size());
-  in.read(name + ".second", adam.second, adam.second.size());
-  std::int64_t steps = 0;
-  in.read(name + ".steps", steps);
-  adam.steps = steps;
-}
-inline void save_segments(CheckpointWriter& out, const SegmentBuffer& b) {
-  out.write("d2.observations", b.observations);
-  out.write("d2.actions", b.actions);
-  out.write("d2.rewards", b.rewards);
-  out.write("d2.log_probs", b.log_probs);
-  out.write("d2.segment_returns", b.segment_returns);
-  out.write("d2.size", static_cast<std::int64_t>(b.size));
-  out.write("d2.next", static_cast<std::int64_t>(b.next));
-  out.write("d2.segments_offered", static_cast<std::uint64_t>(b.segments_offered));
-  out.write("d2.reward_count", b.reward_count);
-  out.write("d2.reward_mean", b.reward_mean);
-  out.write("d2.reward_m2", b.reward_m2);
-  for (const SegmentStaging& s : b.staging) {
-    out.write("d2.staging.observations", s.observations);
-    out.write("d2.staging.actions", s.actions);
-    out.write("d2.staging.rewards", s.rewards);
-    out.write("d2.staging.log_probs", s.log_probs);
-    out.write("d2.staging.count", static_cast<std::int64_t>(s.count));
-  }
-}
-inline void load_segments(CheckpointReader& in, SegmentBuffer& b) {
-  in.read("d2.observations", b.observations, b.observations.rows(), b.observations.cols());
-  in.read("d2.actions", b.actions, b.actions.rows(), b.actions.cols());
-  in.read("d2.rewards", b.rewards, b.rewards.rows(), b.rewards.cols());
-  in.read("d2.log_probs", b.log_probs, b.log_probs.rows(), b.log_probs.cols());
-  in.read("d2.segment_returns", b.segment_returns, b.segment_returns.size());
-  std::int64_t size = 0, next = 0, count = 0;
-  std::uint64_t offered = 0;
-  in.read("d2.size", size);
-  in.read("d2.next", next);
-  in.read("d2.segments_offered", offered);
-  b.size = static_cast<Index>(size);
-  b.next = static_cast<Index>(next);
-  b.segments_offered = offered;
-  in.read("d2.reward_count", b.reward_count);
-  in.read("d2.reward_mean", b.reward_mean);
-  in.read("d2.reward_m2", b.reward_m2);
-  for (SegmentStaging& s : b.staging) {
-    in.read("d2.staging.observations", s.observations, s.observations.rows(), s.observations.cols());
-    in.read("d2.staging.actions", s.actions, s.actions.rows(), s.actions.cols());
-    in.read("d2.staging.rewards", s.rewards, s.rewards.size());
-    in.read("d2.staging.log_probs", s.log_probs, s.log_probs.size());
-    in.read("d2.staging.count", count);
-    s.count = static_cast<Index>(count);
-  }
-}
-}  // namespace detail
 
 // The complete state: networks, targets, Adam moments, replay and D2 contents, environment
 // states and observations, random streams, counters and the episode log.
@@ -553,19 +494,14 @@ template <class Env, class S> void save_state(CheckpointWriter& out, const DdpgT
   out.write("target_actor", t.target_actor.network.parameters);
   out.write("critic", t.critic.parameters);
   out.write("target_critic", t.target_critic.parameters);
-  detail::save_adam(out, t.actor_adam, "actor_adam");
-  detail::save_adam(out, t.critic_adam, "critic_adam");
+  save_adam(out, "actor_adam", t.actor_adam);
+  save_adam(out, "critic_adam", t.critic_adam);
   save_replay(out, t.replay, "replay.");
-  if (t.parameters.use_h_term) detail::save_segments(out, t.segments);
-  out.write_bytes("env.states", t.env.states);
-  out.write("env.observations", t.env.observations);
-  out.write("env.final_observations", t.env.final_observations);
-  out.write("env.running_returns", t.env.running_returns);
-  out.write_bytes("env.running_lengths", t.env.running_lengths);
-  out.write("env.steps_taken", static_cast<std::uint64_t>(t.env.steps_taken));
-  out.write_bytes("rng.exploration", t.exploration_rng);
-  out.write_bytes("rng.replay", t.replay_rng);
-  out.write_bytes("rng.segment", t.segment_rng);
+  if (t.parameters.use_h_term) save_segment_buffer(out, "d2", t.segments);
+  save_vector_environment(out, "env", t.env);
+  save_rng(out, "rng.exploration", t.exploration_rng);
+  save_rng(out, "rng.replay", t.replay_rng);
+  save_rng(out, "rng.segment", t.segment_rng);
   out.write("steps", t.steps);
   out.write("updates", t.updates);
   out.write_bytes("episode_log", t.episode_log);
@@ -578,23 +514,14 @@ template <class Env, class S> void load_state(CheckpointReader& in, DdpgTrainer<
   in.read("target_actor", t.target_actor.network.parameters, t.target_actor.network.parameter_count());
   in.read("critic", t.critic.parameters, t.critic.parameter_count());
   in.read("target_critic", t.target_critic.parameters, t.target_critic.parameter_count());
-  detail::load_adam(in, t.actor_adam, "actor_adam");
-  detail::load_adam(in, t.critic_adam, "critic_adam");
+  load_adam(in, "actor_adam", t.actor_adam);
+  load_adam(in, "critic_adam", t.critic_adam);
   load_replay(in, t.replay, "replay.");
-  if (t.parameters.use_h_term) detail::load_segments(in, t.segments);
-  const Index n = environment_count(t.env);
-  in.read_bytes("env.states", t.env.states, n);
-  in.read("env.observations", t.env.observations, t.env.observations.rows(), n);
-  in.read("env.final_observations", t.env.final_observations, t.env.final_observations.rows(), n);
-  in.read("env.running_returns", t.env.running_returns, n);
-  in.read_bytes("env.running_lengths", t.env.running_lengths, n);
-  std::uint64_t taken = 0;
-  in.read("env.steps_taken", taken);
-  t.env.steps_taken = taken;
-  t.env.finished.clear();
-  in.read_bytes("rng.exploration", t.exploration_rng);
-  in.read_bytes("rng.replay", t.replay_rng);
-  in.read_bytes("rng.segment", t.segment_rng);
+  if (t.parameters.use_h_term) load_segment_buffer(in, "d2", t.segments);
+  load_vector_environment(in, "env", t.env);
+  load_rng(in, "rng.exploration", t.exploration_rng);
+  load_rng(in, "rng.replay", t.replay_rng);
+  load_rng(in, "rng.segment", t.segment_rng);
   in.read("steps", t.steps);
   in.read("updates", t.updates);
   in.read_bytes("episode_log", t.episode_log, in.peek_rows("episode_log"));

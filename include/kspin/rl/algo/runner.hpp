@@ -35,6 +35,7 @@
 #include <mutex>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -68,6 +69,15 @@ template <class V> void visit_fields(RunParameters& p, V&& visit) {
   visit("steps", p.steps);
   visit("evaluation_episodes", p.evaluation_episodes);
   visit("evaluations", p.evaluations);
+}
+
+// Whether `key` is one of RunParameters' config keys (a config file mixes them with an
+// algorithm's: apply each struct's keys and let the other skip them).
+inline bool is_run_parameter(std::string_view key) {
+  RunParameters run;
+  bool found = false;
+  visit_fields(run, [&](const char* name, auto&) { found = found || key == name; });
+  return found;
 }
 
 struct SeedResult {

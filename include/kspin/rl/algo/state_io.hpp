@@ -125,6 +125,7 @@ template <class P> void save_vector_environment(CheckpointWriter& out, const std
                 "give it save/load functions of its own otherwise");
   out.write_bytes(name + ".states", env.states);
   out.write(name + ".observations", env.observations);
+  out.write(name + ".final_observations", env.final_observations);
   out.write(name + ".running_returns", env.running_returns);
   out.write_bytes(name + ".running_lengths", env.running_lengths);
   out.write(name + ".steps_taken", env.steps_taken);
@@ -133,6 +134,7 @@ template <class P> void load_vector_environment(CheckpointReader& in, const std:
   const Index count = environment_count(env);
   in.read_bytes(name + ".states", env.states, count);
   in.read(name + ".observations", env.observations, env.observations.rows(), count);
+  in.read(name + ".final_observations", env.final_observations, env.final_observations.rows(), count);
   in.read(name + ".running_returns", env.running_returns, count);
   in.read_bytes(name + ".running_lengths", env.running_lengths, count);
   in.read(name + ".steps_taken", env.steps_taken);
