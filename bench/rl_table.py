@@ -84,7 +84,8 @@ def main():
             base = results.get((env, algo.replace("+h", ""))) if "+h" in algo else None
             reduction = "—"
             if base and base["variance"] > 0:
-                reduction = f"{100.0 * (1.0 - r['variance'] / base['variance']):+.0f}%"
+                percent = 100.0 * (1.0 - r['variance'] / base['variance'])
+                reduction = f"{percent:+.0f}%" if percent > -1000 else "< -999%"
             goal = f"{r['seeds_reaching_goal']}/{r['seeds']}" if env == "mountaincar" else "—"
             lines.append(f"| {env} | {label} | {r['steps']} | {r['seeds']} | {r['mean']:.1f} | {r['std']:.1f} | "
                          f"{r['iqm']:.1f} | [{r['ci95'][0]:.1f}, {r['ci95'][1]:.1f}] | {goal} | {reduction} | "
