@@ -15,6 +15,16 @@ option(KSPIN_INSTALL "Generate kspin's install and export rules" ${PROJECT_IS_TO
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)  # the Max-Cut solver's --threads
 
+# NLopt is needed only by the SLSQP baseline of kspin::mimo (kspin/mimo/slsqp.hpp).
+find_package(NLopt QUIET)
+option(KSPIN_WITH_NLOPT "Build the SLSQP beamforming baseline (kspin::slsqp) against NLopt" ${NLopt_FOUND})
+if(KSPIN_WITH_NLOPT)
+  find_package(NLopt REQUIRED)
+else()
+  message(STATUS "kspin: building without NLopt (Debian: libnlopt-dev): the SLSQP baseline "
+                 "(kspin::slsqp, kspin/mimo/slsqp.hpp, kspin-mimo --methods slsqp) is left out")
+endif()
+
 # ---------------------------------------------------------------- library
 add_library(kspin INTERFACE)
 add_library(kspin::kspin ALIAS kspin)
@@ -23,6 +33,16 @@ target_include_directories(kspin INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(kspin INTERFACE Eigen3::Eigen Threads::Threads)
+
+# kspin::slsqp: kspin plus NLopt, for code that includes kspin/mimo/slsqp.hpp. It defines
+# KSPIN_WITH_NLOPT=1 so that a program can offer the baseline only when it is there.
+if(KSPIN_WITH_NLOPT)
+  add_library(kspin_slsqp INTERFACE)
+  add_library(kspin::slsqp ALIAS kspin_slsqp)
+  set_target_properties(kspin_slsqp PROPERTIES EXPORT_NAME slsqp)
+  target_link_libraries(kspin_slsqp INTERFACE kspin NLopt::nlopt)
+  target_compile_definitions(kspin_slsqp INTERFACE KSPIN_WITH_NLOPT=1)
+endif()
 
 # Warnings for the project's own targets only (never in the INTERFACE flags).
 add_library(kspin_warnings INTERFACE)
@@ -34,6 +54,9 @@ endif()
 # ---------------------------------------------------------------- install + export
 if(KSPIN_INSTALL)
 install(TARGETS kspin EXPORT kspinTargets)
+if(KSPIN_WITH_NLOPT)
+  install(TARGETS kspin_slsqp EXPORT kspinTargets)
+endif()
 install(DIRECTORY include/kspin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(KSPIN_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/kspin)
 install(EXPORT kspinTargets NAMESPACE kspin:: DESTINATION ${KSPIN_CMAKE_DIR})

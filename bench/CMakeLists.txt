@@ -3,10 +3,13 @@ find_package(benchmark 1.7 REQUIRED)
 add_executable(kspin_bench kspin_bench.cpp)
 target_link_libraries(kspin_bench PRIVATE kspin::kspin kspin_warnings benchmark::benchmark)
 
-# The paper's Table 12 grid for the MIMO beamformers (markdown table on stdout); needs NLopt.
-find_package(NLopt REQUIRED)
+# The paper's Table 12 grid for the MIMO beamformers (markdown table on stdout); SLSQP only with NLopt.
 add_executable(mimo_table mimo_table.cpp)
-target_link_libraries(mimo_table PRIVATE kspin::kspin kspin_warnings NLopt::nlopt)
+if(KSPIN_WITH_NLOPT)
+  target_link_libraries(mimo_table PRIVATE kspin::slsqp kspin_warnings)
+else()
+  target_link_libraries(mimo_table PRIVATE kspin::kspin kspin_warnings)
+endif()
 add_executable(kspin_rl_bench rl_bench.cpp)
 target_link_libraries(kspin_rl_bench PRIVATE kspin::kspin kspin_warnings benchmark::benchmark)
 target_compile_definitions(kspin_rl_bench PRIVATE KSPIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -6,7 +6,7 @@
 //      the maximum cut found by enumerating all 2^20 partitions.
 //
 // Usage: kspin-demo [--seed N] [--replicas K] [--starts S] [--help]
-#include <kspin/kspin.hpp>
+#include <kspin/core/core.hpp>
 
 #include <cstdint>
 #include <cstdlib>

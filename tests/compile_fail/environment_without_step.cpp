@@ -1,5 +1,5 @@
 // Must not compile: an environment with a spec and resets but no step function.
-#include <kspin/kspin.hpp>
+#include <kspin/rl/env/environment.hpp>
 
 namespace user {
 struct Stateless {

@@ -1,5 +1,5 @@
 // Must not compile: single-flip deltas with a local term not declared multilinear.
-#include <kspin/kspin.hpp>
+#include <kspin/core/core.hpp>
 
 int main() {
   auto quartic = kspin::make_local_energy<double>(3, [](kspin::ConstVectorRef<double> x, kspin::VectorRef<double> g) {

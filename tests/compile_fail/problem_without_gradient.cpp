@@ -1,5 +1,5 @@
 // Must not compile: an optimizer problem with a value but no gradient.
-#include <kspin/kspin.hpp>
+#include <kspin/core/core.hpp>
 
 struct ValueOnly {
   double evaluate(const kspin::Vector<double>& x) { return x.squaredNorm(); }

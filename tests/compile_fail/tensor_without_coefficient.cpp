@@ -1,5 +1,5 @@
 // Must not compile: a path-reward tensor without coefficient(k, K).
-#include <kspin/kspin.hpp>
+#include <kspin/core/core.hpp>
 
 struct NoCoefficients {
   using Scalar = double;

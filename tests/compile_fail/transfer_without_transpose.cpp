@@ -1,5 +1,5 @@
 // Must not compile: a transfer operator without apply_transpose.
-#include <kspin/kspin.hpp>
+#include <kspin/core/core.hpp>
 
 struct HalfOperator {
   using Scalar = double;

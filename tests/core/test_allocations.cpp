@@ -8,7 +8,7 @@ using namespace kspin;
 using namespace kspin::testing;
 
 TEST_CASE("the engine and SpinProblem allocate nothing after warm-up", "[allocations]") {
-  std::mt19937_64 rng(1);
+  Rng rng(1);
   const Index n = 50, replicas = 8;
   GraphCouplingParameters parameters;
   parameters.gamma = 0.9;

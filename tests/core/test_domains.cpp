@@ -20,7 +20,7 @@ void check_problem_gradient(Problem& problem, const Matrix<S>& theta, double tol
 }  // namespace
 
 TEST_CASE("Box: x = tanh(theta) - gradient pulled back through (1 - x^2) - rounding by sign", "[domains]") {
-  std::mt19937_64 rng(1);
+  Rng rng(1);
   const auto edges = random_edges(6, 0.6, rng, true);
   const auto tensor = graph_replica_tensor(6, edges, {0.9});
   auto problem = make_problem(make_hamiltonian(tensor, IsingQuadratic<double>(tensor.adjacency())), Box<double>{});
@@ -37,7 +37,7 @@ TEST_CASE("Box: x = tanh(theta) - gradient pulled back through (1 - x^2) - round
 }
 
 TEST_CASE("Simplex: softmax per block - pulled-back gradient - argmax rounding", "[domains]") {
-  std::mt19937_64 rng(2);
+  Rng rng(2);
   // A policy over 3 states with 2, 3 and 1 next states; Eq. 2 energy of its transitions.
   const Simplex<double> blocks({2, 3, 1});
   const Vector<double> rewards = random_vector<double>(6, rng);
@@ -75,7 +75,7 @@ TEST_CASE("Simplex: softmax per block - pulled-back gradient - argmax rounding",
 
 TEST_CASE("ComplexPowerBall: feasibility - Wirtinger pull-back - projection", "[domains]") {
   using C = std::complex<double>;
-  std::mt19937_64 rng(3);
+  Rng rng(3);
   const Index entries = 6;  // a 3 x 2 beamformer per replica
   const double power = 2.0;
   // A smooth non-quadratic energy: E(w) = sum |w_i|^4 + Re(h^T w), Wirtinger gradient

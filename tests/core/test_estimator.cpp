@@ -9,11 +9,11 @@ using namespace kspin;
 using namespace kspin::testing;
 
 TEST_CASE("the reward-to-go estimator equals the literal Eq. 5", "[estimator]") {
-  std::mt19937_64 rng(1);
+  Rng rng(1);
   for (Index steps = 1; steps <= 8; ++steps) {
     for (Index segments : {1, 3, 20}) {
       for (Index dimension : {1, 5}) {
-        const double gamma = std::uniform_real_distribution<double>(0.3, 1.0)(rng);
+        const double gamma = uniform(rng, 0.3, 1.0);
         const Matrix<double> rewards = random_matrix<double>(steps, segments, rng, -1.0, 2.0);
         const Matrix<double> scores = random_matrix<double>(dimension, steps * segments, rng);
         const Vector<double> fast = hamiltonian_policy_gradient(rewards, scores, gamma);
@@ -31,16 +31,19 @@ TEST_CASE("the reward-to-go estimator equals the literal Eq. 5", "[estimator]") 
 }
 
 TEST_CASE("step weights are the discounted reward-to-go from the segment start - over N'", "[estimator]") {
-  std::mt19937_64 rng(2);
+  Rng rng(2);
   const Index steps = 5, segments = 3;
   const double gamma = 0.8;
   const Matrix<double> rewards = random_matrix<double>(steps, segments, rng);
   const Matrix<double> weights = hamiltonian_step_weights(rewards, gamma);
   for (Index i = 0; i < segments; ++i) {
     for (Index j = 0; j < steps; ++j) {
-      double to_go = 0;
-      for (Index k = j; k < steps; ++k) to_go += std::pow(gamma, static_cast<double>(k)) * rewards(k, i);
-      CHECK(weights(j, i) == Approx(to_go / segments).epsilon(1e-14));
+      double to_go = 0, magnitude = 0;  // magnitude: the scale of the rounding error of the sum
+      for (Index k = j; k < steps; ++k) {
+        to_go += std::pow(gamma, static_cast<double>(k)) * rewards(k, i);
+        magnitude += std::pow(gamma, static_cast<double>(k)) * std::abs(rewards(k, i));
+      }
+      CHECK(std::abs(weights(j, i) - to_go / segments) <= 1e-14 * magnitude / segments);
     }
   }
 }
@@ -56,15 +59,16 @@ struct TabularMdp {
   std::array<std::array<std::array<double, states>, actions>, states> transition{};  // P(s'|s,a)
   std::array<std::array<std::array<double, states>, actions>, states> reward{};      // R(s,a,s')
 
-  explicit TabularMdp(std::mt19937_64& rng) {
-    std::uniform_real_distribution<double> u(0.1, 1.0), r(-1.0, 2.0);
-    const double p0 = u(rng);
+  explicit TabularMdp(Rng& rng) {
+    auto u = [&rng] { return uniform(rng, 0.1, 1.0); };
+    auto r = [&rng] { return uniform(rng, -1.0, 2.0); };
+    const double p0 = u();
     start = {p0 / (p0 + 0.5), 0.5 / (p0 + 0.5)};
     for (int s = 0; s < states; ++s) {
       for (int a = 0; a < actions; ++a) {
-        const double q = u(rng), w = u(rng);
+        const double q = u(), w = u();
         transition[s][a] = {q / (q + w), w / (q + w)};
-        for (int t = 0; t < states; ++t) reward[s][a][t] = r(rng);
+        for (int t = 0; t < states; ++t) reward[s][a][t] = r();
       }
     }
   }
@@ -94,13 +98,12 @@ struct TabularMdp {
   }
 
   // One segment: per-step rewards (K) and scores grad log pi(a_k|s_k) (4 x K).
-  void sample(const Vector<double>& theta, int steps, std::mt19937_64& rng, Matrix<double>& rewards,
+  void sample(const Vector<double>& theta, int steps, Rng& rng, Matrix<double>& rewards,
               Matrix<double>& scores) const {
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    int s = u(rng) < start[0] ? 0 : 1;
+    int s = rng.uniform01() < start[0] ? 0 : 1;
     for (int k = 0; k < steps; ++k) {
-      const int a = u(rng) < policy(theta, s, 0) ? 0 : 1;
-      const int t = u(rng) < transition[s][a][0] ? 0 : 1;
+      const int a = rng.uniform01() < policy(theta, s, 0) ? 0 : 1;
+      const int t = rng.uniform01() < transition[s][a][0] ? 0 : 1;
       rewards(k, 0) = reward[s][a][t];
       scores.col(k).setZero();
       for (int b = 0; b < actions; ++b) scores(s * 2 + b, k) = (a == b ? 1.0 : 0.0) - policy(theta, s, b);
@@ -111,7 +114,7 @@ struct TabularMdp {
 
 // The MDP, segment length, discount and policy parameters shared by the tabular tests.
 struct TabularSetup {
-  std::mt19937_64 rng{3};
+  Rng rng{3};
   TabularMdp mdp{rng};
   int steps = 3;
   double gamma = 0.9;
@@ -203,13 +206,12 @@ TEST_CASE("the connected segment tensor gives exactly the objective that Eq. 5 e
 
 TEST_CASE("the surrogate loss -sum w log pi has the estimator as its gradient", "[estimator]") {
   // Segments of a 3-action bandit-like softmax policy with fixed (state, action) samples.
-  std::mt19937_64 rng(4);
+  Rng rng(4);
   const Index steps = 4, segments = 6, actions = 3;
   const double gamma = 0.95;
   const Vector<double> theta = random_vector<double>(actions, rng);
-  std::uniform_int_distribution<int> pick(0, actions - 1);
   std::vector<int> chosen(static_cast<std::size_t>(steps * segments));
-  for (int& a : chosen) a = pick(rng);
+  for (int& a : chosen) a = static_cast<int>(rng.uniform_index(actions));
   const Matrix<double> rewards = random_matrix<double>(steps, segments, rng);
   auto log_pi = [&](const Vector<double>& t, int a) {
     return t[a] - std::log(t.array().exp().sum());
@@ -250,7 +252,7 @@ TEST_CASE("bad estimator input throws std::invalid_argument naming the parameter
 }
 
 TEST_CASE("scores computed on demand: the same estimate with N'K instead of N'K(K+1)/2 evaluations", "[estimator]") {
-  std::mt19937_64 rng(5);
+  Rng rng(5);
   const Index steps = 6, segments = 4, dimension = 3;
   const double gamma = 0.9;
   const Matrix<double> rewards = random_matrix<double>(steps, segments, rng);

@@ -7,7 +7,7 @@ using namespace kspin;
 using namespace kspin::testing;
 
 TEST_CASE("central differences recover real and Wirtinger gradients", "[finite_difference]") {
-  std::mt19937_64 rng(1);
+  Rng rng(1);
   const Matrix<double> a = random_matrix<double>(3, 3, rng);
   const Matrix<double> x = random_matrix<double>(3, 2, rng);
   // f(X) = sum(A X) + |X|^2 / 2: gradient A^T 1 + X (central differences are exact for quadratics).

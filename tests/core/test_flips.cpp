@@ -7,7 +7,7 @@ using namespace kspin;
 using namespace kspin::testing;
 
 TEST_CASE("single-flip deltas equal recomputed energies after the flip", "[domains][flips]") {
-  std::mt19937_64 rng(4);
+  Rng rng(4);
   for (Index n = 2; n <= 7; ++n) {
     const auto edges = random_edges(n, 0.5, rng, true);
     GraphCouplingParameters parameters;

@@ -4,7 +4,6 @@
 #include <catch2/catch.hpp>
 
 #include <complex>
-#include <random>
 
 using namespace kspin;
 using namespace kspin::testing;
@@ -62,11 +61,11 @@ LiteralSum<S> literal_factored(const Matrix<S>& dense_t, const Vector<S>& c, con
 // Checks energy against the literal sum and the gradient against central differences for one
 // operator, over N = 1..5 and K = 1..4.
 template <class Op>
-void check_operator(const std::function<Op(Index, std::mt19937_64&)>& make, const std::function<Matrix<typename Op::Scalar>(const Op&)>& dense,
+void check_operator(const std::function<Op(Index, Rng&)>& make, const std::function<Matrix<typename Op::Scalar>(const Op&)>& dense,
                     std::uint64_t seed) {
   using S = typename Op::Scalar;
   using Real = RealOf<S>;
-  std::mt19937_64 rng(seed);
+  Rng rng(seed);
   ChainWorkspace<S> work;  // reused across every size: it must resize itself correctly
   for (Index n = 1; n <= 5; ++n) {
     for (Index replicas = 1; replicas <= 4; ++replicas) {
@@ -109,23 +108,22 @@ TEMPLATE_TEST_CASE("energy equals the literal sum and the gradient central diffe
   using S = TestType;
   SECTION("dense") {
     check_operator<DenseTransfer<S>>(
-        [](Index n, std::mt19937_64& rng) { return DenseTransfer<S>(random_matrix<S>(n, n, rng)); },
+        [](Index n, Rng& rng) { return DenseTransfer<S>(random_matrix<S>(n, n, rng)); },
         [](const DenseTransfer<S>& op) { return op.matrix(); }, 11);
   }
   SECTION("sparse, non-symmetric") {
     check_operator<SparseTransfer<S>>(
-        [](Index n, std::mt19937_64& rng) {
+        [](Index n, Rng& rng) {
           Matrix<S> m = random_matrix<S>(n, n, rng);
-          std::bernoulli_distribution drop(0.4);
           for (Index i = 0; i < m.size(); ++i)
-            if (drop(rng)) m(i) = S(0);
+            if (rng.bernoulli(0.4)) m(i) = S(0);
           return SparseTransfer<S>(Eigen::SparseMatrix<S>(m.sparseView()));
         },
         [](const SparseTransfer<S>& op) { return Matrix<S>(op.matrix()); }, 12);
   }
   SECTION("sparse, symmetric") {
     check_operator<SparseTransfer<S>>(
-        [](Index n, std::mt19937_64& rng) {
+        [](Index n, Rng& rng) {
           Matrix<S> m = random_matrix<S>(n, n, rng);
           Matrix<S> sym = m + m.transpose();
           return SparseTransfer<S>(Eigen::SparseMatrix<S>(sym.sparseView()));
@@ -137,17 +135,17 @@ TEMPLATE_TEST_CASE("energy equals the literal sum and the gradient central diffe
         13);
   }
   SECTION("all-ones") {
-    check_operator<AllOnesTransfer<S>>([](Index n, std::mt19937_64&) { return AllOnesTransfer<S>(n); },
+    check_operator<AllOnesTransfer<S>>([](Index n, Rng&) { return AllOnesTransfer<S>(n); },
                                        [](const AllOnesTransfer<S>& op) { return Matrix<S>(Matrix<S>::Ones(op.size(), op.size())); },
                                        14);
   }
   SECTION("identity") {
-    check_operator<IdentityTransfer<S>>([](Index n, std::mt19937_64&) { return IdentityTransfer<S>(n); },
+    check_operator<IdentityTransfer<S>>([](Index n, Rng&) { return IdentityTransfer<S>(n); },
                                         [](const IdentityTransfer<S>& op) { return Matrix<S>(Matrix<S>::Identity(op.size(), op.size())); },
                                         15);
   }
   SECTION("a user type") {
-    check_operator<BandTransfer<S>>([](Index n, std::mt19937_64&) { return BandTransfer<S>{n}; },
+    check_operator<BandTransfer<S>>([](Index n, Rng&) { return BandTransfer<S>{n}; },
                                     [](const BandTransfer<S>& op) { return op.dense(); }, 16);
   }
 }
@@ -155,11 +153,11 @@ TEMPLATE_TEST_CASE("energy equals the literal sum and the gradient central diffe
 TEMPLATE_TEST_CASE("Eq. 2 and Eq. 3: the RL segment reward gamma^k R(mu_k) summed over every transition tuple",
                    "[hamiltonian][paper]", double, float) {
   using S = TestType;
-  std::mt19937_64 rng(21);
+  Rng rng(21);
   for (Index n = 1; n <= 5; ++n) {
     for (Index replicas = 1; replicas <= 4; ++replicas) {
       const Vector<S> rewards = random_vector<S>(n, rng, -2.0, 3.0);
-      const double gamma = std::uniform_real_distribution<double>(0.5, 1.0)(rng);
+      const double gamma = uniform(rng, 0.5, 1.0);
       // pi(mu) for every transition mu and step k: probabilities in [0, 1].
       const Matrix<S> policy = random_matrix<S>(n, replicas, rng, 0.0, 1.0);
 
@@ -183,7 +181,7 @@ TEMPLATE_TEST_CASE("Eq. 2 and Eq. 3: the RL segment reward gamma^k R(mu_k) summe
 }
 
 TEST_CASE("Eq. 15: graph replica coupling plus per-replica Ising energies - against nested loops", "[hamiltonian][paper]") {
-  std::mt19937_64 rng(31);
+  Rng rng(31);
   for (Index n = 2; n <= 5; ++n) {
     for (Index replicas = 1; replicas <= 4; ++replicas) {
       const auto edges = random_edges(n, 0.7, rng, true);
@@ -227,7 +225,7 @@ TEST_CASE("Eq. 15: graph replica coupling plus per-replica Ising energies - agai
 }
 
 TEST_CASE("the engine skips chain steps whose coefficient is zero but stays exact", "[hamiltonian]") {
-  std::mt19937_64 rng(51);
+  Rng rng(51);
   const Index n = 4, replicas = 4;
   Vector<double> c(4);
   c << 0.0, 0.7, 0.0, 0.0;  // only paths of two spins count
@@ -288,7 +286,7 @@ TEST_CASE("bad input to the engine throws std::invalid_argument naming the param
 }
 
 TEST_CASE("energy equals the literal sum on spins from every domain", "[hamiltonian][domains]") {
-  std::mt19937_64 rng(61);
+  Rng rng(61);
   auto check_domain = [&](auto domain, auto make_parameters) {
     using D = decltype(domain);
     using S = typename D::Scalar;

@@ -7,7 +7,7 @@ using namespace kspin;
 using namespace kspin::testing;
 
 TEST_CASE("local terms: linear fields - user energies and replica weights", "[hamiltonian]") {
-  std::mt19937_64 rng(41);
+  Rng rng(41);
   const Index n = 4, replicas = 3;
   const Vector<double> field = random_vector<double>(n, rng);
   auto quartic = make_local_energy<double>(n, [](ConstVectorRef<double> x, VectorRef<double> g) {
@@ -39,7 +39,7 @@ TEST_CASE("local terms: linear fields - user energies and replica weights", "[ha
 }
 
 TEST_CASE("IsingQuadratic is scale * sum_{i<j} w_ij x_i x_j with gradient scale * W x", "[local_terms]") {
-  std::mt19937_64 rng(42);
+  Rng rng(42);
   const Index n = 6;
   const auto edges = random_edges(n, 0.6, rng, true);
   const SparseTransfer<double> couplings(symmetric_adjacency(n, edges));

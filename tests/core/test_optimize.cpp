@@ -20,7 +20,7 @@ struct Quadratic {
   }
 };
 
-Quadratic make_quadratic(Index n, std::mt19937_64& rng) {
+Quadratic make_quadratic(Index n, Rng& rng) {
   const Matrix<double> m = random_matrix<double>(n, n, rng);
   return {m * m.transpose() + Matrix<double>::Identity(n, n), random_vector<double>(n, rng)};
 }
@@ -45,7 +45,7 @@ struct ComplexDistance {
 }  // namespace
 
 TEST_CASE("Adam and momentum SGD minimize a convex quadratic", "[optimize]") {
-  std::mt19937_64 rng(1);
+  Rng rng(1);
   Quadratic problem = make_quadratic(5, rng);
   SECTION("Adam") {
     AdamParameters parameters;
@@ -81,7 +81,7 @@ TEST_CASE("Adam and momentum SGD minimize a convex quadratic", "[optimize]") {
 
 TEST_CASE("complex coordinates: the nearest point of the power ball by projection and by parametrization", "[optimize]") {
   using C = std::complex<double>;
-  std::mt19937_64 rng(2);
+  Rng rng(2);
   ComplexDistance problem{random_matrix<C>(3, 2, rng, -2.0, 2.0)};
   REQUIRE(problem.target.colwise().squaredNorm().minCoeff() > 1.0);
   // The ball is per column (per replica): the nearest feasible point is each target column
@@ -194,7 +194,7 @@ TEST_CASE("one and two optimizer steps match the closed-form updates", "[optimiz
 }
 
 TEST_CASE("callbacks: keep best - early stop - step log - progress line and a user stop", "[optimize][callbacks]") {
-  std::mt19937_64 rng(3);
+  Rng rng(3);
   Quadratic problem = make_quadratic(4, rng);
   AdamParameters parameters;
   parameters.learning_rate = 0.5;  // large: the value oscillates, so the best is not the last
@@ -307,14 +307,14 @@ TEST_CASE("optimizer parameters validate every field by name", "[optimize][error
   std::ostringstream sink;
   REQUIRE_INVALID(ProgressLine(sink, 0), "ProgressLine", "every");
   REQUIRE_INVALID(EarlyStopAtMinLoss(0), "EarlyStopAtMinLoss", "patience");
-  std::mt19937_64 rng(4);
+  Rng rng(4);
   Quadratic problem = make_quadratic(2, rng);
   Vector<double> empty(0);
   REQUIRE_INVALID(Adam().optimize(problem, empty), "optimize", "x");
 }
 
 TEST_CASE("replica minimization with Adam on Box spins reaches the brute-force maximum cut", "[optimize][integration]") {
-  std::mt19937_64 rng(5);
+  Rng rng(5);
   const Index n = 12, replicas = 4;
   const auto edges = random_edges(n, 0.4, rng, false);
   // Brute force over all 2^n partitions.

@@ -49,7 +49,7 @@ TEST_CASE("Fig. 7 - Eq. 13: the engine's one-replica energy is the printed polyn
   }
   // The ground state: 1 uncut - 5 cut edges (the triangle 1-2-4 keeps one edge uncut).
   CHECK(lowest == -4.0);
-  std::mt19937_64 rng(7);
+  Rng rng(7);
   const Matrix<double> relaxed = random_matrix<double>(5, 1, rng);
   CHECK(energy(hamiltonian, relaxed) == Approx(eq13(relaxed.col(0))).epsilon(1e-15));
 }

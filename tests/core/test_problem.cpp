@@ -7,7 +7,7 @@ using namespace kspin;
 using namespace kspin::testing;
 
 TEST_CASE("SpinProblem evaluates H(to_spins(theta)) and pulls the gradient back", "[problem]") {
-  std::mt19937_64 rng(1);
+  Rng rng(1);
   const auto tensor = graph_replica_tensor(5, random_edges(5, 0.6, rng, false), {0.8});
   const auto hamiltonian = make_hamiltonian(tensor, IsingQuadratic<double>(tensor.adjacency()));
   auto problem = make_problem(hamiltonian, Box<double>{});

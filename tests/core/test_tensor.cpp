@@ -27,7 +27,7 @@ TEST_CASE("graph replica coefficients are gamma^{K-1-k} with c_0 = 0 and T = W /
 }
 
 TEST_CASE("normalizations: max degree and spectral radius", "[tensor]") {
-  std::mt19937_64 rng(2);
+  Rng rng(2);
   for (bool signed_weights : {false, true}) {
     const auto edges = random_edges(30, 0.2, rng, signed_weights);
     const auto adjacency = symmetric_adjacency(30, edges);
@@ -50,7 +50,7 @@ TEST_CASE("normalizations: max degree and spectral radius", "[tensor]") {
 
 TEST_CASE("normalization keeps the chain energy bounded on dense graphs", "[tensor]") {
   // K-regular-ish dense graph: without normalization the K = 8 coupling grows like degree^7.
-  std::mt19937_64 rng(3);
+  Rng rng(3);
   const auto edges = random_edges(40, 0.9, rng, false);
   const Matrix<double> spins = Matrix<double>::Ones(40, 8);
   GraphCouplingParameters parameters;

@@ -7,7 +7,7 @@ using namespace kspin;
 using namespace kspin::testing;
 
 namespace {
-template <class Op> void check_products(const Op& op, const Matrix<typename Op::Scalar>& dense, std::mt19937_64& rng) {
+template <class Op> void check_products(const Op& op, const Matrix<typename Op::Scalar>& dense, Rng& rng) {
   using S = typename Op::Scalar;
   const Vector<S> x = random_vector<S>(op.size(), rng);
   Vector<S> y(op.size());
@@ -19,7 +19,7 @@ template <class Op> void check_products(const Op& op, const Matrix<typename Op::
 }  // namespace
 
 TEST_CASE("transfer operators compute T x and the plain transpose T^T x", "[transfer]") {
-  std::mt19937_64 rng(1);
+  Rng rng(1);
   using C = std::complex<double>;
   const Matrix<C> complex_dense = random_matrix<C>(6, 6, rng);
   check_products(DenseTransfer<C>(complex_dense), complex_dense, rng);  // no conjugation in T^T

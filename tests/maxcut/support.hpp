@@ -3,7 +3,7 @@
 
 #include "support/helpers.hpp"
 
-#include <kspin/kspin.hpp>
+#include <kspin/maxcut/maxcut.hpp>
 
 #include <cstdint>
 #include <random>

@@ -9,7 +9,7 @@ using namespace kspin::maxcut;
 TEST_CASE("the entropy annealing term has the gradient T atanh(x)", "[maxcut][replica]") {
   auto temperature = std::make_shared<double>(0.7);
   const EntropyAnnealingTerm term(temperature);
-  std::mt19937_64 rng(3);
+  Rng rng(3);
   const Vector<double> x = testing::random_vector<double>(6, rng, -0.9, 0.9);
   Vector<double> gradient = Vector<double>::Zero(6);
   term.add_gradient(x, 1.0, gradient);

@@ -1,6 +1,6 @@
 #include "support/helpers.hpp"
 
-#include <kspin/kspin.hpp>
+#include <kspin/mimo/mimo.hpp>
 
 #include <cstdio>
 #include <filesystem>

@@ -1,6 +1,8 @@
 // The seeded random stream (kspin/rl/random.hpp).
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include <catch2/catch.hpp>
 
 using namespace kspin;

@@ -1,54 +1,51 @@
-// Test support: seeded random data and the literal (brute-force) sums the engine is checked against.
+// Test support: seeded random data (from kspin::Rng, so a seed gives the same data with any
+// standard library) and the literal (brute-force) sums the engine is checked against. Includes
+// core only: a family's tests include their family's header.
 #pragma once
 
-#include <kspin/kspin.hpp>
+#include <kspin/core/core.hpp>
 
 #include <cmath>
 #include <complex>
 #include <functional>
-#include <random>
 #include <vector>
 
 namespace kspin::testing {
 
-template <class S> S random_scalar(std::mt19937_64& rng, double low = -1.0, double high = 1.0) {
-  std::uniform_real_distribution<double> uniform(low, high);
+template <class S> S random_scalar(Rng& rng, double low = -1.0, double high = 1.0) {
   if constexpr (is_complex_v<S>) {
     using Real = typename S::value_type;
-    const Real re = static_cast<Real>(uniform(rng));
-    const Real im = static_cast<Real>(uniform(rng));
+    const Real re = static_cast<Real>(uniform(rng, low, high));
+    const Real im = static_cast<Real>(uniform(rng, low, high));
     return S(re, im);
   } else {
-    return static_cast<S>(uniform(rng));
+    return static_cast<S>(uniform(rng, low, high));
   }
 }
 
-template <class S> Matrix<S> random_matrix(Index rows, Index cols, std::mt19937_64& rng, double low = -1.0,
+template <class S> Matrix<S> random_matrix(Index rows, Index cols, Rng& rng, double low = -1.0,
                                            double high = 1.0) {
   Matrix<S> m(rows, cols);
   for (Index i = 0; i < m.size(); ++i) m(i) = random_scalar<S>(rng, low, high);
   return m;
 }
 
-template <class S> Vector<S> random_vector(Index size, std::mt19937_64& rng, double low = -1.0, double high = 1.0) {
+template <class S> Vector<S> random_vector(Index size, Rng& rng, double low = -1.0, double high = 1.0) {
   return random_matrix<S>(size, 1, rng, low, high);
 }
 
-inline Matrix<double> random_ising(Index rows, Index cols, std::mt19937_64& rng) {
-  std::bernoulli_distribution coin(0.5);
+inline Matrix<double> random_ising(Index rows, Index cols, Rng& rng) {
   Matrix<double> m(rows, cols);
-  for (Index i = 0; i < m.size(); ++i) m(i) = coin(rng) ? 1.0 : -1.0;
+  for (Index i = 0; i < m.size(); ++i) m(i) = rng.bernoulli(0.5) ? 1.0 : -1.0;
   return m;
 }
 
 // Erdos-Renyi style graph with edge probability p and weights drawn from {+1} or [-1, 1].
-inline std::vector<WeightedEdge> random_edges(Index n, double p, std::mt19937_64& rng, bool signed_weights) {
-  std::bernoulli_distribution keep(p);
-  std::uniform_real_distribution<double> weight(-1.0, 1.0);
+inline std::vector<WeightedEdge> random_edges(Index n, double p, Rng& rng, bool signed_weights) {
   std::vector<WeightedEdge> edges;
   for (Index u = 0; u < n; ++u) {
     for (Index v = u + 1; v < n; ++v) {
-      if (keep(rng)) edges.push_back({u, v, signed_weights ? weight(rng) : 1.0});
+      if (rng.bernoulli(p)) edges.push_back({u, v, signed_weights ? uniform(rng, -1.0, 1.0) : 1.0});
     }
   }
   return edges;
@@ -103,11 +100,11 @@ LiteralSum<S> literal_chain(const Matrix<S>& spins, const std::function<S(const 
 
 namespace kspin::testing {
 
-// Matches a std::invalid_argument whose message contains every given fragment.
-class MessageContains : public Catch::MatcherBase<std::invalid_argument> {
+// Matches an exception of type E whose message contains every given fragment.
+template <class E> class MessageContains : public Catch::MatcherBase<E> {
  public:
   explicit MessageContains(std::vector<std::string> fragments) : fragments_(std::move(fragments)) {}
-  bool match(const std::invalid_argument& error) const override {
+  bool match(const E& error) const override {
     const std::string message = error.what();
     for (const std::string& fragment : fragments_) {
       if (message.find(fragment) == std::string::npos) return false;
@@ -126,6 +123,13 @@ class MessageContains : public Catch::MatcherBase<std::invalid_argument> {
 
 }  // namespace kspin::testing
 
-// The expression throws std::invalid_argument and its message names every fragment.
+// The expression throws std::invalid_argument (bad input) and its message names every fragment.
 #define REQUIRE_INVALID(expr, ...) \
-  REQUIRE_THROWS_MATCHES(expr, std::invalid_argument, ::kspin::testing::MessageContains({__VA_ARGS__}))
+  REQUIRE_THROWS_MATCHES(expr, std::invalid_argument,     \
+                         ::kspin::testing::MessageContains<std::invalid_argument>({__VA_ARGS__}))
+
+// The expression throws std::runtime_error (a file or I/O failure, not bad input) and its message
+// names every fragment. (std::invalid_argument is no runtime_error, so bad input does not match.)
+#define REQUIRE_RUNTIME_ERROR(expr, ...) \
+  REQUIRE_THROWS_MATCHES(expr, std::runtime_error,     \
+                         ::kspin::testing::MessageContains<std::runtime_error>({__VA_ARGS__}))

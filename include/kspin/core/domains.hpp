@@ -15,6 +15,7 @@
 #pragma once
 
 #include "kspin/core/error.hpp"
+#include "kspin/core/transfer.hpp"  // HasScalarType
 #include "kspin/core/types.hpp"
 
 #include <cmath>

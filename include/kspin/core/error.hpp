@@ -3,7 +3,12 @@
 // Every piece of bad input (wrong sizes, K < 1, gamma outside (0, 1], NaN or Inf, an empty
 // graph, an out-of-range parameter) raises std::invalid_argument. The message always reads
 //     kspin: <where>: <parameter> <what is wrong>
-// so that it names the function or struct and the parameter at fault.
+// so that it names the function or struct and the parameter at fault. A malformed input file is
+// bad input too (the message names the file and the line).
+//
+// A file or I/O failure (a file that cannot be opened, read or written, a disk that fills up) is
+// not bad input: it raises std::runtime_error through fail_io, with the same message layout. The
+// programs map the first to exit code 2 and the second to exit code 1 (kspin/core/cli.hpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -24,14 +29,23 @@ void append_part(std::string& text, T value) {
   text.append(std::to_string(value));
 }
 
-// Throws std::invalid_argument("kspin: <where>: <parts...>"); numbers are formatted with
-// std::to_string.
-template <class... Parts> [[noreturn]] void fail(std::string_view where, const Parts&... parts) {
+// "kspin: <where>: <parts...>"; numbers are formatted with std::to_string.
+template <class... Parts> std::string error_message(std::string_view where, const Parts&... parts) {
   std::string text = "kspin: ";
   text.append(where);
   text.append(": ");
   (append_part(text, parts), ...);
-  throw std::invalid_argument(text);
+  return text;
+}
+
+// Throws std::invalid_argument(error_message(where, parts...)): bad input.
+template <class... Parts> [[noreturn]] void fail(std::string_view where, const Parts&... parts) {
+  throw std::invalid_argument(error_message(where, parts...));
+}
+
+// Throws std::runtime_error(error_message(where, parts...)): a file or I/O failure.
+template <class... Parts> [[noreturn]] void fail_io(std::string_view where, const Parts&... parts) {
+  throw std::runtime_error(error_message(where, parts...));
 }
 
 // The message is assembled only when `ok` is false, so a passing check allocates nothing.

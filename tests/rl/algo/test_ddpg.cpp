@@ -3,6 +3,8 @@
 // on a 1-D tracking task, the H-term's effect on the actor update, and bad input.
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include "kspin/rl/algo/ddpg.hpp"
 
 #include <catch2/catch.hpp>

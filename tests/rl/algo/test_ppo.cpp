@@ -3,6 +3,8 @@
 #include "rl/algo/support.hpp"
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include <catch2/catch.hpp>
 
 using namespace kspin;

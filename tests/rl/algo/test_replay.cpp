@@ -1,6 +1,8 @@
 // The replay buffer and prioritized sampling (kspin/rl/algo/replay.hpp) against brute force.
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include "kspin/rl/algo/replay.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,6 +1,8 @@
 // Tests for kspin/rl/algo/statistics.hpp: summaries of final returns over seeds.
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include <catch2/catch.hpp>
 
 using namespace kspin;

@@ -2,6 +2,8 @@
 // rewards computed by hand from Gymnasium's definitions, limits, truncation, seeding, bad actions.
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include <catch2/catch.hpp>
 
 #include <numbers>

@@ -1,6 +1,8 @@
 // The environment interface and vectorized stepping (kspin/rl/env/environment.hpp).
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include <catch2/catch.hpp>
 
 using namespace kspin;

@@ -1,6 +1,8 @@
 // The App. B MDPs as environments (kspin/rl/env/toy_mdps.hpp).
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include <catch2/catch.hpp>
 
 #include <numbers>

@@ -2,6 +2,8 @@
 // fed with per-step scores from central differences.
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include <catch2/catch.hpp>
 
 using namespace kspin;

@@ -1,6 +1,8 @@
 // The segment buffer D2 (kspin/rl/hterm/segment_buffer.hpp).
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include <catch2/catch.hpp>
 
 using namespace kspin;

@@ -1,6 +1,8 @@
 // Adam steps and gradient-norm clipping (kspin/rl/nn/adam.hpp).
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include <catch2/catch.hpp>
 
 using namespace kspin;

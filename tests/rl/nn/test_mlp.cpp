@@ -2,6 +2,8 @@
 // against central finite differences, orthogonal initialization, bad input.
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include <catch2/catch.hpp>
 
 using namespace kspin;

@@ -1,6 +1,8 @@
 // Saving and loading an Mlp (kspin/rl/nn/serialize.hpp): exact round trip and checked errors.
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include <catch2/catch.hpp>
 
 #include <filesystem>

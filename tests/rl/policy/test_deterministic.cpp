@@ -2,6 +2,8 @@
 // (kspin/rl/policy/deterministic.hpp).
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include <catch2/catch.hpp>
 
 using namespace kspin;

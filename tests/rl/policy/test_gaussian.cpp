@@ -2,6 +2,8 @@
 // central differences.
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include <catch2/catch.hpp>
 
 #include <numbers>

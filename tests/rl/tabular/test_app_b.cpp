@@ -6,6 +6,8 @@
 // Defaults: b = 1, lambda = 2^-3, K = 16 (Table 4).
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include <catch2/catch.hpp>
 
 using namespace kspin;

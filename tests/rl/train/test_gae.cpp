@@ -2,6 +2,8 @@
 // A_t = sum_l (gamma lambda)^l delta_{t+l} over the rest of the episode.
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include <catch2/catch.hpp>
 
 using namespace kspin;

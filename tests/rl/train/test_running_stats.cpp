@@ -1,6 +1,8 @@
 // Running statistics (kspin/rl/train/running_stats.hpp) against two-pass formulas.
 #include "support/helpers.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 #include <catch2/catch.hpp>
 
 using namespace kspin;

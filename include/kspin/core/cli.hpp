@@ -1,0 +1,106 @@
+// kspin/core/cli.hpp - command-line parsing for programs built on kspin (kspin-demo,
+// kspin-maxcut, kspin-mimo, kspin-rl and the bench/ programs use it), and their exit-code
+// convention:
+//   0  success;
+//   1  a failure while running: a file that cannot be opened, read or written (std::runtime_error,
+//      or any other std::exception);
+//   2  bad input: an unknown or malformed option, a value out of range, a malformed input file
+//      (std::invalid_argument).
+// Not included by kspin/kspin.hpp; include it in your program's main file.
+#pragma once
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <system_error>
+
+namespace kspin::cli {
+
+// Throws std::invalid_argument(message): a bad argument (exit code 2).
+[[noreturn]] inline void bad_argument(const std::string& message) { throw std::invalid_argument(message); }
+
+// `text` as an integer in [low, high]; otherwise "<flag> needs an integer, got '<text>'" or
+// "<flag> must lie in [low, high], got <text>".
+inline long long parse_integer(std::string_view flag, std::string_view text, long long low, long long high) {
+  long long value = 0;
+  const char* end = text.data() + text.size();
+  const auto [used, error] = std::from_chars(text.data(), end, value);
+  if (text.empty() || error == std::errc::invalid_argument || used != end)
+    bad_argument(std::string(flag) + " needs an integer, got '" + std::string(text) + "'");
+  if (error == std::errc::result_out_of_range || value < low || value > high)
+    bad_argument(std::string(flag) + " must lie in [" + std::to_string(low) + ", " + std::to_string(high) +
+                 "], got " + std::string(text));
+  return value;
+}
+
+// A seed: an integer in [0, 2^62].
+inline std::uint64_t parse_seed(std::string_view flag, std::string_view text) {
+  return static_cast<std::uint64_t>(parse_integer(flag, text, 0, 1LL << 62));
+}
+
+// `text` as a finite number in [low, high] (NaN and Inf are refused); otherwise
+// "<flag> needs a number, got '<text>'" or "<flag> must lie in [low, high], got <text>".
+inline double parse_real(std::string_view flag, std::string_view text, double low, double high) {
+  const std::string copy(text);
+  double value = 0;
+  std::size_t used = 0;
+  try {
+    value = std::stod(copy, &used);
+  } catch (const std::out_of_range&) {
+    used = copy.size();
+    value = HUGE_VAL;
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (copy.empty() || used != copy.size()) bad_argument(std::string(flag) + " needs a number, got '" + copy + "'");
+  if (!std::isfinite(value) || value < low || value > high) {
+    std::ostringstream message;
+    message << flag << " must lie in [" << low << ", " << high << "], got " << copy;
+    bad_argument(message.str());
+  }
+  return value;
+}
+
+// Walks argv from `first`: flags, their values and positional arguments.
+class ArgumentCursor {
+ public:
+  ArgumentCursor(int argc, char** argv, int first = 1) : argc_(argc), argv_(argv), next_(first) {}
+  bool done() const { return next_ >= argc_; }
+  // The next argument (a flag or a positional one).
+  std::string next() { return argv_[next_++]; }
+  // The value that follows `flag`; "<flag> needs a value" when there is none.
+  std::string value_of(std::string_view flag) {
+    if (done()) bad_argument(std::string(flag) + " needs a value (see --help)");
+    return argv_[next_++];
+  }
+  static bool is_flag(std::string_view argument) { return argument.size() > 2 && argument.substr(0, 2) == "--"; }
+
+ private:
+  int argc_;
+  char** argv_;
+  int next_;
+};
+
+// Runs `body` (returning the exit code) and maps exceptions to the convention above, printing
+// "<program>: <message>" on stderr; `usage` follows a bad-argument message when it is non-empty.
+inline int run_program(std::string_view program, std::string_view usage, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const std::invalid_argument& error) {
+    std::cerr << program << ": " << error.what() << '\n';
+    if (!usage.empty()) std::cerr << usage;
+    return 2;
+  } catch (const std::exception& error) {
+    std::cerr << program << ": " << error.what() << '\n';
+    return 1;
+  }
+}
+
+}  // namespace kspin::cli

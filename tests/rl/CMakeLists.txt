@@ -1,0 +1,72 @@
+# Tests of include/kspin/rl/ (the folders under it) and of kspin-rl.
+kspin_test_executable(kspin_rl_tests PREFIX rl BATCH 6 SOURCES
+  test_random.cpp
+  nn/test_mlp.cpp
+  nn/test_adam.cpp
+  nn/test_serialize.cpp
+  policy/test_gaussian.cpp
+  policy/test_deterministic.cpp
+  env/test_environment.cpp
+  env/test_classic_control.cpp
+  env/test_toy_mdps.cpp
+  tabular/test_app_b.cpp
+  hterm/test_segment_buffer.cpp
+  hterm/test_h_gradient.cpp
+  train/test_gae.cpp
+  train/test_running_stats.cpp
+  algo/test_config.cpp
+  algo/test_checkpoint.cpp
+  algo/test_statistics.cpp
+  algo/test_ppo.cpp
+  algo/test_runner.cpp
+  algo/test_replay.cpp
+  algo/test_ddpg.cpp)
+
+# Replaces global operator new and makes Eigen throw on heap allocation: its own executable.
+kspin_test_executable(kspin_rl_allocation_tests PREFIX rl SOURCES test_allocations.cpp)
+
+kspin_compile_fail_test(environment_without_step environment_without_step.cpp
+  "an environment needs .StepResult step")
+
+if(KSPIN_BUILD_EXAMPLES)
+  kspin_cli_test("rl-cli: kspin-rl toy shortest-path with and without H" 0
+    "\"problem\": \"shortest-path\", \"gamma\": 1, \"initial_values\": 12, \"without_h\": {\"terminal_fraction\": 0.416667}, \"with_h\": {\"terminal_fraction\": 0.583333}, \"with_paper_h\": {\"terminal_fraction\": 1.000000}}"
+    COMMAND $<TARGET_FILE:kspin-rl> toy --problem shortest-path --json)
+  kspin_cli_test("rl-cli: kspin-rl rejects a bad gamma" 2
+    "kspin-rl: --gamma must be a number in \\(0, 1\\], got '1.5'"
+    COMMAND $<TARGET_FILE:kspin-rl> toy --problem blackmailer --gamma 1.5)
+  kspin_cli_test("rl-cli: kspin-rl rejects an unknown command" 2 "kspin-rl: unknown command 'fly'"
+    COMMAND $<TARGET_FILE:kspin-rl> fly)
+  # train: the benchmark's PPO configuration for a few rollouts, over 2 seeds in 2 threads
+  # (stdout, with the JSON line, comes before stderr, with the progress, in what is matched)
+  set(pendulum_ppo ${PROJECT_SOURCE_DIR}/bench/configs/pendulum-ppo.cfg)
+  kspin_cli_test("rl-cli: kspin-rl train ppo on Pendulum prints the summary as JSON" 0
+    "\\{\"env\": \"pendulum\", \"algo\": \"ppo\", \"steps\": 12288, \"seeds\": 2, \"first_seed\": 1, \"final_returns\": \\[-[0-9.]+, -[0-9.]+\\], \"mean\": -[0-9.]+, \"std\": [0-9.]+, \"variance\": [0-9.]+, \"iqm\": -[0-9.]+, \"ci95\": \\[-[0-9.]+, -[0-9.]+\\].*seed [12]: evaluation 10/10 at 12288 steps"
+    COMMAND $<TARGET_FILE:kspin-rl> train --env pendulum --algo ppo --steps 12288 --seeds 2 --threads 2
+            --config ${pendulum_ppo} --json)
+  # --out: the second run finds the seed finished and reports it
+  set(rl_out ${CMAKE_CURRENT_BINARY_DIR}/kspin_rl_train_out)
+  file(REMOVE_RECURSE ${rl_out})
+  kspin_cli_test("rl-cli: kspin-rl train --out writes logs and a rerun continues from them" 0
+    "\"final_returns\": \\[-?[0-9.]+\\]"
+    COMMAND $<TARGET_FILE:kspin-rl> train --env mountaincar --algo ppo+h --steps 2048 --seeds 1
+            --config ${CMAKE_CURRENT_SOURCE_DIR}/data/mountaincar-small.cfg --out ${rl_out} --json
+    THEN $<TARGET_FILE:kspin-rl> train --env mountaincar --algo ppo+h --steps 2048 --seeds 1
+            --config ${CMAKE_CURRENT_SOURCE_DIR}/data/mountaincar-small.cfg --out ${rl_out} --json
+    THEN_REGEX "\"algo\": \"ppo\\+h\", \"steps\": 2048, .*\"seeds_reaching_goal\": [01].*seed 1: continued from")
+  kspin_cli_test("rl-cli: kspin-rl train refuses an unknown config key" 2
+    "kspin-rl: .*bad-key.cfg:2: unknown key 'learning_rat' \\(known keys: hidden,"
+    COMMAND $<TARGET_FILE:kspin-rl> train --env pendulum --algo ppo --steps 10 --seeds 1
+            --config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-key.cfg)
+  kspin_cli_test("rl-cli: kspin-rl train refuses a bad value" 2
+    "bad-value.cfg:1: bad value '0.99.9' for key 'gamma' \\(expected a finite number\\)"
+    COMMAND $<TARGET_FILE:kspin-rl> train --env pendulum --algo ppo --steps 10 --seeds 1
+            --config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-value.cfg)
+  kspin_cli_test("rl-cli: kspin-rl train needs --steps" 2 "train needs --steps"
+    COMMAND $<TARGET_FILE:kspin-rl> train --env pendulum --algo ppo --seeds 1)
+  kspin_cli_test("rl-cli: kspin-rl train rejects an unknown algorithm" 2
+    "--algo must be ppo, ppo\\+h, ddpg or ddpg\\+h, got 'sac'"
+    COMMAND $<TARGET_FILE:kspin-rl> train --env pendulum --algo sac --steps 10 --seeds 1)
+  kspin_cli_test("rl-cli: kspin-rl train rejects zero seeds" 2 "--seeds must be an integer >= 1, got '0'"
+    COMMAND $<TARGET_FILE:kspin-rl> train --env pendulum --algo ppo --steps 10 --seeds 0)
+endif()
