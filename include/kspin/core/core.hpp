@@ -4,6 +4,8 @@
 
 #include "kspin/core/types.hpp"
 #include "kspin/core/error.hpp"
+#include "kspin/core/status.hpp"
+#include "kspin/core/callbacks.hpp"
 #include "kspin/core/transfer.hpp"
 #include "kspin/core/graph.hpp"
 #include "kspin/core/tensor.hpp"

@@ -22,6 +22,8 @@
 #pragma once
 
 #include "kspin/core/error.hpp"
+#include "kspin/core/callbacks.hpp"
+#include "kspin/core/status.hpp"
 #include "kspin/core/types.hpp"
 
 #include <cmath>
@@ -33,23 +35,9 @@
 
 namespace kspin {
 
-enum class Status {
-  converged,            // gradient norm <= gradient_tolerance
-  iteration_limit,      // max_iterations steps taken
-  stopped_by_callback,  // a callback's on_step returned true
-  non_finite,           // f or its gradient became NaN/Inf (x is that point)
-};
-
-inline std::string_view to_string(Status status) {
-  switch (status) {
-    case Status::converged: return "converged";
-    case Status::iteration_limit: return "iteration_limit";
-    case Status::stopped_by_callback: return "stopped_by_callback";
-    case Status::non_finite: return "non_finite";
-  }
-  return "unknown";
-}
-
+// Optimizers use Status (kspin/core/status.hpp): converged (gradient norm <= gradient_tolerance),
+// iteration_limit (max_iterations steps taken), stopped_by_callback (an on_step returned true),
+// non_finite (f or its gradient became NaN/Inf; x is that point).
 struct OptimizationResult {
   Status status = Status::iteration_limit;
   Index iterations = 0;      // steps taken (evaluations - 1)
@@ -99,29 +87,12 @@ template <class P, class X> double evaluate_problem(P& problem, const X& x, X& g
   }
 }
 
-template <class C, class X>
-concept HasOnBegin = requires(C& callback, const X& x) { callback.on_begin(x); };
-template <class C, class X>
-concept HasOnStep = requires(C& callback, const StepInfo<X>& step) { callback.on_step(step); };
-template <class C, class X>
-concept HasOnEnd = requires(C& callback, const OptimizationResult& result, const X& x) { callback.on_end(result, x); };
-
 template <class C, class X> constexpr bool check_callback() {
-  static_assert(HasOnBegin<C, X> || HasOnStep<C, X> || HasOnEnd<C, X>,
+  static_assert(hooks::HasOnBegin<C, X> || hooks::HasOnStep<C, StepInfo<X>> ||
+                    hooks::HasOnEnd<C, OptimizationResult, X>,
                 "kspin: a callback needs at least one of `on_begin(const X&)`, "
                 "`bool on_step(const StepInfo<X>&)` (or void) and `on_end(const OptimizationResult&, const X&)`");
   return true;
-}
-
-template <class C, class X> bool call_on_step(C& callback, const StepInfo<X>& step) {
-  if constexpr (HasOnStep<C, X>) {
-    if constexpr (std::convertible_to<decltype(callback.on_step(step)), bool>) {
-      return static_cast<bool>(callback.on_step(step));
-    } else {
-      callback.on_step(step);
-    }
-  }
-  return false;
 }
 
 // The coordinates of x as a real vector (complex entries as (Re, Im) pairs, which std::complex
@@ -141,10 +112,7 @@ OptimizationResult first_order_loop(P& problem, X& x, Index max_iterations, doub
   static_assert((check_callback<Callbacks, X>() && ...));
   detail::require(x.size() >= 1, "optimize", "x must not be empty");
   X gradient(x.rows(), x.cols());
-  [[maybe_unused]] auto begin = [&](auto& callback) {
-    if constexpr (HasOnBegin<std::decay_t<decltype(callback)>, X>) callback.on_begin(x);
-  };
-  (begin(callbacks), ...);
+  (hooks::begin(callbacks, x), ...);
 
   OptimizationResult result;
   for (Index iteration = 0;; ++iteration) {
@@ -158,7 +126,7 @@ OptimizationResult first_order_loop(P& problem, X& x, Index max_iterations, doub
     }
     [[maybe_unused]] const StepInfo<X> info{iteration, result.value, result.gradient_norm, x, gradient};
     bool stop = false;
-    ((stop = call_on_step(callbacks, info) || stop), ...);
+    ((stop = hooks::step(callbacks, info) || stop), ...);
     if (stop) {
       result.status = Status::stopped_by_callback;
       break;
@@ -176,10 +144,7 @@ OptimizationResult first_order_loop(P& problem, X& x, Index max_iterations, doub
     step(x_real, g_real, iteration + 1);
     if constexpr (HasProject<P, X>) problem.project(x);
   }
-  [[maybe_unused]] auto end = [&](auto& callback) {
-    if constexpr (HasOnEnd<std::decay_t<decltype(callback)>, X>) callback.on_end(result, x);
-  };
-  (end(callbacks), ...);
+  (hooks::end(callbacks, result, x), ...);
   return result;
 }
 
