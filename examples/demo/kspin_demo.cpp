@@ -6,13 +6,13 @@
 //      the maximum cut found by enumerating all 2^20 partitions.
 //
 // Usage: kspin-demo [--seed N] [--replicas K] [--starts S] [--help]
+#include <kspin/core/cli.hpp>
 #include <kspin/core/core.hpp>
 
 #include <cstdint>
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -36,39 +36,23 @@ const char* const usage =
     "  --replicas K  replicas of the minimization, 1..64 (default 4)\n"
     "  --starts S    random starts, 1..1000 (default 8)\n";
 
-long long parse_integer(const std::string& flag, const char* text, long long low, long long high) {
-  std::size_t used = 0;
-  long long value = 0;
-  try {
-    value = std::stoll(text, &used);
-  } catch (const std::exception&) {
-    throw std::invalid_argument(flag + " needs an integer, got '" + text + "'");
-  }
-  if (used != std::string(text).size()) throw std::invalid_argument(flag + " needs an integer, got '" + text + "'");
-  if (value < low || value > high) {
-    throw std::invalid_argument(flag + " must lie in [" + std::to_string(low) + ", " + std::to_string(high) + "], got " + text);
-  }
-  return value;
-}
-
 Options parse(int argc, char** argv) {
   Options options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
+  kspin::cli::ArgumentCursor arguments(argc, argv);
+  while (!arguments.done()) {
+    const std::string flag = arguments.next();
     if (flag == "--help" || flag == "-h") {
       std::cout << usage;
       std::exit(0);
     }
-    if (i + 1 >= argc) throw std::invalid_argument("unknown option or missing value: " + flag);
-    const char* value = argv[++i];
     if (flag == "--seed") {
-      options.seed = static_cast<std::uint64_t>(parse_integer(flag, value, 0, 1LL << 62));
+      options.seed = kspin::cli::parse_seed(flag, arguments.value_of(flag));
     } else if (flag == "--replicas") {
-      options.replicas = static_cast<Index>(parse_integer(flag, value, 1, 64));
+      options.replicas = static_cast<Index>(kspin::cli::parse_integer(flag, arguments.value_of(flag), 1, 64));
     } else if (flag == "--starts") {
-      options.starts = static_cast<int>(parse_integer(flag, value, 1, 1000));
+      options.starts = static_cast<int>(kspin::cli::parse_integer(flag, arguments.value_of(flag), 1, 1000));
     } else {
-      throw std::invalid_argument("unknown option: " + flag);
+      kspin::cli::bad_argument("unknown option: " + flag);
     }
   }
   return options;
@@ -103,14 +87,14 @@ double brute_force_max_cut(Index n, const std::vector<WeightedEdge>& edges, kspi
   return best_cut;
 }
 
-// The embedded 20-vertex graph: G(n = 20, p = 0.3) drawn from mt19937_64 with seed 2023, using
-// the raw 64-bit output so that every platform builds the same graph.
+// The embedded 20-vertex graph: G(n = 20, p = 0.3) drawn from kspin::Rng with seed 2023, so that
+// every platform builds the same graph.
 std::vector<WeightedEdge> embedded_graph(Index n) {
-  std::mt19937_64 rng(2023);
+  kspin::Rng rng(2023);
   std::vector<WeightedEdge> edges;
   for (Index u = 0; u < n; ++u) {
     for (Index v = u + 1; v < n; ++v) {
-      if (static_cast<double>(rng() >> 11) * 0x1.0p-53 < 0.3) edges.push_back({u, v, 1.0});
+      if (rng.bernoulli(0.3)) edges.push_back({u, v, 1.0});
     }
   }
   return edges;
@@ -160,15 +144,14 @@ int minimization_section(const Options& options) {
   adam.learning_rate = 0.05;
   adam.max_iterations = 300;
   const kspin::Adam optimizer(adam);
-  std::mt19937_64 rng(options.seed);
-  std::uniform_real_distribution<double> small(-0.1, 0.1);
+  kspin::Rng rng(options.seed);
 
   double best_cut = -1;
   kspin::Vector<double> best_x(n);
   std::cout << "start  final H    best replica cut\n";
   for (int start = 0; start < options.starts; ++start) {
     Matrix<double> theta(n, options.replicas);
-    for (Index i = 0; i < theta.size(); ++i) theta(i) = small(rng);
+    for (Index i = 0; i < theta.size(); ++i) theta(i) = kspin::uniform(rng, -0.1, 0.1);
     const kspin::OptimizationResult result = optimizer.optimize(problem, theta);
     problem.evaluate(theta);
     const Matrix<double> rounded = kspin::round_spins(kspin::Box<double>{}, problem.spins());
@@ -196,12 +179,9 @@ int minimization_section(const Options& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return kspin::cli::run_program("kspin-demo", usage, [&] {
     const Options options = parse(argc, argv);
     fig7_section();
     return minimization_section(options);
-  } catch (const std::invalid_argument& error) {
-    std::cerr << "kspin-demo: " << error.what() << '\n' << usage;
-    return 2;
-  }
+  });
 }

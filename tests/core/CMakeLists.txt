@@ -13,7 +13,8 @@ kspin_test_executable(kspin_core_tests PREFIX core BATCH 7 SOURCES
   test_optimize.cpp
   test_finite_difference.cpp
   test_paper_example.cpp
-  test_random.cpp)
+  test_random.cpp
+  test_cli.cpp)
 
 # Replaces global operator new and makes Eigen throw on heap allocation: its own executable.
 kspin_test_executable(kspin_core_allocation_tests PREFIX core SOURCES test_allocations.cpp)

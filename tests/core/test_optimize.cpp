@@ -147,6 +147,8 @@ TEST_CASE("complex coordinates: the nearest point of the power ball by projectio
       MomentumSgd(parameters).optimize(with_projection, w);
       CHECK(w.squaredNorm() <= 1.0 + 1e-12);  // the iterate itself stays feasible
       CHECK((w.col(0) - problem.target.col(k).normalized()).norm() <= 1e-6);
+      // the wrapper owns its copy: the spins of its last evaluation are the feasible iterate's
+      CHECK((with_projection.problem().spins() - w).norm() <= 1e-12);
     }
   }
 }

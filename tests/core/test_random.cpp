@@ -39,3 +39,29 @@ TEST_CASE("Rng: bounded draws stay in range and are close to uniform", "[core][r
   }
   CHECK(rng.uniform_index(1) == 0);
 }
+
+// Pinned values: every stream of kspin is specified arithmetic on these draws, so a change here
+// (a new generator, another seeding, another normal transform) changes every seeded result of the
+// library. The numbers were printed once from this implementation.
+TEST_CASE("Rng and its draws give the pinned values on every platform", "[core][random]") {
+  Rng raw(1);
+  CHECK(raw() == 12966619160104079557ull);
+  CHECK(raw() == 9600361134598540522ull);
+  CHECK(raw() == 10590380919521690900ull);
+  Rng unit(2);
+  CHECK(uniform01(unit) == 0.10217911323039464);
+  CHECK(uniform01(unit) == 0.72551728851515596);
+  CHECK(uniform01(unit) == 0.18396244547340834);
+  // Box-Muller calls libm's log, sqrt and cos: exact on glibc, a few ulp elsewhere at most.
+  Rng normal(3);
+  CHECK(standard_normal(normal) == Approx(-0.97210685145616649).epsilon(1e-15));
+  CHECK(standard_normal(normal) == Approx(-0.68584709753340989).epsilon(1e-15));
+  CHECK(standard_normal(normal) == Approx(-0.84865633672494656).epsilon(1e-15));
+  Rng stream = Rng::stream(4, 1);
+  CHECK(stream() == 16894582653455632013ull);
+  Rng index(5);
+  CHECK(uniform_index(index, 1000) == 288);
+  CHECK(uniform_index(index, 1000) == 602);
+  CHECK(uniform_index(index, 1000) == 649);
+  CHECK(mix_seed(6, 2) == 1039343067777871686ull);
+}

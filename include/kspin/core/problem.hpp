@@ -65,7 +65,9 @@ template <class H, class Domain> SpinProblem<H, Domain> make_problem(H hamiltoni
 // project() after every step (a SpinProblem alone never projects). Use it with MomentumSgd, whose
 // projected fixed points are the constrained optima; with ComplexPowerBall::Rescale::outside_only
 // the parametrization is the identity inside the ball, so the iterates are plain projected
-// gradient steps. Holds a reference: the problem must outlive it.
+// gradient steps. Holds its own copy of the problem (a SpinProblem copy shares the immutable
+// graph data and has its own scratch memory), so it never dangles; read the last spins through
+// problem().
 template <class Problem> class ProjectedProblem {
  public:
   using Scalar = typename Problem::Scalar;
@@ -73,20 +75,20 @@ template <class Problem> class ProjectedProblem {
   static_assert(ProjectingDomain<std::decay_t<decltype(std::declval<Problem&>().domain())>>,
                 "kspin: projected() needs a SpinProblem whose domain has `void project(MatrixRef<Scalar>) const`");
 
-  explicit ProjectedProblem(Problem& problem) : problem_(&problem) {}
-  Real evaluate(ConstMatrixRef<Scalar> parameters) { return problem_->evaluate(parameters); }
+  explicit ProjectedProblem(Problem problem) : problem_(std::move(problem)) {}
+  Real evaluate(ConstMatrixRef<Scalar> parameters) { return problem_.evaluate(parameters); }
   Real evaluate_with_gradient(ConstMatrixRef<Scalar> parameters, MatrixRef<Scalar> gradient) {
-    return problem_->evaluate_with_gradient(parameters, gradient);
+    return problem_.evaluate_with_gradient(parameters, gradient);
   }
-  void project(MatrixRef<Scalar> parameters) const { problem_->domain().project(parameters); }
-  Problem& problem() const { return *problem_; }
+  void project(MatrixRef<Scalar> parameters) const { problem_.domain().project(parameters); }
+  const Problem& problem() const { return problem_; }
 
  private:
-  Problem* problem_;
+  Problem problem_;
 };
 
-template <class Problem> ProjectedProblem<Problem> projected(Problem& problem) {
-  return ProjectedProblem<Problem>(problem);
+template <class Problem> ProjectedProblem<std::decay_t<Problem>> projected(Problem&& problem) {
+  return ProjectedProblem<std::decay_t<Problem>>(std::forward<Problem>(problem));
 }
 
 }  // namespace kspin
