@@ -2,8 +2,8 @@
 # Installs the Debian packages kspin needs to build, test and benchmark (Debian 12).
 # Run it as root, or as a user who may use sudo.
 set -euo pipefail
-# gnuplot-nox: the RL plot script (scripts/plot_returns.sh) renders PNGs with it.
-packages=(cmake g++ make libeigen3-dev catch2 libbenchmark-dev libnlopt-dev gnuplot-nox)
+# ninja-build: CI builds with Ninja. gnuplot-nox: the RL plot script (scripts/plot_returns.sh) renders PNGs with it.
+packages=(cmake ninja-build g++ make libeigen3-dev catch2 libbenchmark-dev libnlopt-dev gnuplot-nox)
 sudo=""
 if [ "$(id -u)" -ne 0 ]; then
   if ! command -v sudo >/dev/null 2>&1; then
