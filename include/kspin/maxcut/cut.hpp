@@ -2,7 +2,7 @@
 // flip gains, the state every combinatorial search of this folder works on.
 #pragma once
 
-#include "kspin/core/error.hpp"
+#include "kspin/maxcut/common.hpp"
 #include "kspin/maxcut/graph_io.hpp"
 
 #include <cmath>
@@ -28,8 +28,8 @@ struct Adjacency {
 // Validates the graph (ids, self-loops, duplicates, NaN) and builds its adjacency lists.
 inline Adjacency make_adjacency(const Graph& graph) {
   constexpr const char* where = "make_adjacency";
-  kspin::detail::require(graph.vertex_count >= 1, where, "the graph has no vertices");
-  kspin::detail::require(graph.vertex_count <= detail::max_vertex_count, where, "too many vertices");
+  detail::require(graph.vertex_count >= 1, where, "the graph has no vertices");
+  detail::require(graph.vertex_count <= detail::max_vertex_count, where, "too many vertices");
   // symmetric_adjacency performs the same checks and names the edge; reuse them.
   (void)symmetric_adjacency<double>(graph.vertex_count, graph.edges);
   Adjacency adjacency;
@@ -63,10 +63,10 @@ inline Adjacency make_adjacency(const Graph& graph) {
 
 namespace detail {
 inline void require_partition(const Graph& graph, const Spins& spins, const char* where) {
-  kspin::detail::require(static_cast<Index>(spins.size()) == graph.vertex_count, where, "spins has ", spins.size(),
-                         " entries, the graph has ", graph.vertex_count, " vertices");
+  detail::require(static_cast<Index>(spins.size()) == graph.vertex_count, where, "spins has ", spins.size(),
+                  " entries, the graph has ", graph.vertex_count, " vertices");
   for (std::size_t i = 0; i < spins.size(); ++i)
-    kspin::detail::require(spins[i] == 1 || spins[i] == -1, where, "spins[", i, "] must be -1 or +1");
+    detail::require(spins[i] == 1 || spins[i] == -1, where, "spins[", i, "] must be -1 or +1");
 }
 }  // namespace detail
 
@@ -101,12 +101,12 @@ class CutState {
 
   // Replaces the partition; O(n + m).
   void assign(const Spins& spins) {
-    kspin::detail::require(static_cast<Index>(spins.size()) == adjacency_->vertex_count, "CutState::assign",
-                           "spins has ", spins.size(), " entries, the graph has ", adjacency_->vertex_count,
-                           " vertices");
+    detail::require(static_cast<Index>(spins.size()) == adjacency_->vertex_count, "CutState::assign",
+                    "spins has ", spins.size(), " entries, the graph has ", adjacency_->vertex_count,
+                    " vertices");
     for (std::size_t i = 0; i < spins.size(); ++i)
-      kspin::detail::require(spins[i] == 1 || spins[i] == -1, "CutState::assign", "spins[", i,
-                             "] must be -1 or +1");
+      detail::require(spins[i] == 1 || spins[i] == -1, "CutState::assign", "spins[", i,
+                      "] must be -1 or +1");
     spins_ = spins;
     recompute();
   }

@@ -2,8 +2,8 @@
 // recombines two of them (the memetic layer above Breakout Local Search).
 #pragma once
 
-#include "kspin/core/error.hpp"
 #include "kspin/core/random.hpp"
+#include "kspin/maxcut/common.hpp"
 #include "kspin/maxcut/graph_io.hpp"
 
 #include <algorithm>
@@ -16,7 +16,7 @@ namespace kspin::maxcut {
 class ElitePool {
  public:
   explicit ElitePool(Index capacity) : capacity_(capacity) {
-    kspin::detail::require(capacity >= 1, "ElitePool", "capacity must be >= 1");
+    detail::require(capacity >= 1, "ElitePool", "capacity must be >= 1");
   }
 
   // Inserts unless an equal partition is held. The pool keeps its members apart: a partition
@@ -61,7 +61,7 @@ class ElitePool {
   // the second with the first up to the global flip) keep their side, the others are drawn at
   // random (uniform crossover). Needs size() >= 2.
   void crossover(Rng& rng, Spins& child) const {
-    kspin::detail::require(size() >= 2, "ElitePool::crossover", "needs at least 2 members");
+    detail::require(size() >= 2, "ElitePool::crossover", "needs at least 2 members");
     const auto a = static_cast<Index>(rng.uniform_index(static_cast<std::uint64_t>(size())));
     auto b = static_cast<Index>(rng.uniform_index(static_cast<std::uint64_t>(size() - 1)));
     if (b >= a) ++b;

@@ -2,9 +2,9 @@
 // and partition files, with errors that name the file and the line.
 #pragma once
 
-#include "kspin/core/error.hpp"
 #include "kspin/core/graph.hpp"
 #include "kspin/core/types.hpp"
+#include "kspin/maxcut/common.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -41,9 +41,9 @@ struct GraphReadOptions {
   Index vertex_count = 0;
 
   void validate() const {
-    kspin::detail::require(index_base == 0 || index_base == 1, "GraphReadOptions",
-                           "index_base must be 0 or 1, got ", index_base);
-    kspin::detail::require(vertex_count >= 0, "GraphReadOptions", "vertex_count must be >= 0 (0: the largest id)");
+    detail::require(index_base == 0 || index_base == 1, "GraphReadOptions",
+                    "index_base must be 0 or 1, got ", index_base);
+    detail::require(vertex_count >= 0, "GraphReadOptions", "vertex_count must be >= 0 (0: the largest id)");
   }
 };
 
@@ -54,7 +54,7 @@ template <class... Parts> [[noreturn]] void fail_at(std::string_view source, std
   std::string where(source);
   where += ':';
   where += std::to_string(line);
-  kspin::detail::fail(where, parts...);
+  detail::fail(where, parts...);
 }
 
 // Splits a line into whitespace-separated tokens; text after '#' or '%' is a comment when
@@ -185,15 +185,15 @@ inline Graph parse_graph(std::istream& in, std::string_view source, const GraphR
     graph.edges.push_back({static_cast<Index>(ids[0] - base), static_cast<Index>(ids[1] - base), weight});
     edge_lines.push_back(line_number);
   }
-  if (in.bad()) kspin::detail::fail(source, "read error after line ", line_number);
+  if (in.bad()) detail::fail(source, "read error after line ", line_number);
   if (gset) {
-    if (declared_edges < 0) kspin::detail::fail(source, "empty file: no \"n m\" header");
+    if (declared_edges < 0) detail::fail(source, "empty file: no \"n m\" header");
     if (static_cast<long long>(graph.edges.size()) < declared_edges)
       detail::fail_at(source, line_number, "the file ends after ", graph.edges.size(), " of the m = ", declared_edges,
                       " edges of the header");
   } else {
     graph.vertex_count = options.vertex_count > 0 ? options.vertex_count : static_cast<Index>(largest_id + 1);
-    if (graph.vertex_count < 1) kspin::detail::fail(source, "no edges and no vertex count: the graph is empty");
+    if (graph.vertex_count < 1) detail::fail(source, "no edges and no vertex count: the graph is empty");
   }
   detail::reject_duplicate_edges(source, graph.edges, edge_lines);
   return graph;
@@ -201,7 +201,7 @@ inline Graph parse_graph(std::istream& in, std::string_view source, const GraphR
 
 inline Graph read_graph(const std::string& path, const GraphReadOptions& options = {}) {
   std::ifstream in(path);
-  if (!in) kspin::detail::fail(path, "cannot open the file for reading");
+  if (!in) detail::fail(path, "cannot open the file for reading");
   return parse_graph(in, path, options);
 }
 
@@ -221,7 +221,7 @@ using Spins = std::vector<std::int8_t>;
 // Reads exactly `vertex_count` values, each -1 or +1 (or 1), separated by whitespace or new lines;
 // '#' starts a comment.
 inline Spins parse_partition(std::istream& in, std::string_view source, Index vertex_count) {
-  kspin::detail::require(vertex_count >= 1, "parse_partition", "vertex_count must be >= 1");
+  detail::require(vertex_count >= 1, "parse_partition", "vertex_count must be >= 1");
   Spins spins;
   spins.reserve(static_cast<std::size_t>(vertex_count));
   std::string line;
@@ -240,15 +240,15 @@ inline Spins parse_partition(std::istream& in, std::string_view source, Index ve
       spins.push_back(static_cast<std::int8_t>(value));
     }
   }
-  if (in.bad()) kspin::detail::fail(source, "read error after line ", line_number);
+  if (in.bad()) detail::fail(source, "read error after line ", line_number);
   if (static_cast<Index>(spins.size()) != vertex_count)
-    kspin::detail::fail(source, "has ", spins.size(), " spins, the graph has ", vertex_count, " vertices");
+    detail::fail(source, "has ", spins.size(), " spins, the graph has ", vertex_count, " vertices");
   return spins;
 }
 
 inline Spins read_partition(const std::string& path, Index vertex_count) {
   std::ifstream in(path);
-  if (!in) kspin::detail::fail(path, "cannot open the file for reading");
+  if (!in) detail::fail(path, "cannot open the file for reading");
   return parse_partition(in, path, vertex_count);
 }
 

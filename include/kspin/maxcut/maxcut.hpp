@@ -2,6 +2,7 @@
 // files, the Ising form, 1-flip local search, Breakout Local Search and the anytime solver.
 #pragma once
 
+#include "kspin/maxcut/common.hpp"
 #include "kspin/maxcut/graph_io.hpp"
 #include "kspin/maxcut/cut.hpp"
 #include "kspin/maxcut/search.hpp"

@@ -11,7 +11,7 @@
 // reaches it exactly.
 #pragma once
 
-#include "kspin/core/error.hpp"
+#include "kspin/maxcut/common.hpp"
 #include "kspin/maxcut/graph_io.hpp"
 
 #include <algorithm>
@@ -39,14 +39,14 @@ struct ReducedGraph {
 // Eliminates every vertex of degree <= 2, repeatedly. O((n + m) log) with ordered adjacency maps.
 inline ReducedGraph reduce_graph(const Graph& graph) {
   constexpr const char* where = "reduce_graph";
-  kspin::detail::require(graph.vertex_count >= 1, where, "the graph has no vertices");
+  detail::require(graph.vertex_count >= 1, where, "the graph has no vertices");
   const Index n = graph.vertex_count;
   std::vector<std::map<Index, double>> adjacent(static_cast<std::size_t>(n));
   for (std::size_t e = 0; e < graph.edges.size(); ++e) {
     const WeightedEdge& edge = graph.edges[e];
-    kspin::detail::require(edge.u >= 0 && edge.u < n && edge.v >= 0 && edge.v < n && edge.u != edge.v, where,
-                           "edges[", e, "] is a self-loop or has an id outside [0, vertex_count)");
-    kspin::detail::require(adjacent[edge.u].count(edge.v) == 0, where, "edges[", e, "] is a duplicate");
+    detail::require(edge.u >= 0 && edge.u < n && edge.v >= 0 && edge.v < n && edge.u != edge.v, where,
+                    "edges[", e, "] is a self-loop or has an id outside [0, vertex_count)");
+    detail::require(adjacent[edge.u].count(edge.v) == 0, where, "edges[", e, "] is a duplicate");
     if (edge.weight == 0) continue;
     adjacent[edge.u][edge.v] = edge.weight;
     adjacent[edge.v][edge.u] = edge.weight;
@@ -118,9 +118,9 @@ inline ReducedGraph reduce_graph(const Graph& graph) {
 // The partition of the original graph that puts each eliminated vertex on its best side given
 // the kernel partition: cut(original, lift) = cut(kernel, kernel_spins) + reduced.constant.
 inline Spins lift_partition(const ReducedGraph& reduced, const Spins& kernel_spins) {
-  kspin::detail::require(static_cast<Index>(kernel_spins.size()) == reduced.kernel.vertex_count, "lift_partition",
-                         "kernel_spins has ", kernel_spins.size(), " entries, the kernel has ",
-                         reduced.kernel.vertex_count, " vertices");
+  detail::require(static_cast<Index>(kernel_spins.size()) == reduced.kernel.vertex_count, "lift_partition",
+                  "kernel_spins has ", kernel_spins.size(), " entries, the kernel has ",
+                  reduced.kernel.vertex_count, " vertices");
   Spins spins(static_cast<std::size_t>(reduced.original_vertex_count), 1);
   for (std::size_t k = 0; k < kernel_spins.size(); ++k) spins[reduced.original_vertex[k]] = kernel_spins[k];
   for (auto step = reduced.eliminations.rbegin(); step != reduced.eliminations.rend(); ++step) {

@@ -4,13 +4,13 @@
 #pragma once
 
 #include "kspin/core/domains.hpp"
-#include "kspin/core/error.hpp"
 #include "kspin/core/hamiltonian.hpp"
 #include "kspin/core/local_terms.hpp"
 #include "kspin/core/optimize.hpp"
 #include "kspin/core/problem.hpp"
 #include "kspin/core/random.hpp"
 #include "kspin/core/tensor.hpp"
+#include "kspin/maxcut/common.hpp"
 #include "kspin/maxcut/graph_io.hpp"
 
 #include <algorithm>
@@ -44,21 +44,21 @@ struct ReplicaRelaxationParameters {
 
   void validate() const {
     constexpr const char* where = "ReplicaRelaxationParameters";
-    kspin::detail::require(replicas >= 1 && replicas <= 4096, where, "replicas must lie in [1, 4096]");
-    kspin::detail::require(std::isfinite(gamma) && gamma > 0 && gamma <= 1, where, "gamma must lie in (0, 1]");
-    kspin::detail::require(batch >= 1 && batch <= 65536, where, "batch must lie in [1, 65536]");
-    kspin::detail::require(steps >= 1, where, "steps must be >= 1");
-    kspin::detail::require(std::isfinite(learning_rate) && learning_rate > 0, where,
-                           "learning_rate must be finite and > 0");
-    kspin::detail::require(std::isfinite(initial_spread) && initial_spread > 0, where,
-                           "initial_spread must be finite and > 0");
-    kspin::detail::require(std::isfinite(initial_temperature) && initial_temperature >= 0, where,
-                           "initial_temperature must be finite and >= 0");
-    kspin::detail::require(std::isfinite(final_temperature) && final_temperature >= 0 &&
-                               final_temperature <= initial_temperature,
-                           where, "final_temperature must lie in [0, initial_temperature]");
-    kspin::detail::require(!(final_temperature == 0 && initial_temperature > 0), where,
-                           "final_temperature must be > 0 when initial_temperature is (the schedule is geometric)");
+    detail::require(replicas >= 1 && replicas <= 4096, where, "replicas must lie in [1, 4096]");
+    detail::require(std::isfinite(gamma) && gamma > 0 && gamma <= 1, where, "gamma must lie in (0, 1]");
+    detail::require(batch >= 1 && batch <= 65536, where, "batch must lie in [1, 65536]");
+    detail::require(steps >= 1, where, "steps must be >= 1");
+    detail::require(std::isfinite(learning_rate) && learning_rate > 0, where,
+                    "learning_rate must be finite and > 0");
+    detail::require(std::isfinite(initial_spread) && initial_spread > 0, where,
+                    "initial_spread must be finite and > 0");
+    detail::require(std::isfinite(initial_temperature) && initial_temperature >= 0, where,
+                    "initial_temperature must be finite and >= 0");
+    detail::require(std::isfinite(final_temperature) && final_temperature >= 0 &&
+                        final_temperature <= initial_temperature,
+                    where, "final_temperature must lie in [0, initial_temperature]");
+    detail::require(!(final_temperature == 0 && initial_temperature > 0), where,
+                    "final_temperature must be > 0 when initial_temperature is (the schedule is geometric)");
   }
 };
 
@@ -95,14 +95,14 @@ namespace detail {
 // sum_k H(x^k) (Eq. 12 per replica) + the replica coupling J (Eq. 15) - T S(x).
 inline auto replica_hamiltonian(const Graph& graph, const ReplicaRelaxationParameters& parameters,
                                 const std::shared_ptr<double>& temperature) {
-  kspin::detail::require(graph.vertex_count >= 1, "ReplicaRelaxation", "the graph has no vertices");
+  detail::require(graph.vertex_count >= 1, "ReplicaRelaxation", "the graph has no vertices");
   GraphCouplingParameters coupling;
   coupling.gamma = parameters.gamma;
   coupling.normalization = graph.edges.empty() ? CouplingNormalization::none : parameters.normalization;
   // The disjoint union of `batch` copies: vertex i of copy b is b n + i.
   const Index n = graph.vertex_count;
-  kspin::detail::require(n <= std::numeric_limits<int>::max() / parameters.batch, "ReplicaRelaxation",
-                         "batch * vertex_count exceeds the sparse index range");
+  detail::require(n <= std::numeric_limits<int>::max() / parameters.batch, "ReplicaRelaxation",
+                  "batch * vertex_count exceeds the sparse index range");
   std::vector<WeightedEdge> edges;
   edges.reserve(graph.edges.size() * static_cast<std::size_t>(parameters.batch));
   for (Index b = 0; b < parameters.batch; ++b)

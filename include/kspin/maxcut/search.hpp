@@ -2,8 +2,8 @@
 // Breakout Local Search (Benlic & Hao 2013), both on CutState's O(degree) gain updates.
 #pragma once
 
-#include "kspin/core/error.hpp"
 #include "kspin/core/random.hpp"
+#include "kspin/maxcut/common.hpp"
 #include "kspin/maxcut/cut.hpp"
 
 #include <algorithm>
@@ -184,20 +184,20 @@ struct BreakoutParameters {
   void validate() const {
     constexpr const char* where = "BreakoutParameters";
     const auto fraction = [](double f) { return std::isfinite(f) && f > 0 && f <= 1; };
-    kspin::detail::require(fraction(initial_jump_fraction), where, "initial_jump_fraction must lie in (0, 1]");
-    kspin::detail::require(fraction(max_jump_fraction), where, "max_jump_fraction must lie in (0, 1]");
-    kspin::detail::require(stagnation_limit >= 1, where, "stagnation_limit must be >= 1");
-    kspin::detail::require(min_directed_probability >= 0 && min_directed_probability <= 1, where,
-                           "min_directed_probability must lie in [0, 1]");
-    kspin::detail::require(recency_probability >= 0 && recency_probability <= 1, where,
-                           "recency_probability must lie in [0, 1]");
-    kspin::detail::require(min_tabu_tenure >= 0, where, "min_tabu_tenure must be >= 0");
-    kspin::detail::require(std::isfinite(max_tabu_tenure_fraction) && max_tabu_tenure_fraction >= 0 &&
-                               max_tabu_tenure_fraction <= 1,
-                           where, "max_tabu_tenure_fraction must lie in [0, 1]");
-    kspin::detail::require(std::isfinite(min_tenure_fraction) && min_tenure_fraction >= 0 &&
-                               min_tenure_fraction <= max_tabu_tenure_fraction,
-                           where, "min_tenure_fraction must lie in [0, max_tabu_tenure_fraction]");
+    detail::require(fraction(initial_jump_fraction), where, "initial_jump_fraction must lie in (0, 1]");
+    detail::require(fraction(max_jump_fraction), where, "max_jump_fraction must lie in (0, 1]");
+    detail::require(stagnation_limit >= 1, where, "stagnation_limit must be >= 1");
+    detail::require(min_directed_probability >= 0 && min_directed_probability <= 1, where,
+                    "min_directed_probability must lie in [0, 1]");
+    detail::require(recency_probability >= 0 && recency_probability <= 1, where,
+                    "recency_probability must lie in [0, 1]");
+    detail::require(min_tabu_tenure >= 0, where, "min_tabu_tenure must be >= 0");
+    detail::require(std::isfinite(max_tabu_tenure_fraction) && max_tabu_tenure_fraction >= 0 &&
+                        max_tabu_tenure_fraction <= 1,
+                    where, "max_tabu_tenure_fraction must lie in [0, 1]");
+    detail::require(std::isfinite(min_tenure_fraction) && min_tenure_fraction >= 0 &&
+                        min_tenure_fraction <= max_tabu_tenure_fraction,
+                    where, "min_tenure_fraction must lie in [0, max_tabu_tenure_fraction]");
   }
 };
 
@@ -372,8 +372,8 @@ template <class ShouldStop, class OnImprovement>
 SearchOutcome breakout_local_search(CutState& state, const BreakoutParameters& parameters, std::uint64_t seed,
                                     const SearchBudget& budget, ShouldStop should_stop, OnImprovement on_improvement) {
   parameters.validate();
-  kspin::detail::require(budget.move_limit >= 0, "breakout_local_search", "budget.move_limit must be >= 0");
-  kspin::detail::require(budget.stall_limit >= 0, "breakout_local_search", "budget.stall_limit must be >= 0");
+  detail::require(budget.move_limit >= 0, "breakout_local_search", "budget.move_limit must be >= 0");
+  detail::require(budget.stall_limit >= 0, "breakout_local_search", "budget.stall_limit must be >= 0");
   Rng rng(seed);
   SearchOutcome out;
   const Adjacency& adjacency = state.adjacency();

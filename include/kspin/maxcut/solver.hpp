@@ -3,8 +3,8 @@
 // time limit and/or a deterministic move budget, on one or several threads.
 #pragma once
 
-#include "kspin/core/error.hpp"
 #include "kspin/core/random.hpp"
+#include "kspin/maxcut/common.hpp"
 #include "kspin/maxcut/cut.hpp"
 #include "kspin/maxcut/replica.hpp"
 #include "kspin/maxcut/search.hpp"
@@ -86,19 +86,19 @@ struct MaxCutSolverParameters {
     constexpr const char* where = "MaxCutSolverParameters";
     relaxation.validate();
     breakout.validate();
-    kspin::detail::require(!std::isnan(time_limit_s) && time_limit_s > 0, where, "time_limit_s must be > 0");
-    kspin::detail::require(move_limit >= 0, where, "move_limit must be >= 0");
-    kspin::detail::require(trial_limit >= 0, where, "trial_limit must be >= 0");
-    kspin::detail::require(initial_trials >= 1, where, "initial_trials must be >= 1");
-    kspin::detail::require(restart_after >= 0, where, "restart_after must be >= 0");
-    kspin::detail::require(restart_after_min >= 0 && (restart_after == 0 || restart_after_min <= restart_after),
-                           where, "restart_after_min must lie in [0, restart_after]");
-    kspin::detail::require(pool_size >= 2, where, "pool_size must be >= 2");
-    kspin::detail::require(fresh_start_probability >= 0 && fresh_start_probability <= 1, where,
-                           "fresh_start_probability must lie in [0, 1]");
-    kspin::detail::require(threads >= 1 && threads <= 1024, where, "threads must lie in [1, 1024]");
-    kspin::detail::require(!(std::isinf(time_limit_s) && move_limit == 0 && trial_limit == 0), where,
-                           "no budget: give a finite time_limit_s, a move_limit or a trial_limit");
+    detail::require(!std::isnan(time_limit_s) && time_limit_s > 0, where, "time_limit_s must be > 0");
+    detail::require(move_limit >= 0, where, "move_limit must be >= 0");
+    detail::require(trial_limit >= 0, where, "trial_limit must be >= 0");
+    detail::require(initial_trials >= 1, where, "initial_trials must be >= 1");
+    detail::require(restart_after >= 0, where, "restart_after must be >= 0");
+    detail::require(restart_after_min >= 0 && (restart_after == 0 || restart_after_min <= restart_after),
+                    where, "restart_after_min must lie in [0, restart_after]");
+    detail::require(pool_size >= 2, where, "pool_size must be >= 2");
+    detail::require(fresh_start_probability >= 0 && fresh_start_probability <= 1, where,
+                    "fresh_start_probability must lie in [0, 1]");
+    detail::require(threads >= 1 && threads <= 1024, where, "threads must lie in [1, 1024]");
+    detail::require(!(std::isinf(time_limit_s) && move_limit == 0 && trial_limit == 0), where,
+                    "no budget: give a finite time_limit_s, a move_limit or a trial_limit");
   }
 };
 
