@@ -1,12 +1,13 @@
-// Max-Cut test support: random graphs and the brute-force maximum cut they are checked against.
+// Max-Cut test support: random graphs (drawn from kspin::Rng, so a seed gives the same graph with
+// any standard library) and the brute-force maximum cut they are checked against.
 #pragma once
 
 #include "support/helpers.hpp"
 
 #include <kspin/maxcut/maxcut.hpp>
 
+#include <algorithm>
 #include <cstdint>
-#include <random>
 #include <vector>
 
 namespace kspin::testing {
@@ -15,21 +16,18 @@ namespace kspin::testing {
 // or reals in [-1, 1].
 enum class Weights { unit, small_integers, reals };
 inline maxcut::Graph random_graph(Index n, double p, std::uint64_t seed, Weights weights) {
-  std::mt19937_64 rng(seed);
-  std::bernoulli_distribution keep(p);
-  std::uniform_int_distribution<int> integer(-3, 2);
-  std::uniform_real_distribution<double> real(-1.0, 1.0);
+  Rng rng(seed);
   maxcut::Graph graph;
   graph.vertex_count = n;
   for (Index u = 0; u < n; ++u)
     for (Index v = u + 1; v < n; ++v) {
-      if (!keep(rng)) continue;
+      if (!rng.bernoulli(p)) continue;
       double w = 1.0;
       if (weights == Weights::small_integers) {
-        const int k = integer(rng);
+        const auto k = static_cast<int>(rng.uniform_int(-3, 2));  // -3..2, then 0..2 -> 1..3
         w = k >= 0 ? k + 1 : k;
       } else if (weights == Weights::reals) {
-        w = real(rng);
+        w = uniform(rng, -1.0, 1.0);
       }
       graph.edges.push_back({u, v, w});
     }
