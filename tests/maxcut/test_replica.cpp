@@ -29,8 +29,10 @@ TEST_CASE("a trial rounds K replicas and repeats exactly with the same seed", "[
   p.steps = 60;
   ReplicaRelaxation a(graph, p), b(graph, p);
   std::vector<Spins> first, second, other;
-  const double energy = a.run(17, first);
-  CHECK(b.run(17, second) == energy);
+  const RelaxationOutcome outcome = a.run(17, first);
+  CHECK(outcome.status == Status::iteration_limit);
+  CHECK(outcome.steps == 60);
+  CHECK(b.run(17, second).energy == outcome.energy);
   CHECK(first == second);
   a.run(18, other);
   CHECK(other != first);
@@ -70,11 +72,15 @@ TEST_CASE("a stop predicate ends the relaxation early and still rounds every rep
   ReplicaRelaxation relaxation(graph, p);
   std::vector<Spins> full, stopped;
   int asked = 0;
-  relaxation.run(5, full, [&] { return ++asked > 1000; });
+  const RelaxationOutcome whole = relaxation.run(5, full, [&] { return ++asked > 1000; });
   CHECK(asked == 51);  // asked at every point Adam evaluates (50 steps, then the end point)
+  CHECK(whole.status == Status::iteration_limit);
+  CHECK(whole.steps == 50);
   asked = 0;
-  relaxation.run(5, stopped, [&] { return ++asked >= 3; });
+  const RelaxationOutcome cut_short = relaxation.run(5, stopped, [&] { return ++asked >= 3; });
   CHECK(asked == 3);  // stopped after two steps
+  CHECK(cut_short.status == Status::stopped_by_callback);
+  CHECK(cut_short.steps == 2);
   REQUIRE(stopped.size() == 6);
   for (const Spins& spins : stopped) {
     REQUIRE(spins.size() == 30);
@@ -83,6 +89,72 @@ TEST_CASE("a stop predicate ends the relaxation early and still rounds every rep
   std::vector<Spins> again;
   relaxation.run(5, again, [] { return false; });
   CHECK(again == full);  // a predicate that never fires changes nothing
+}
+
+TEST_CASE("the replica Hamiltonian is sum_k H(x^k) plus the literal coupling J of Eq. 15", "[maxcut][replica]") {
+  // E_K(X) - sum_k E_1(x^k) must be the coupling alone: sum over paths of k + 1 = 2..K spins that
+  // start at the first replica of gamma^{K-1-k} w(j0,j1)...w(j_{k-1},j_k) x^0_{j0}...x^k_{jk}.
+  // Without the coupling (or with a wrong gamma power) the difference would be 0 (or another sum).
+  const Graph graph = testing::random_graph(7, 0.5, 12, testing::Weights::small_integers);
+  REQUIRE(graph.edges.size() >= 5);
+  ReplicaRelaxationParameters p;
+  p.batch = 1;
+  p.gamma = 0.7;
+  p.normalization = CouplingNormalization::none;  // J with the literal weights
+  const auto hamiltonian = maxcut::detail::replica_hamiltonian(graph, p, std::make_shared<double>(0.0));
+  Matrix<double> w = Matrix<double>::Zero(7, 7);
+  for (const WeightedEdge& e : graph.edges) w(e.u, e.v) = w(e.v, e.u) = e.weight;
+  Rng rng(8);
+  const Index replicas = 4;
+  const Matrix<double> x = testing::random_matrix<double>(7, replicas, rng, -0.9, 0.9);
+  double uncoupled = 0;
+  for (Index k = 0; k < replicas; ++k) uncoupled += energy(hamiltonian, x.col(k));
+  testing::LiteralSum<double> coupling;
+  for (Index k = 1; k < replicas; ++k)
+    testing::for_each_path(7, k, [&](const std::vector<Index>& path) {
+      double term = std::pow(p.gamma, static_cast<double>(replicas - 1 - k));
+      for (std::size_t m = 0; m + 1 < path.size(); ++m) term *= w(path[m], path[m + 1]);
+      for (std::size_t m = 0; m < path.size(); ++m) term *= x(path[m], static_cast<Index>(m));
+      coupling.add(term);
+    });
+  REQUIRE(std::abs(coupling.value) > 0.1);  // the test data has a coupling to see
+  CHECK(energy(hamiltonian, x) - uncoupled == Approx(coupling.value).margin(1e-12 * coupling.magnitude + 1e-12));
+}
+
+TEST_CASE("coupled replicas move differently from one replica, uncoupled copies identically", "[maxcut][replica]") {
+  const Graph graph = testing::random_graph(24, 0.25, 9, testing::Weights::small_integers);
+  const Index n = graph.vertex_count;
+  ReplicaRelaxationParameters p;
+  p.steps = 40;
+  p.batch = 1;
+  p.replicas = 1;
+  ReplicaRelaxation single(graph, p);
+  p.replicas = 4;
+  ReplicaRelaxation coupled(graph, p);
+  p.replicas = 1;
+  p.batch = 2;
+  ReplicaRelaxation two_copies(graph, p);  // two trials in one call: block-diagonal, no coupling
+  std::vector<Spins> rounded;
+  // Stopped before the first step, theta is the start: it is drawn column by column, so
+  // replica 0 of K = 4 and copy 0 of the batch start exactly where the single replica starts.
+  const auto at_once = [] { return true; };
+  single.run(3, rounded, at_once);
+  coupled.run(3, rounded, at_once);
+  two_copies.run(3, rounded, at_once);
+  REQUIRE(coupled.theta().col(0) == single.theta());
+  REQUIRE(two_copies.theta().topRows(n) == single.theta());
+  single.run(3, rounded);
+  coupled.run(3, rounded);
+  two_copies.run(3, rounded);
+  // Adam acts coordinate by coordinate and the local terms column by column, so only the coupling
+  // J can make replica 0 of K = 4 leave the single replica's path ...
+  const double coupled_gap = (coupled.theta().col(0) - single.theta()).cwiseAbs().maxCoeff();
+  // ... while an uncoupled copy follows it to the last bit.
+  CHECK(two_copies.theta().topRows(n) == single.theta());
+  // 0.1 is about one Adam step (learning_rate 0.1): the coupling (normalized to the size of one
+  // replica's energy) changes the path by far more than rounding could; zero coupling gives 0.
+  INFO("max |theta_K4^0 - theta_K1| = " << coupled_gap);
+  CHECK(coupled_gap > 0.1);
 }
 
 TEST_CASE("ReplicaRelaxationParameters::validate names the field", "[maxcut][replica]") {

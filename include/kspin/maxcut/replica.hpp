@@ -63,7 +63,9 @@ struct ReplicaRelaxationParameters {
 };
 
 // -T sum_i S((1 + x_i) / 2), S(p) = -p ln p - (1-p) ln(1-p); d/dx_i = T atanh(x_i). T is read
-// through a pointer, so the schedule can change it between optimizer steps.
+// through a pointer, so the schedule can change it between optimizer steps. This shared mutable
+// state is intended: copies of the term (the one inside the Hamiltonian) all read the same T, and
+// reading it from several threads is safe only while nobody writes it.
 class EntropyAnnealingTerm {
  public:
   using Scalar = double;
@@ -113,10 +115,21 @@ inline auto replica_hamiltonian(const Graph& graph, const ReplicaRelaxationParam
 }
 }  // namespace detail
 
+// What one run of a batch of trials ended with. status is Adam's (kspin/core/status.hpp):
+// iteration_limit when every one of the `steps` Adam steps ran, stopped_by_callback when
+// should_stop() ended the run early (the replicas are still rounded), non_finite when the energy or
+// its gradient became NaN/Inf (the replicas are rounded at that point).
+struct RelaxationOutcome {
+  double energy = 0;  // Eq. 15 summed over the batch at the final replicas, without the entropy term
+  Status status = Status::iteration_limit;
+  Index steps = 0;    // Adam steps taken
+};
+
 // One trial: theta drawn from the seed, Adam on Eq. 15 with annealing, then every replica rounded.
 // The graph's adjacency, tensor and Hamiltonian are built once; trials reuse them. Not
-// thread-safe and not copyable (the schedule's temperature is shared with the Hamiltonian): build
-// one per thread.
+// thread-safe and not copyable, by design: run() writes theta and the temperature that the
+// Hamiltonian's entropy term reads through its shared pointer, so build one per thread (the
+// solver does).
 class ReplicaRelaxation {
  public:
   ReplicaRelaxation(const ReplicaRelaxation&) = delete;
@@ -132,17 +145,18 @@ class ReplicaRelaxation {
   const ReplicaRelaxationParameters& parameters() const { return parameters_; }
 
   // Runs one batch of trials; `rounded` receives batch * K rounded replicas (trial b, replica k
-  // at b K + k). Returns the final energy of Eq. 15 summed over the batch (without the entropy
-  // term).
-  double run(std::uint64_t seed, std::vector<Spins>& rounded) {
+  // at b K + k). The outcome holds the final energy of Eq. 15 summed over the batch (without the
+  // entropy term).
+  RelaxationOutcome run(std::uint64_t seed, std::vector<Spins>& rounded) {
     return run(seed, rounded, [] { return false; });
   }
 
   // As above, but `should_stop()` is asked at every point Adam evaluates; when it says true the
-  // relaxation ends there and the current replicas are rounded (an anytime solver's deadline).
+  // relaxation ends there and the current replicas are rounded (an anytime solver's deadline;
+  // the outcome's status is then stopped_by_callback).
   template <class ShouldStop>
     requires std::predicate<ShouldStop&>
-  double run(std::uint64_t seed, std::vector<Spins>& rounded, ShouldStop&& should_stop) {
+  RelaxationOutcome run(std::uint64_t seed, std::vector<Spins>& rounded, ShouldStop&& should_stop) {
     const Index rows = problem_.hamiltonian().size();
     const Index n = rows / parameters_.batch;
     const Index k_count = parameters_.replicas;
@@ -159,9 +173,12 @@ class ReplicaRelaxation {
     adam.learning_rate = parameters_.learning_rate;
     adam.max_iterations = steps;
     StopWhen<std::remove_reference_t<ShouldStop>> deadline{&should_stop};
-    Adam(adam).optimize(problem_, theta_, schedule, deadline);
+    const OptimizationResult adam_result = Adam(adam).optimize(problem_, theta_, schedule, deadline);
     *temperature_ = 0;
-    const double energy = problem_.evaluate(theta_);
+    RelaxationOutcome outcome;
+    outcome.energy = problem_.evaluate(theta_);
+    outcome.status = adam_result.status;
+    outcome.steps = adam_result.iterations;
     rounded.resize(static_cast<std::size_t>(parameters_.batch * k_count));
     for (Index b = 0; b < parameters_.batch; ++b)
       for (Index k = 0; k < k_count; ++k) {
@@ -169,8 +186,12 @@ class ReplicaRelaxation {
         spins.resize(static_cast<std::size_t>(n));
         for (Index i = 0; i < n; ++i) spins[i] = theta_(b * n + i, k) >= 0 ? 1 : -1;
       }
-    return energy;
+    return outcome;
   }
+
+  // theta of the last run's final point (batch n x K; the relaxed spins are x = tanh(theta),
+  // vertex i of trial b in row b n + i, replica k in column k); empty before the first run.
+  const Matrix<double>& theta() const { return theta_; }
 
  private:
   template <class Predicate> struct StopWhen {
