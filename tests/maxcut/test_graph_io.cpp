@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -81,7 +83,31 @@ TEST_CASE("every malformed Gset input names the file and line", "[maxcut][graph_
   REQUIRE_INVALID(parse("4 1\n1 2 inf\n"), "g.txt:2:", "not a finite number");
   REQUIRE_INVALID(parse("4 1\n1 2 1e999\n"), "g.txt:2:", "not a finite number");
   REQUIRE_INVALID(parse("4 3\n1 2 1\n3 4 1\n2 1 1\n"), "g.txt:4:", "duplicate edge", "line 2");
-  REQUIRE_INVALID(read_graph("/nonexistent/G0.txt"), "/nonexistent/G0.txt", "cannot open");
+}
+
+TEST_CASE("a file that cannot be opened, read or written is an I/O failure, not bad input", "[maxcut][graph_io]") {
+  REQUIRE_RUNTIME_ERROR(read_graph("/nonexistent/G0.txt"), "kspin: /nonexistent/G0.txt: cannot open");
+  REQUIRE_RUNTIME_ERROR(read_partition("/nonexistent/p.txt", 3), "kspin: /nonexistent/p.txt: cannot open");
+  const std::filesystem::path folder = std::filesystem::temp_directory_path() / "kspin-maxcut-test-graph-io";
+  std::filesystem::create_directories(folder);
+  REQUIRE_RUNTIME_ERROR(read_graph(folder.string()), "cannot open", "it is a directory");
+  // Malformed content read from a file stays bad input, located by file and line.
+  const std::string malformed = (folder / "malformed.txt").string();
+  {
+    std::ofstream out(malformed);
+    out << "3 1\n1 x 1\n";
+  }
+  REQUIRE_INVALID(read_graph(malformed), malformed + ":2:", "vertex id 'x' is not an integer");
+  // write_partition_file and read_partition round-trip; a wrong size is bad input.
+  const std::string partition = (folder / "p.partition").string();
+  write_partition_file(partition, Spins{1, -1, -1});
+  CHECK(read_partition(partition, 3) == Spins{1, -1, -1});
+  REQUIRE_INVALID(read_partition(partition, 4), partition, "has 3 spins, the graph has 4 vertices");
+  const std::string unwritable = (folder / "no-such-folder" / "p.partition").string();
+  REQUIRE_RUNTIME_ERROR(write_partition_file(unwritable, Spins{1}), unwritable, "cannot open the file for writing");
+  if (std::filesystem::exists("/dev/full"))  // every write fails with ENOSPC
+    REQUIRE_RUNTIME_ERROR(write_partition_file("/dev/full", Spins(4096, 1)), "/dev/full", "write error");
+  std::filesystem::remove_all(folder);
 }
 
 TEST_CASE("write_gset and parse_graph round-trip", "[maxcut][graph_io]") {

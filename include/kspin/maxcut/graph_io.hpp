@@ -1,5 +1,9 @@
 // kspin/maxcut/graph_io.hpp - reading Max-Cut instances (the Gset format and plain edge lists)
 // and partition files, with errors that name the file and the line.
+//
+// Errors follow kspin/core/error.hpp: malformed content is bad input (std::invalid_argument,
+// "kspin: <file>:<line>: ..."); a file that cannot be opened, read or written is an I/O failure
+// (std::runtime_error, "kspin: <file>: cannot open ..." / "read error ..." / "write error").
 #pragma once
 
 #include "kspin/core/graph.hpp"
@@ -10,6 +14,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <istream>
 #include <limits>
@@ -185,7 +190,7 @@ inline Graph parse_graph(std::istream& in, std::string_view source, const GraphR
     graph.edges.push_back({static_cast<Index>(ids[0] - base), static_cast<Index>(ids[1] - base), weight});
     edge_lines.push_back(line_number);
   }
-  if (in.bad()) detail::fail(source, "read error after line ", line_number);
+  if (in.bad()) detail::fail_io(source, "read error after line ", line_number);
   if (gset) {
     if (declared_edges < 0) detail::fail(source, "empty file: no \"n m\" header");
     if (static_cast<long long>(graph.edges.size()) < declared_edges)
@@ -199,9 +204,21 @@ inline Graph parse_graph(std::istream& in, std::string_view source, const GraphR
   return graph;
 }
 
-inline Graph read_graph(const std::string& path, const GraphReadOptions& options = {}) {
+namespace detail {
+// Opens `path` for reading; std::runtime_error when it cannot (a directory opens as an empty
+// stream on POSIX, so it is refused by name).
+inline std::ifstream open_for_reading(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) fail_io(path, "cannot open the file for reading: it is a directory");
   std::ifstream in(path);
-  if (!in) detail::fail(path, "cannot open the file for reading");
+  if (!in) fail_io(path, "cannot open the file for reading");
+  return in;
+}
+}  // namespace detail
+
+// parse_graph on the file at `path`; std::runtime_error when it cannot be opened or read.
+inline Graph read_graph(const std::string& path, const GraphReadOptions& options = {}) {
+  std::ifstream in = detail::open_for_reading(path);
   return parse_graph(in, path, options);
 }
 
@@ -240,21 +257,31 @@ inline Spins parse_partition(std::istream& in, std::string_view source, Index ve
       spins.push_back(static_cast<std::int8_t>(value));
     }
   }
-  if (in.bad()) detail::fail(source, "read error after line ", line_number);
+  if (in.bad()) detail::fail_io(source, "read error after line ", line_number);
   if (static_cast<Index>(spins.size()) != vertex_count)
     detail::fail(source, "has ", spins.size(), " spins, the graph has ", vertex_count, " vertices");
   return spins;
 }
 
+// parse_partition on the file at `path`; std::runtime_error when it cannot be opened or read.
 inline Spins read_partition(const std::string& path, Index vertex_count) {
-  std::ifstream in(path);
-  if (!in) detail::fail(path, "cannot open the file for reading");
+  std::ifstream in = detail::open_for_reading(path);
   return parse_partition(in, path, vertex_count);
 }
 
 // One spin per line, in vertex order.
 inline void write_partition(std::ostream& out, const Spins& spins) {
   for (const std::int8_t s : spins) out << (s > 0 ? "1\n" : "-1\n");
+}
+
+// write_partition into the file at `path` (replaced if it exists); std::runtime_error when it
+// cannot be opened (e.g. its folder does not exist) or the write fails (e.g. the disk is full).
+inline void write_partition_file(const std::string& path, const Spins& spins) {
+  std::ofstream out(path);
+  if (!out) detail::fail_io(path, "cannot open the file for writing");
+  write_partition(out, spins);
+  out.close();
+  if (!out) detail::fail_io(path, "write error");
 }
 
 }  // namespace kspin::maxcut
