@@ -1,13 +1,13 @@
 // kspin-maxcut: Max-Cut of a graph file with K-spin replicas and Breakout Local Search.
 //   kspin-maxcut FILE [options]              solve, print progress and the final cut
 //   kspin-maxcut FILE --evaluate PARTITION   recount the cut of a partition file
+#include <kspin/core/cli.hpp>
 #include <kspin/kspin.hpp>
 
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -64,37 +64,9 @@ struct Options {
   mc::MaxCutSolverParameters solver;
 };
 
-[[noreturn]] void bad(const std::string& message) { throw std::invalid_argument(message); }
-
-long long parse_integer(const std::string& flag, const std::string& text, long long low, long long high) {
-  long long value = 0;
-  std::size_t used = 0;
-  try {
-    value = std::stoll(text, &used);
-  } catch (const std::exception&) {
-    bad(flag + " needs an integer, got '" + text + "'");
-  }
-  if (used != text.size()) bad(flag + " needs an integer, got '" + text + "'");
-  if (value < low || value > high)
-    bad(flag + " must lie in [" + std::to_string(low) + ", " + std::to_string(high) + "], got " + text);
-  return value;
-}
-
-double parse_real(const std::string& flag, const std::string& text, double low, double high) {
-  double value = 0;
-  std::size_t used = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    bad(flag + " needs a number, got '" + text + "'");
-  }
-  if (used != text.size() || !(value >= low && value <= high)) {
-    std::ostringstream range;
-    range << flag << " must be a number in [" << low << ", " << high << "], got '" << text << "'";
-    bad(range.str());
-  }
-  return value;
-}
+using kspin::cli::bad_argument;
+using kspin::cli::parse_integer;
+using kspin::cli::parse_real;
 
 Options parse(int argc, char** argv) {
   Options o;
@@ -109,20 +81,20 @@ Options parse(int argc, char** argv) {
     if (flag == "--bls-paper") { o.solver.breakout = mc::BreakoutParameters::benlic_hao_2013(); continue; }
     if (flag == "--no-reduce") { o.solver.reduce = false; continue; }
     if (flag.rfind("--", 0) != 0) {
-      if (!o.file.empty()) bad("more than one graph file: '" + o.file + "' and '" + flag + "'");
+      if (!o.file.empty()) bad_argument("more than one graph file: '" + o.file + "' and '" + flag + "'");
       o.file = flag;
       continue;
     }
-    if (i + 1 >= argc) bad(flag + " needs a value (or is unknown; see --help)");
+    if (i + 1 >= argc) bad_argument(flag + " needs a value (or is unknown; see --help)");
     const std::string value = argv[++i];
     mc::MaxCutSolverParameters& s = o.solver;
     if (flag == "--format") {
-      if (value != "gset" && value != "edges0" && value != "edges1") bad("--format must be gset, edges0 or edges1, got '" + value + "'");
+      if (value != "gset" && value != "edges0" && value != "edges1") bad_argument("--format must be gset, edges0 or edges1, got '" + value + "'");
       o.format = value;
     } else if (flag == "--time-limit") {
       s.time_limit_s = parse_real(flag, value, 1e-3, 1e7);
     } else if (flag == "--seed") {
-      s.seed = static_cast<std::uint64_t>(parse_integer(flag, value, 0, std::numeric_limits<long long>::max()));
+      s.seed = kspin::cli::parse_seed(flag, value);
     } else if (flag == "--replicas") {
       s.relaxation.replicas = static_cast<kspin::Index>(parse_integer(flag, value, 1, 4096));
     } else if (flag == "--threads") {
@@ -135,11 +107,11 @@ Options parse(int argc, char** argv) {
       if (value == "none") s.polish = mc::PolishKind::none;
       else if (value == "local") s.polish = mc::PolishKind::local_search;
       else if (value == "tabu") s.polish = mc::PolishKind::tabu;
-      else bad("--polish must be none, local or tabu, got '" + value + "'");
+      else bad_argument("--polish must be none, local or tabu, got '" + value + "'");
     } else if (flag == "--start") {
       if (value == "kspin") s.start = mc::StartKind::kspin;
       else if (value == "random") s.start = mc::StartKind::random;
-      else bad("--start must be kspin or random, got '" + value + "'");
+      else bad_argument("--start must be kspin or random, got '" + value + "'");
     } else if (flag == "--move-limit") {
       s.move_limit = parse_integer(flag, value, 0, std::numeric_limits<long long>::max());
     } else if (flag == "--trial-limit") {
@@ -171,10 +143,10 @@ Options parse(int argc, char** argv) {
     } else if (flag == "--tenure") {
       s.breakout.max_tabu_tenure_fraction = parse_real(flag, value, 0.0, 1.0);
     } else {
-      bad("unknown option " + flag + " (see --help)");
+      bad_argument("unknown option " + flag + " (see --help)");
     }
   }
-  if (o.file.empty()) bad("no graph file given");
+  if (o.file.empty()) bad_argument("no graph file given");
   return o;
 }
 
@@ -197,11 +169,12 @@ std::string number(double value) {
   return out.str();
 }
 
+// Prints every new best cut (solve_max_cut calls on_step one call at a time).
 struct Progress {
   std::ostream* out;
-  void on_improvement(double cut, double elapsed) {
-    if (out) *out << "best cut " << number(cut) << " at " << std::fixed << std::setprecision(3) << elapsed << " s"
-                  << std::defaultfloat << std::endl;
+  void on_step(const mc::MaxCutProgress& progress) {
+    if (out) *out << "best cut " << number(progress.cut) << " at " << std::fixed << std::setprecision(3)
+                  << progress.elapsed_s << " s" << std::defaultfloat << std::endl;
   }
 };
 
@@ -233,12 +206,7 @@ int run(const Options& o) {
                       << mc::to_string(o.solver.start) << ", threads " << o.solver.threads << std::endl;
   Progress progress{progress_stream};
   const mc::MaxCutResult result = mc::solve_max_cut(graph, o.solver, progress);
-  if (!o.solution_path.empty()) {
-    std::ofstream out(o.solution_path);
-    if (!out) throw std::runtime_error("cannot open '" + o.solution_path + "' for writing");
-    mc::write_partition(out, result.spins);
-    if (!out.flush()) throw std::runtime_error("writing '" + o.solution_path + "' failed");
-  }
+  if (!o.solution_path.empty()) mc::write_partition_file(o.solution_path, result.spins);
   if (o.json) {
     std::cout << "{\"instance\": " << json_string(instance) << ", \"n\": " << graph.vertex_count
               << ", \"m\": " << graph.edges.size() << ", \"cut\": " << number(result.cut)
@@ -246,32 +214,27 @@ int run(const Options& o) {
               << ", \"seed\": " << o.solver.seed << ", \"replicas\": " << o.solver.relaxation.replicas
               << ", \"threads\": " << o.solver.threads << ", \"polish\": \"" << mc::to_string(o.solver.polish)
               << "\", \"start\": \"" << mc::to_string(o.solver.start) << "\", \"moves\": " << result.moves
-              << ", \"trials\": " << result.trials << "}" << std::endl;
+              << ", \"trials\": " << result.trials << ", \"status\": \"" << kspin::to_string(result.status) << "\"}"
+              << std::endl;
   } else {
     std::cout << "cut " << number(result.cut) << " (best found at " << std::fixed << std::setprecision(3)
               << result.time_to_best_s << " s of " << result.time_s << " s; " << result.trials << " trials, "
-              << result.moves << " tabu moves)" << std::endl;
+              << result.moves << " tabu moves; " << kspin::to_string(result.status) << ")" << std::endl;
   }
   return 0;
 }
 
 }  // namespace
 
+// Exit codes (kspin/core/cli.hpp): 0 success, 1 a file that cannot be opened, read or written,
+// 2 bad input (a bad option, a malformed graph or partition file). The usage follows only a bad
+// option.
 int main(int argc, char** argv) {
   Options options;
-  try {
+  const int parsed = kspin::cli::run_program("kspin-maxcut", usage, [&] {
     options = parse(argc, argv);
-  } catch (const std::exception& error) {
-    std::cerr << "kspin-maxcut: " << error.what() << "\n" << usage;
-    return 2;
-  }
-  try {
-    return run(options);
-  } catch (const std::invalid_argument& error) {
-    std::cerr << "kspin-maxcut: " << error.what() << '\n';
-    return 2;
-  } catch (const std::exception& error) {
-    std::cerr << "kspin-maxcut: " << error.what() << '\n';
-    return 1;
-  }
+    return 0;
+  });
+  if (parsed != 0) return parsed;
+  return kspin::cli::run_program("kspin-maxcut", "", [&] { return run(options); });
 }

@@ -12,7 +12,7 @@ kspin_test_executable(kspin_maxcut_tests PREFIX maxcut BATCH 4 SOURCES
 if(KSPIN_BUILD_EXAMPLES)
   set(MAXCUT_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
   kspin_cli_test("maxcut-cli: solves the Petersen graph with --json" 0
-    "\\{\"instance\": \"petersen\", \"n\": 10, \"m\": 15, \"cut\": 12, \"time_s\": [0-9.e-]+, .*\"seed\": 7"
+    "\\{\"instance\": \"petersen\", \"n\": 10, \"m\": 15, \"cut\": 12, \"time_s\": [0-9.e-]+, .*\"seed\": 7.*\"status\": \"iteration_limit\"\\}"
     COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --json --seed 7 --time-limit 5 --move-limit 2000)
   kspin_cli_test("maxcut-cli: prints progress then the final cut" 0
     "best cut [0-9]+ at [0-9.]+ s\n.*cut 12 \\(best found at"
@@ -35,6 +35,11 @@ if(KSPIN_BUILD_EXAMPLES)
     COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --evaluate ${MAXCUT_DATA}/short.partition)
   kspin_cli_test("maxcut-cli: rejects a bad argument" 2 "kspin-maxcut: --threads must lie in \\[1, 1024\\], got 0"
     COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --threads 0)
-  kspin_cli_test("maxcut-cli: rejects a missing file" 2 "kspin-maxcut: kspin: /nonexistent.txt: cannot open"
+  # A file that cannot be opened or written is an I/O failure (exit 1), not bad input (exit 2).
+  kspin_cli_test("maxcut-cli: rejects a missing file" 1 "kspin-maxcut: kspin: /nonexistent.txt: cannot open"
     COMMAND $<TARGET_FILE:kspin-maxcut> /nonexistent.txt)
+  kspin_cli_test("maxcut-cli: a --solution that cannot be written exits 1" 1
+    "kspin-maxcut: kspin: [^\n]*/no-such-folder/petersen.partition: cannot open the file for writing"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --quiet --time-limit 5 --move-limit 200
+            --solution ${CMAKE_CURRENT_BINARY_DIR}/no-such-folder/petersen.partition)
 endif()

@@ -1,8 +1,12 @@
 // Tests for kspin/maxcut/solver.hpp: optimal cuts against enumeration, the ablations, the
-// recounted result, determinism under a move budget, and bad parameters.
+// recounted result, determinism under a move budget, the status, the callback hooks, and bad
+// parameters.
 #include "maxcut/support.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <string>
+#include <vector>
 
 using namespace kspin;
 using namespace kspin::maxcut;
@@ -18,9 +22,9 @@ MaxCutSolverParameters deterministic(std::int64_t moves) {
 }
 struct Recorder {
   std::vector<double> cuts;
-  void on_improvement(double cut, double elapsed) {
-    CHECK(elapsed >= 0);
-    cuts.push_back(cut);
+  void on_step(const MaxCutProgress& progress) {
+    CHECK(progress.elapsed_s >= 0);
+    cuts.push_back(progress.cut);
   }
 };
 }  // namespace
@@ -39,6 +43,7 @@ TEST_CASE("the solver finds the brute-force maximum cut on random graphs (N <= 2
       REQUIRE(!recorder.cuts.empty());
       CHECK(recorder.cuts.back() == Approx(result.cut).margin(1e-9));
       CHECK(std::is_sorted(recorder.cuts.begin(), recorder.cuts.end()));
+      CHECK(result.status == Status::iteration_limit);  // the move budget, not the clock, ended it
     }
   }
 }
@@ -55,6 +60,7 @@ TEST_CASE("every ablation returns a valid partition and the cut it claims", "[ma
     CHECK(result.cut == cut_value(graph, result.spins));
     CHECK(result.trials == 4);  // one batch of relaxation.batch = 4 trials in every case
     CHECK(result.moves == (polish == PolishKind::tabu ? 20000 : 0));
+    CHECK(result.status == Status::iteration_limit);
     cuts[i++] = result.cut;
   }
   CHECK(cuts[1] >= cuts[0]);  // the same rounded replicas, then climbed
@@ -83,21 +89,99 @@ TEST_CASE("the time limit makes the solver anytime", "[maxcut][solver]") {
   MaxCutSolverParameters p;
   p.time_limit_s = 0.2;
   const MaxCutResult result = solve_max_cut(graph, p);
-  CHECK(result.time_limit_reached);
+  CHECK(result.status == Status::time_limit);
   CHECK(result.time_s < 5);
   CHECK(result.cut == cut_value(graph, result.spins));
   CHECK(result.time_to_best_s <= result.time_s);
+}
+
+namespace {
+struct EndOnly {
+  int calls = 0;
+  MaxCutResult seen;
+  void on_end(const MaxCutResult& result) {
+    ++calls;
+    seen = result;
+  }
+};
+struct StopAtFirst {
+  std::vector<double> cuts;
+  bool on_step(const MaxCutProgress& progress) {
+    cuts.push_back(progress.cut);
+    return true;
+  }
+};
+struct Journal {
+  std::vector<std::string> calls;
+  Index vertices = 0;
+  double last_cut = -1;
+  void on_begin(const Graph& graph) {
+    calls.emplace_back("begin");
+    vertices = graph.vertex_count;
+  }
+  void on_step(const MaxCutProgress& progress) {  // void: never stops the solver
+    calls.emplace_back("step");
+    last_cut = progress.cut;
+  }
+  void on_end(const MaxCutResult& result) {
+    calls.emplace_back("end");
+    CHECK(result.cut == last_cut);  // the last improvement reported is the result
+  }
+};
+}  // namespace
+
+TEST_CASE("solver callbacks: on_end alone, a stop from on_step, and the order of the hooks", "[maxcut][solver]") {
+  const Graph graph = testing::random_graph(150, 0.05, 5, testing::Weights::small_integers);
+  const MaxCutSolverParameters p = deterministic(30000);
+  EndOnly end_only;
+  const MaxCutResult full = solve_max_cut(graph, p, end_only);
+  CHECK(end_only.calls == 1);
+  CHECK(end_only.seen.cut == full.cut);
+  CHECK(end_only.seen.spins == full.spins);
+  CHECK(end_only.seen.status == Status::iteration_limit);
+
+  for (const int threads : {1, 3}) {
+    MaxCutSolverParameters q = p;
+    q.threads = threads;
+    StopAtFirst stopper;
+    const MaxCutResult stopped = solve_max_cut(graph, q, stopper);
+    INFO("threads = " << threads);
+    CHECK(stopped.status == Status::stopped_by_callback);
+    REQUIRE(stopper.cuts.size() == 1);  // no on_step after the stop request, on any thread
+    CHECK(stopped.cut == stopper.cuts[0]);  // the result is the best at the stop
+    CHECK(stopped.cut == cut_value(graph, stopped.spins));
+    CHECK(stopped.moves < q.threads * q.move_limit);  // the tabu budget was not spent
+    CHECK(stopped.cut <= full.cut);
+  }
+
+  Journal journal;
+  const MaxCutResult logged = solve_max_cut(graph, p, journal);
+  REQUIRE(journal.calls.size() >= 3);
+  CHECK(journal.calls.front() == "begin");
+  CHECK(journal.calls.back() == "end");
+  for (std::size_t i = 1; i + 1 < journal.calls.size(); ++i) CHECK(journal.calls[i] == "step");
+  CHECK(journal.vertices == graph.vertex_count);  // on_begin sees the input graph, not the kernel
+  CHECK(logged.cut == full.cut);                  // hooks change nothing in a deterministic run
+  CHECK(logged.status == Status::iteration_limit);
 }
 
 TEST_CASE("the solver handles graphs without edges and rejects bad parameters", "[maxcut][solver]") {
   const MaxCutResult empty = solve_max_cut(Graph{5, {}}, deterministic(10));
   CHECK(empty.cut == 0);
   CHECK(empty.spins.size() == 5);
+  CHECK(empty.status == Status::completed);  // the reduction eliminated every vertex
   MaxCutSolverParameters p;
   p.time_limit_s = 0;
   REQUIRE_INVALID(solve_max_cut(Graph{2, {{0, 1, 1.0}}}, p), "MaxCutSolverParameters", "time_limit_s");
   p = {};
   p.time_limit_s = std::numeric_limits<double>::infinity();
+  REQUIRE_INVALID(p.validate(), "no budget");
+  p.trial_limit = 5;  // the tabu phase ignores trial_limit: still no budget
+  REQUIRE_INVALID(p.validate(), "no budget");
+  p.polish = PolishKind::local_search;
+  p.validate();
+  p.trial_limit = 0;
+  p.move_limit = 5;  // local search ignores move_limit
   REQUIRE_INVALID(p.validate(), "no budget");
   p = {};
   p.threads = 0;

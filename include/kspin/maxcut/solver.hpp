@@ -3,7 +3,9 @@
 // time limit and/or a deterministic move budget, on one or several threads.
 #pragma once
 
+#include "kspin/core/callbacks.hpp"
 #include "kspin/core/random.hpp"
+#include "kspin/core/status.hpp"
 #include "kspin/maxcut/common.hpp"
 #include "kspin/maxcut/cut.hpp"
 #include "kspin/maxcut/replica.hpp"
@@ -11,6 +13,7 @@
 #include "kspin/maxcut/elite.hpp"
 #include "kspin/maxcut/reduction.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -20,6 +23,7 @@
 #include <mutex>
 #include <string_view>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 namespace kspin::maxcut {
@@ -97,11 +101,21 @@ struct MaxCutSolverParameters {
     detail::require(fresh_start_probability >= 0 && fresh_start_probability <= 1, where,
                     "fresh_start_probability must lie in [0, 1]");
     detail::require(threads >= 1 && threads <= 1024, where, "threads must lie in [1, 1024]");
-    detail::require(!(std::isinf(time_limit_s) && move_limit == 0 && trial_limit == 0), where,
-                    "no budget: give a finite time_limit_s, a move_limit or a trial_limit");
+    // The tabu phase spends move_limit, the other polish kinds trial_limit; the other one is ignored.
+    const bool deterministic_budget = polish == PolishKind::tabu ? move_limit > 0 : trial_limit > 0;
+    detail::require(!(std::isinf(time_limit_s) && !deterministic_budget), where,
+                    "no budget: give a finite time_limit_s, or a move_limit (polish tabu) or a trial_limit "
+                    "(polish none or local_search)");
   }
 };
 
+// status (kspin/core/status.hpp) says why the solver ended:
+//   time_limit           time_limit_s passed (on some thread) before the deterministic budget ran out;
+//   iteration_limit      every thread spent its deterministic budget (move_limit flips of the tabu
+//                        phase, or trial_limit trials for the polish kinds none and local_search);
+//   stopped_by_callback  a callback's on_step returned true (the result is the best at that call);
+//   completed            the reduction eliminated every vertex: the lifted partition is optimal and
+//                        no search ran.
 struct MaxCutResult {
   Spins spins;                 // the best partition
   double cut = 0;              // its cut, recounted from the edges
@@ -109,20 +123,34 @@ struct MaxCutResult {
   double time_to_best_s = 0;   // when the best cut was first found
   std::int64_t moves = 0;      // flips of the tabu phase, all threads
   std::int64_t trials = 0;     // K-spin (or random) trials, all threads
-  bool time_limit_reached = false;
+  Status status = Status::time_limit;
 };
 
-// A progress hook: `on_improvement(cut, elapsed_s)` is called (from the thread that found it, one
-// call at a time) whenever the best cut so far grows.
-template <class C>
-concept ImprovementCallback = requires(C& callback, double cut, double elapsed) { callback.on_improvement(cut, elapsed); };
+// What a callback's on_step sees: the best cut so far has grown.
+struct MaxCutProgress {
+  double cut = 0;        // the new best cut of the whole graph (a kernel cut plus the reduction's constant)
+  double elapsed_s = 0;  // seconds since solve_max_cut started
+  int worker = 0;        // the search (thread index) that found it
+};
+
+namespace detail {
+template <class C> constexpr bool check_max_cut_callback() {
+  static_assert(hooks::HasOnBegin<C, Graph> || hooks::HasOnStep<C, MaxCutProgress> || hooks::HasOnEnd<C, MaxCutResult>,
+                "kspin: a solve_max_cut callback needs at least one of `void on_begin(const Graph&)`, "
+                "`bool on_step(const MaxCutProgress&)` (or void) and `void on_end(const MaxCutResult&)` "
+                "(on_improvement(cut, elapsed_s) became on_step(const MaxCutProgress&))");
+  return true;
+}
+}  // namespace detail
 
 namespace detail {
 
 using Clock = std::chrono::steady_clock;
 
 // The best partition over all threads; ties go to the lowest thread index, so that a
-// deterministic budget gives a deterministic answer.
+// deterministic budget gives a deterministic answer. The one object the workers share, on
+// purpose: every field but `stopped` is guarded by `mutex`, and the callbacks' on_step is called
+// under it.
 struct SharedBest {
   std::mutex mutex;
   double cut = -std::numeric_limits<double>::infinity();
@@ -130,6 +158,8 @@ struct SharedBest {
   Spins spins;
   double found_at_s = 0;
   std::int64_t moves = 0, trials = 0;
+  int budget_spent = 0;             // workers that ended because their deterministic budget ran out
+  std::atomic<bool> stopped{false};  // an on_step asked to stop; read without the lock by every worker
 };
 
 // One independent search on `graph` (the kernel when reducing); reported cuts add `cut_offset`.
@@ -138,12 +168,15 @@ void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutS
                    Clock::time_point started, double cut_offset, SharedBest& shared, Callbacks&... callbacks) {
   const double tolerance = improvement_tolerance(adjacency);
   const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - started).count(); };
-  const auto out_of_time = [&] { return elapsed() >= p.time_limit_s; };
+  const auto stop_requested = [&] { return shared.stopped.load(std::memory_order_relaxed); };
+  // Every place that used to ask the clock alone also sees a callback's stop request.
+  const auto out_of_time = [&] { return stop_requested() || elapsed() >= p.time_limit_s; };
   double local_best = -std::numeric_limits<double>::infinity();
   const auto offer = [&](double cut, const Spins& spins) {
     if (!(cut > local_best + tolerance)) return;
     local_best = cut;
     std::lock_guard lock(shared.mutex);
+    if (shared.stopped) return;  // the result is the best at the moment of the stop request
     const bool better = cut > shared.cut + tolerance;
     if (better || (cut >= shared.cut - tolerance && worker < shared.owner)) {
       shared.cut = cut;
@@ -151,7 +184,10 @@ void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutS
       shared.spins = spins;
       if (better) {
         shared.found_at_s = elapsed();
-        (callbacks.on_improvement(cut + cut_offset, shared.found_at_s), ...);
+        [[maybe_unused]] const MaxCutProgress progress{cut + cut_offset, shared.found_at_s, worker};
+        bool stop = false;
+        ((stop = hooks::step(callbacks, progress) || stop), ...);
+        if (stop) shared.stopped = true;
       }
     }
   };
@@ -164,6 +200,7 @@ void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutS
   Spins start_spins;
   double start_cut = -std::numeric_limits<double>::infinity();
   std::int64_t trials = 0, moves = 0;
+  bool budget_spent = false;
   ElitePool pool(p.pool_size);
 
   // One trial: K rounded replicas (or K random partitions), each polished as asked; start_spins
@@ -183,6 +220,7 @@ void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutS
     }
     trials += p.relaxation.batch;
     for (const Spins& spins : rounded) {
+      if (stop_requested()) break;
       state.assign(spins);
       if (p.polish != PolishKind::none) one_flip_local_search(state, seed_source());
       offer(state.cut(), state.spins());
@@ -197,7 +235,8 @@ void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutS
   if (p.polish == PolishKind::tabu) {
     Spins best_start;
     double best_start_cut = -std::numeric_limits<double>::infinity();
-    for (Index t = 0; t < p.initial_trials && !(t > 0 && out_of_time()); t += p.relaxation.batch) {
+    for (Index t = 0; t < p.initial_trials && !stop_requested() && !(t > 0 && out_of_time());
+         t += p.relaxation.batch) {
       trial();
       if (start_cut > best_start_cut) {
         best_start_cut = start_cut;
@@ -232,25 +271,41 @@ void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutS
       moves += outcome.moves;
       pool.insert(outcome.best_spins, outcome.best_cut);
     }
+    budget_spent = out_of_moves();
   } else {
-    while (!(p.trial_limit > 0 && trials >= p.trial_limit) && !(trials > 0 && out_of_time())) trial();
+    const auto out_of_trials = [&] { return p.trial_limit > 0 && trials >= p.trial_limit; };
+    while (!out_of_trials() && !stop_requested() && !(trials > 0 && out_of_time())) trial();
+    budget_spent = out_of_trials();
   }
   std::lock_guard lock(shared.mutex);
   shared.moves += moves;
   shared.trials += trials;
+  shared.budget_spent += budget_spent ? 1 : 0;
 }
 
 }  // namespace detail
 
 // Solves Max-Cut on `graph` (any real weights; maximizes sum of w_ij over cut edges). Throws
-// std::invalid_argument for an invalid graph or parameters. Callbacks are optional
-// ImprovementCallback hooks (e.g. a progress printer).
+// std::invalid_argument for an invalid graph or parameters. result.status says why it ended
+// (see MaxCutResult).
+//
+// Callbacks follow kspin/core/callbacks.hpp: each has one or more of the hooks
+//     void on_begin(const Graph& graph);              // once, before the search, with `graph`
+//     bool on_step(const MaxCutProgress& progress);   // (or void) whenever the best cut grows;
+//                                                     // returning true stops the solver
+//                                                     // (status stopped_by_callback)
+//     void on_end(const MaxCutResult& result);         // once, with the final result
+// on_begin and on_end run on the calling thread. on_step runs on the worker thread that found
+// the improvement (the calling thread when threads == 1), under the solver's lock: calls never
+// overlap and arrive in increasing order of cut, so a callback needs no locking of its own. After
+// a stop request on_step is not called again, and the result is the best cut at that call (other
+// threads end at their next check of the clock).
 template <class... Callbacks>
 MaxCutResult solve_max_cut(const Graph& graph, const MaxCutSolverParameters& parameters, Callbacks&&... callbacks) {
-  static_assert((ImprovementCallback<std::remove_reference_t<Callbacks>> && ...),
-                "kspin: a solve_max_cut callback needs `void on_improvement(double cut, double elapsed_s)`");
+  static_assert((detail::check_max_cut_callback<std::remove_reference_t<Callbacks>>() && ...));
   parameters.validate();
   (void)make_adjacency(graph);  // validates the graph, naming the bad edge
+  (hooks::begin(callbacks, graph), ...);
   const auto started = detail::Clock::now();
   ReducedGraph reduced;
   if (parameters.reduce) reduced = reduce_graph(graph);
@@ -260,7 +315,8 @@ MaxCutResult solve_max_cut(const Graph& graph, const MaxCutSolverParameters& par
   if (searched.vertex_count == 0) {
     // Everything was eliminated: the lifted partition is optimal.
     shared.found_at_s = std::chrono::duration<double>(detail::Clock::now() - started).count();
-    (callbacks.on_improvement(cut_offset, shared.found_at_s), ...);
+    [[maybe_unused]] const MaxCutProgress progress{cut_offset, shared.found_at_s, 0};
+    ((void)hooks::step(callbacks, progress), ...);  // the work is done: a stop request changes nothing
   } else {
     const Adjacency adjacency = make_adjacency(searched);
     const auto work = [&](int w) {
@@ -292,7 +348,11 @@ MaxCutResult solve_max_cut(const Graph& graph, const MaxCutSolverParameters& par
   result.time_to_best_s = shared.found_at_s;
   result.moves = shared.moves;
   result.trials = shared.trials;
-  result.time_limit_reached = result.time_s >= parameters.time_limit_s;
+  if (searched.vertex_count == 0) result.status = Status::completed;
+  else if (shared.stopped) result.status = Status::stopped_by_callback;
+  else if (shared.budget_spent == parameters.threads) result.status = Status::iteration_limit;
+  else result.status = Status::time_limit;
+  (hooks::end(callbacks, result), ...);
   return result;
 }
 
