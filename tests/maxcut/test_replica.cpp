@@ -151,10 +151,16 @@ TEST_CASE("coupled replicas move differently from one replica, uncoupled copies 
   const double coupled_gap = (coupled.theta().col(0) - single.theta()).cwiseAbs().maxCoeff();
   // ... while an uncoupled copy follows it to the last bit.
   CHECK(two_copies.theta().topRows(n) == single.theta());
-  // 0.1 is about one Adam step (learning_rate 0.1): the coupling (normalized to the size of one
-  // replica's energy) changes the path by far more than rounding could; zero coupling gives 0.
+  // Without coupling the gap is exactly 0 (the copies above); any bound > 0 tells coupled from
+  // uncoupled. 0.1 is one Adam step (learning_rate 0.1); measured: 3.8 with gamma 0.9 after 40
+  // steps (0.05 after 5, 3e-9 after 1: the first Adam step is about lr * sign(gradient) either way).
   INFO("max |theta_K4^0 - theta_K1| = " << coupled_gap);
   CHECK(coupled_gap > 0.1);
+  // On this graph the coupling also changes replica 0's rounded partition (measured, deterministic).
+  single.run(3, rounded);
+  const Spins alone = rounded[0];
+  coupled.run(3, rounded);
+  CHECK(rounded[0] != alone);
 }
 
 TEST_CASE("ReplicaRelaxationParameters::validate names the field", "[maxcut][replica]") {

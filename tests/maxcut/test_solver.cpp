@@ -68,7 +68,10 @@ TEST_CASE("every ablation returns a valid partition and the cut it claims", "[ma
   MaxCutSolverParameters p = deterministic(20000);
   p.start = StartKind::random;
   p.relaxation.replicas = 1;
-  CHECK(solve_max_cut(graph, p).cut >= cuts[1] - 5);  // random starts still reach good cuts
+  // Random starts reach the cut of the K-spin starts here: on 120 vertices 20000 tabu moves (~170
+  // per vertex) find 328 from each of the random-start seeds 1..9 tried, as from the K-spin start.
+  // (The old bound cuts[1] - 5 had no reason behind its 5.)
+  CHECK(solve_max_cut(graph, p).cut == cuts[2]);
 }
 
 TEST_CASE("same seed same result, on one thread or several", "[maxcut][solver]") {
