@@ -90,6 +90,10 @@ inline double cut_value(const Graph& graph, const Spins& spins) {
 
 // A partition with the gain of flipping each vertex, kept exact under flips in O(degree):
 // gain_i = x_i sum_j w_ij x_j is the change of the cut when x_i changes sign.
+// It points to its Adjacency instead of copying it, on purpose: the adjacency is O(m), read-only
+// and shared by every state of a search (one per thread, trial and polish step), so `adjacency`
+// must outlive the state. Flips mutate the state: share a CutState between threads only
+// read-only; several states on one Adjacency in several threads are safe.
 class CutState {
  public:
   explicit CutState(const Adjacency& adjacency) : adjacency_(&adjacency) {

@@ -17,7 +17,8 @@ namespace kspin::maxcut {
 // ---------------------------------------------------------------- gain indexes
 // Finds a vertex of largest gain among the allowed ones. Two implementations: buckets for
 // integer weights (O(1) updates and an amortized short walk from the top bucket), and a linear
-// scan for real weights.
+// scan for real weights. Both are per-search scratch state (BucketGainIndex draws tie-breaks from
+// its own Rng): one per search, never shared between threads.
 class BucketGainIndex {
  public:
   // Every gain must be an integer with |gain| <= max_abs_gain.
@@ -88,6 +89,8 @@ class BucketGainIndex {
   Rng rng_;
 };
 
+// Reads the live gains of the CutState it indexes (so it needs no updates): it must point to that
+// state, not hold a copy, and the state must outlive it.
 class ScanGainIndex {
  public:
   ScanGainIndex(const CutState& state, Index /*max_abs_gain*/, std::uint64_t /*seed*/) : state_(&state) {}
