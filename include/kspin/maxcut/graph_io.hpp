@@ -1,15 +1,20 @@
 // kspin/maxcut/graph_io.hpp - reading Max-Cut instances (the Gset format and plain edge lists)
 // and partition files, with errors that name the file and the line.
+//
+// Errors follow kspin/core/error.hpp: malformed content is bad input (std::invalid_argument,
+// "kspin: <file>:<line>: ..."); a file that cannot be opened, read or written is an I/O failure
+// (std::runtime_error, "kspin: <file>: cannot open ..." / "read error ..." / "write error").
 #pragma once
 
-#include "kspin/core/error.hpp"
 #include "kspin/core/graph.hpp"
 #include "kspin/core/types.hpp"
+#include "kspin/maxcut/common.hpp"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <istream>
 #include <limits>
@@ -41,9 +46,9 @@ struct GraphReadOptions {
   Index vertex_count = 0;
 
   void validate() const {
-    kspin::detail::require(index_base == 0 || index_base == 1, "GraphReadOptions",
-                           "index_base must be 0 or 1, got ", index_base);
-    kspin::detail::require(vertex_count >= 0, "GraphReadOptions", "vertex_count must be >= 0 (0: the largest id)");
+    detail::require(index_base == 0 || index_base == 1, "GraphReadOptions",
+                    "index_base must be 0 or 1, got ", index_base);
+    detail::require(vertex_count >= 0, "GraphReadOptions", "vertex_count must be >= 0 (0: the largest id)");
   }
 };
 
@@ -54,7 +59,7 @@ template <class... Parts> [[noreturn]] void fail_at(std::string_view source, std
   std::string where(source);
   where += ':';
   where += std::to_string(line);
-  kspin::detail::fail(where, parts...);
+  detail::fail(where, parts...);
 }
 
 // Splits a line into whitespace-separated tokens; text after '#' or '%' is a comment when
@@ -185,23 +190,35 @@ inline Graph parse_graph(std::istream& in, std::string_view source, const GraphR
     graph.edges.push_back({static_cast<Index>(ids[0] - base), static_cast<Index>(ids[1] - base), weight});
     edge_lines.push_back(line_number);
   }
-  if (in.bad()) kspin::detail::fail(source, "read error after line ", line_number);
+  if (in.bad()) detail::fail_io(source, "read error after line ", line_number);
   if (gset) {
-    if (declared_edges < 0) kspin::detail::fail(source, "empty file: no \"n m\" header");
+    if (declared_edges < 0) detail::fail(source, "empty file: no \"n m\" header");
     if (static_cast<long long>(graph.edges.size()) < declared_edges)
       detail::fail_at(source, line_number, "the file ends after ", graph.edges.size(), " of the m = ", declared_edges,
                       " edges of the header");
   } else {
     graph.vertex_count = options.vertex_count > 0 ? options.vertex_count : static_cast<Index>(largest_id + 1);
-    if (graph.vertex_count < 1) kspin::detail::fail(source, "no edges and no vertex count: the graph is empty");
+    if (graph.vertex_count < 1) detail::fail(source, "no edges and no vertex count: the graph is empty");
   }
   detail::reject_duplicate_edges(source, graph.edges, edge_lines);
   return graph;
 }
 
-inline Graph read_graph(const std::string& path, const GraphReadOptions& options = {}) {
+namespace detail {
+// Opens `path` for reading; std::runtime_error when it cannot (a directory opens as an empty
+// stream on POSIX, so it is refused by name).
+inline std::ifstream open_for_reading(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) fail_io(path, "cannot open the file for reading: it is a directory");
   std::ifstream in(path);
-  if (!in) kspin::detail::fail(path, "cannot open the file for reading");
+  if (!in) fail_io(path, "cannot open the file for reading");
+  return in;
+}
+}  // namespace detail
+
+// parse_graph on the file at `path`; std::runtime_error when it cannot be opened or read.
+inline Graph read_graph(const std::string& path, const GraphReadOptions& options = {}) {
+  std::ifstream in = detail::open_for_reading(path);
   return parse_graph(in, path, options);
 }
 
@@ -221,7 +238,7 @@ using Spins = std::vector<std::int8_t>;
 // Reads exactly `vertex_count` values, each -1 or +1 (or 1), separated by whitespace or new lines;
 // '#' starts a comment.
 inline Spins parse_partition(std::istream& in, std::string_view source, Index vertex_count) {
-  kspin::detail::require(vertex_count >= 1, "parse_partition", "vertex_count must be >= 1");
+  detail::require(vertex_count >= 1, "parse_partition", "vertex_count must be >= 1");
   Spins spins;
   spins.reserve(static_cast<std::size_t>(vertex_count));
   std::string line;
@@ -240,21 +257,31 @@ inline Spins parse_partition(std::istream& in, std::string_view source, Index ve
       spins.push_back(static_cast<std::int8_t>(value));
     }
   }
-  if (in.bad()) kspin::detail::fail(source, "read error after line ", line_number);
+  if (in.bad()) detail::fail_io(source, "read error after line ", line_number);
   if (static_cast<Index>(spins.size()) != vertex_count)
-    kspin::detail::fail(source, "has ", spins.size(), " spins, the graph has ", vertex_count, " vertices");
+    detail::fail(source, "has ", spins.size(), " spins, the graph has ", vertex_count, " vertices");
   return spins;
 }
 
+// parse_partition on the file at `path`; std::runtime_error when it cannot be opened or read.
 inline Spins read_partition(const std::string& path, Index vertex_count) {
-  std::ifstream in(path);
-  if (!in) kspin::detail::fail(path, "cannot open the file for reading");
+  std::ifstream in = detail::open_for_reading(path);
   return parse_partition(in, path, vertex_count);
 }
 
 // One spin per line, in vertex order.
 inline void write_partition(std::ostream& out, const Spins& spins) {
   for (const std::int8_t s : spins) out << (s > 0 ? "1\n" : "-1\n");
+}
+
+// write_partition into the file at `path` (replaced if it exists); std::runtime_error when it
+// cannot be opened (e.g. its folder does not exist) or the write fails (e.g. the disk is full).
+inline void write_partition_file(const std::string& path, const Spins& spins) {
+  std::ofstream out(path);
+  if (!out) detail::fail_io(path, "cannot open the file for writing");
+  write_partition(out, spins);
+  out.close();
+  if (!out) detail::fail_io(path, "write error");
 }
 
 }  // namespace kspin::maxcut
