@@ -6,7 +6,8 @@ set(mimo_sources
   test_wmmse.cpp
   test_objective.cpp
   test_kspin_solve.cpp
-  test_learned.cpp)
+  test_learned.cpp
+  test_methods.cpp)
 set(mimo_link "")
 if(KSPIN_WITH_NLOPT)
   list(APPEND mimo_sources test_slsqp.cpp)
@@ -15,10 +16,16 @@ endif()
 kspin_test_executable(kspin_mimo_tests PREFIX mimo BATCH 4 SOURCES ${mimo_sources} LINK ${mimo_link})
 
 if(KSPIN_BUILD_EXAMPLES)
+  # slsqp is among the methods only in a build with NLopt.
+  if(KSPIN_WITH_NLOPT)
+    set(mimo_slsqp_json "\"slsqp\": .*")
+  else()
+    set(mimo_slsqp_json "")
+  endif()
   add_test(NAME "mimo: kspin-mimo --json prints every method" COMMAND kspin-mimo --antennas 4 --users 4 --snr-db 10
            --samples 3 --seed 2 --train-iterations 2 --train-channels 4 --solve-iterations 20 --json)
   set_tests_properties("mimo: kspin-mimo --json prints every method" PROPERTIES PASS_REGULAR_EXPRESSION
-    "\n\\{\"antennas\": 4, \"users\": 4, \"snr_db\": 10, \"samples\": 3, \"methods\": \\{\"mrt\": \\{\"sum_rate\": [0-9.e+-]+, \"time_s\": [0-9.e+-]+\\}, \"zf\": .*\"mmse\": .*\"zf_wf\": .*\"wmmse\": .*\"slsqp\": .*\"kspin_solve\": .*\"kspin_learned\": \\{\"sum_rate\": [0-9.e+-]+, \"time_s\": [0-9.e+-]+\\}\\}\\}\n$")
+    "\n\\{\"antennas\": 4, \"users\": 4, \"snr_db\": 10, \"samples\": 3, \"methods\": \\{\"mrt\": \\{\"sum_rate\": [0-9.e+-]+, \"time_s\": [0-9.e+-]+\\}, \"zf\": .*\"mmse\": .*\"zf_wf\": .*\"wmmse\": .*${mimo_slsqp_json}\"kspin_solve\": .*\"kspin_learned\": \\{\"sum_rate\": [0-9.e+-]+, \"time_s\": [0-9.e+-]+\\}\\}\\}\n$")
   # Trained parameters saved by one run and loaded by the next (the file is checked on load).
   set(mimo_model ${CMAKE_CURRENT_BINARY_DIR}/kspin_mimo_model.txt)
   add_test(NAME "mimo: kspin-mimo saves a trained model" COMMAND kspin-mimo --antennas 3 --users 3 --snr-db 10
@@ -28,11 +35,16 @@ if(KSPIN_BUILD_EXAMPLES)
   set_tests_properties("mimo: kspin-mimo saves a trained model" PROPERTIES FIXTURES_SETUP mimo_model)
   set_tests_properties("mimo: kspin-mimo loads the saved model" PROPERTIES FIXTURES_REQUIRED mimo_model
     PASS_REGULAR_EXPRESSION "\"kspin_learned\": \\{\"sum_rate\": [0-9.]+")
-  # Bad arguments: exit code 2 and a message on stderr (tests/mimo/cli_check.cmake checks both).
+  # Bad arguments: exit code 2 (or the optional 4th argument: 1 for a file that cannot be read)
+  # and a message on stderr (tests/mimo/cli_check.cmake checks both).
   function(kspin_mimo_cli_error name arguments message)
+    set(code 2)
+    if(ARGC GREATER 3)
+      set(code ${ARGV3})
+    endif()
     add_test(NAME "mimo: kspin-mimo rejects ${name}"
       COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:kspin-mimo> "-DARGUMENTS=${arguments}"
-              "-DMESSAGE=${message}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_check.cmake)
+              "-DMESSAGE=${message}" -DEXPECT_CODE=${code} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_check.cmake)
   endfunction()
   kspin_mimo_cli_error("zero antennas" "--antennas 0 --users 4 --snr-db 10 --samples 2"
                        "--antennas must lie in \\[1, 256\\], got 0")
@@ -47,8 +59,12 @@ if(KSPIN_BUILD_EXAMPLES)
                        "unknown option --bogus")
   kspin_mimo_cli_error("a missing model file"
                        "--antennas 4 --users 4 --snr-db 10 --samples 1 --methods kspin_learned --load-model /nonexistent/m.txt"
-                       "cannot open '/nonexistent/m.txt'")
+                       "cannot open '/nonexistent/m.txt'" 1)
   kspin_mimo_cli_error("a model for another size" "--antennas 4 --users 4 --snr-db 10 --samples 1 --methods kspin_learned --load-model ${mimo_model}"
                        "is for N = 3, M = 3, not N = 4, M = 4")
   set_tests_properties("mimo: kspin-mimo rejects a model for another size" PROPERTIES FIXTURES_REQUIRED mimo_model)
+  if(NOT KSPIN_WITH_NLOPT)
+    kspin_mimo_cli_error("slsqp without NLopt" "--antennas 4 --users 4 --snr-db 10 --samples 2 --methods mrt,slsqp"
+                         "slsqp needs kspin built with NLopt \\(KSPIN_WITH_NLOPT\\)")
+  endif()
 endif()

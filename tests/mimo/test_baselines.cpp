@@ -6,7 +6,7 @@ using namespace kspin;
 using namespace kspin::mimo;
 
 TEST_CASE("MRT ZF MMSE give every user P / M", "[mimo][baselines]") {
-  std::mt19937_64 rng(4);
+  Rng rng(4);
   const LinkBudget budget = LinkBudget::from_snr_db(10.0);
   const ComplexMatrix s = random_channel(6, 4, rng);
   for (const ComplexMatrix& w : {mrt_beamformer(s, budget), zf_beamformer(s, budget), mmse_beamformer(s, budget)}) {
@@ -21,7 +21,7 @@ TEST_CASE("MRT ZF MMSE give every user P / M", "[mimo][baselines]") {
 }
 
 TEST_CASE("ZF and ZF-WF null the interference", "[mimo][baselines]") {
-  std::mt19937_64 rng(8);
+  Rng rng(8);
   const LinkBudget budget = LinkBudget::from_snr_db(20.0);
   for (Index n : {4, 8}) {
     const ComplexMatrix s = random_channel(n, 4, rng);
@@ -57,7 +57,7 @@ TEST_CASE("water_filling fills to one level", "[mimo][baselines]") {
 }
 
 TEST_CASE("baselines reject bad input", "[mimo][baselines][errors]") {
-  std::mt19937_64 rng(1);
+  Rng rng(1);
   const LinkBudget budget = LinkBudget::from_snr_db(10.0);
   const ComplexMatrix wide = random_channel(2, 4, rng);
   REQUIRE_INVALID(zf_beamformer(wide, budget), "zf_beamformer", "needs N >= M");

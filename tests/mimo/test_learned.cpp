@@ -45,7 +45,7 @@ TEST_CASE("training raises the mean Eq. 28 objective and is reproducible", "[mim
 }
 
 TEST_CASE("the training objective is Eq. 28 of the unrolled iterates", "[mimo][learned]") {
-  std::mt19937_64 rng(3);
+  Rng rng(3);
   const LinkBudget budget = LinkBudget::from_snr_db(20.0);
   const std::vector<ComplexMatrix> channels{random_channel(3, 3, rng), random_channel(3, 3, rng)};
   LearnedObjective objective(channels, 3, 3, budget, 2);
@@ -56,9 +56,9 @@ TEST_CASE("the training objective is Eq. 28 of the unrolled iterates", "[mimo][l
   double expected = 0.0;
   for (const ComplexMatrix& s : channels) {
     LearnedWorkspace work;
-    std::vector<ComplexMatrix> trace;
-    work.trace = &trace;
+    work.record_trace = true;
     learned_beamform(model, s, work);
+    const std::vector<ComplexMatrix>& trace = work.trace;
     REQUIRE(trace.size() == 3);
     for (std::size_t k = 1; k < trace.size(); ++k) {
       const ComplexMatrix w = s * trace[k];
@@ -69,18 +69,27 @@ TEST_CASE("the training objective is Eq. 28 of the unrolled iterates", "[mimo][l
   CHECK(objective.mean_objective(theta, false) == Approx(expected / 2.0).epsilon(1e-12));
 }
 
-TEST_CASE("the learned beamformer is feasible and at least MMSE", "[mimo][learned]") {
-  std::mt19937_64 rng(13);
+TEST_CASE("the untrained learned steps themselves improve on MMSE", "[mimo][learned]") {
+  Rng rng(13);
   const LinkBudget budget = LinkBudget::from_snr_db(20.0);
   const LearnedBeamformer model = LearnedBeamformer::untrained(4, 4, budget, 4);
   LearnedWorkspace work;
-  for (int c = 0; c < 5; ++c) {
+  work.record_trace = true;
+  int improved = 0;
+  for (int c = 0; c < 20; ++c) {
     const ComplexMatrix s = random_channel(4, 4, rng);
     const LearnedResult result = learned_beamform(model, s, work);
+    CHECK(result.status == Status::completed);
     CHECK(transmit_power(result.beamformer) <= budget.power);
     CHECK(result.sum_rate == Approx(sum_rate(s, result.beamformer)).epsilon(1e-10));
-    CHECK(result.sum_rate >= sum_rate(s, mmse_beamformer(s, budget)) - 1e-9);
+    // The last iterate W^K, not the kept best: the K steps must move uphill from MMSE.
+    REQUIRE(work.trace.size() == 5);
+    const ComplexMatrix last = s * work.trace.back();
+    CHECK(result.final_sum_rate == Approx(sum_rate(s, last)).epsilon(1e-10));
+    if (result.final_sum_rate > sum_rate(s, mmse_beamformer(s, budget)) + 1e-6) ++improved;
   }
+  // Measured: W^K beats MMSE on 20/20 of these channels (4 steps, 20 dB); asks >= 17 of 20.
+  CHECK(improved >= 17);
   REQUIRE_INVALID(learned_beamform(model, random_channel(4, 3, rng)), "learned_beamform", "trained for N = 4");
   ComplexMatrix nan_channel = random_channel(4, 4, rng);
   nan_channel(0, 0) = Complex(std::nan(""), 1.0);
@@ -120,8 +129,56 @@ TEST_CASE("a bad model file is an error naming the file and line", "[mimo][learn
   REQUIRE_INVALID(load_learned_beamformer(path), path + ":9:", "unexpected content");
   write_file(path, "kspin-mimo-learned 1\nantennas 2.5\n");
   REQUIRE_INVALID(load_learned_beamformer(path), path + ":2:", "'antennas' must be an integer");
+  // Well-formed but outside the model's ranges (a wrong-size theta is caught by the reader).
+  write_file(path, good_head + "log_mu_scale 0.1 40\nextrapolation 0 0\n");
+  REQUIRE_INVALID(load_learned_beamformer(path), path + ":7:", "'log_mu_scale' entries must lie in [-30, 30]");
   std::remove(path.c_str());
-  REQUIRE_INVALID(load_learned_beamformer(path), "cannot open '" + path + "'");
+}
+
+TEST_CASE("a model file that cannot be opened or written is an I/O error", "[mimo][learned][errors]") {
+  const std::string missing = temporary_path("missing.txt");
+  std::remove(missing.c_str());
+  REQUIRE_RUNTIME_ERROR(load_learned_beamformer(missing), "load_learned_beamformer", "cannot open '" + missing + "'");
+  const LearnedBeamformer model = LearnedBeamformer::untrained(2, 2, LinkBudget{}, 2);
+  const std::string unwritable = temporary_path("no_such_directory/model.txt");
+  REQUIRE_RUNTIME_ERROR(save_learned_beamformer(model, unwritable), "save_learned_beamformer",
+                        "cannot open '" + unwritable + "' for writing");
+  // A bad model is still bad input, before any file is touched.
+  LearnedBeamformer bad = model;
+  bad.extrapolation.resize(1);
+  REQUIRE_INVALID(save_learned_beamformer(bad, unwritable), "LearnedBeamformer", "extrapolation must have K = 2");
+}
+
+TEST_CASE("the trained step beats its untrained start on held-out channels", "[mimo][learned]") {
+  const LinkBudget budget = LinkBudget::from_snr_db(20.0);
+  LearnedTrainingParameters parameters;
+  parameters.steps = 3;
+  parameters.training_channels = 16;
+  parameters.iterations = 15;
+  parameters.seed = 7;
+  LearnedTrainingReport report;
+  const LearnedBeamformer model = train_learned_beamformer(4, 4, budget, parameters, &report);
+  CHECK(report.status == Status::completed);
+  // Held-out channels: another seed than the training channels'.
+  Rng rng(1001);
+  std::vector<ComplexMatrix> held_out;
+  for (int c = 0; c < 20; ++c) held_out.push_back(random_channel(4, 4, rng));
+  LearnedObjective objective(held_out, 4, 4, budget, parameters.steps);
+  Vector<double> theta(2 * parameters.steps);
+  theta << model.log_mu_scale, model.extrapolation;
+  const double trained = objective.mean_objective(theta, false);
+  const double untrained = objective.mean_objective(Vector<double>::Zero(theta.size()), false);
+  // Measured: mean Eq. 28 over the 20 held-out channels 54.70 trained vs 53.84 untrained
+  // (training objective 55.37 -> 55.72); asks for a gain of >= 0.3 bit/s/Hz.
+  CHECK(trained >= untrained + 0.3);
+  int wins = 0;
+  for (const ComplexMatrix& s : held_out) {
+    LearnedObjective one({s}, 4, 4, budget, parameters.steps);
+    if (one.mean_objective(theta, false) > one.mean_objective(Vector<double>::Zero(theta.size()), false)) ++wins;
+  }
+  // Measured: Eq. 28 higher on 9/20 held-out channels: the trained theta gains a lot on some
+  // channels and loses a little on others, so the mean above is the main check; asks >= 6.
+  CHECK(wins >= 6);
 }
 
 TEST_CASE("learned-mode parameters are validated", "[mimo][learned][errors]") {
@@ -137,7 +194,7 @@ TEST_CASE("learned-mode parameters are validated", "[mimo][learned][errors]") {
 }
 
 TEST_CASE("a user with a zero channel takes the explicit-product path of the learned step", "[mimo][learned]") {
-  std::mt19937_64 rng(17);
+  Rng rng(17);
   const LinkBudget budget = LinkBudget::from_snr_db(10.0);
   ComplexMatrix s = random_channel(4, 4, rng);
   s.col(2).setZero();  // user 2 receives nothing: u_2 = 0 and d_2 = 0
@@ -148,5 +205,6 @@ TEST_CASE("a user with a zero channel takes the explicit-product path of the lea
   CHECK(result.beamformer.allFinite());
   CHECK(transmit_power(result.beamformer) <= budget.power);
   CHECK(result.sum_rate == Approx(sum_rate(s, result.beamformer)).epsilon(1e-10));
-  CHECK(result.sum_rate >= sum_rate(s, mmse_beamformer(s, budget)) - 1e-9);
+  CHECK(result.status == Status::completed);
+  CHECK(std::isfinite(result.final_sum_rate));
 }

@@ -6,7 +6,7 @@ using namespace kspin;
 using namespace kspin::mimo;
 
 TEST_CASE("the Eq. 28 Hamiltonian is minus the sum of the replicas' sum-rates", "[mimo][objective]") {
-  std::mt19937_64 rng(9);
+  Rng rng(9);
   const LinkBudget budget = LinkBudget::from_snr_db(10.0);
   const ComplexMatrix s = random_channel(4, 3, rng);
   const BeamformingHamiltonian hamiltonian = beamforming_hamiltonian(s, budget);
@@ -34,7 +34,7 @@ TEST_CASE("the Eq. 28 Hamiltonian is minus the sum of the replicas' sum-rates", 
 }
 
 TEST_CASE("the power-ball problem stays feasible and its pulled-back gradient is exact", "[mimo][objective]") {
-  std::mt19937_64 rng(10);
+  Rng rng(10);
   const LinkBudget budget = LinkBudget::from_snr_db(20.0);
   const ComplexMatrix s = random_channel(3, 3, rng);
   auto problem = make_problem(beamforming_hamiltonian(s, budget), beamforming_domain(budget));
@@ -48,7 +48,7 @@ TEST_CASE("the power-ball problem stays feasible and its pulled-back gradient is
 }
 
 TEST_CASE("the beamforming Hamiltonian rejects bad input", "[mimo][objective][errors]") {
-  std::mt19937_64 rng(1);
+  Rng rng(1);
   const ComplexMatrix s = random_channel(3, 2, rng);
   REQUIRE_INVALID(beamforming_hamiltonian(s, LinkBudget{-1.0, 1.0}), "LinkBudget", "power");
   ComplexMatrix nan_channel = s;

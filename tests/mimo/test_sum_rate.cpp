@@ -23,7 +23,7 @@ double literal_sum_rate(const ComplexMatrix& s, const ComplexMatrix& w, double n
 }  // namespace
 
 TEST_CASE("sum-rate and SINR equal Eq. 23-24 term by term", "[mimo][sum_rate]") {
-  std::mt19937_64 rng(11);
+  Rng rng(11);
   for (auto [n, m] : {std::pair<Index, Index>{4, 4}, {6, 3}, {3, 5}}) {
     const ComplexMatrix s = random_channel(n, m, rng);
     const ComplexMatrix w = random_beamformer(n, m, 10.0, rng);
@@ -35,7 +35,7 @@ TEST_CASE("sum-rate and SINR equal Eq. 23-24 term by term", "[mimo][sum_rate]") 
 }
 
 TEST_CASE("sum-rate gradient matches central differences (Wirtinger)", "[mimo][sum_rate]") {
-  std::mt19937_64 rng(3);
+  Rng rng(3);
   for (auto [n, m] : {std::pair<Index, Index>{4, 4}, {5, 3}, {2, 4}}) {
     const ComplexMatrix s = random_channel(n, m, rng);
     const ComplexMatrix w = random_beamformer(n, m, 20.0, rng);
@@ -50,7 +50,7 @@ TEST_CASE("sum-rate gradient matches central differences (Wirtinger)", "[mimo][s
 }
 
 TEST_CASE("sum-rate rejects bad sizes and NaN", "[mimo][sum_rate][errors]") {
-  std::mt19937_64 rng(1);
+  Rng rng(1);
   const ComplexMatrix s = random_channel(4, 3, rng);
   const ComplexMatrix w = random_beamformer(4, 3, 1.0, rng);
   REQUIRE_INVALID(sum_rate(s, ComplexMatrix::Ones(3, 3)), "sum_rate", "beamformer (W) must be N x M = 4 x 3");
@@ -67,7 +67,7 @@ TEST_CASE("sum-rate rejects bad sizes and NaN", "[mimo][sum_rate][errors]") {
 }
 
 TEST_CASE("sum_mse is the MMSE sum 1 / (1 + SINR)", "[mimo][sum_rate]") {
-  std::mt19937_64 rng(2);
+  Rng rng(2);
   const ComplexMatrix s = random_channel(3, 3, rng);
   const ComplexMatrix w = random_beamformer(3, 3, 5.0, rng);
   Vector<double> gamma(3);

@@ -6,7 +6,7 @@ using namespace kspin;
 using namespace kspin::mimo;
 
 TEST_CASE("WMMSE never lowers the sum-rate and never exceeds the budget", "[mimo][wmmse]") {
-  std::mt19937_64 rng(21);
+  Rng rng(21);
   WmmseParameters parameters;
   parameters.record_history = true;
   parameters.tolerance = 0.0;
@@ -16,6 +16,8 @@ TEST_CASE("WMMSE never lowers the sum-rate and never exceeds the budget", "[mimo
     const ComplexMatrix s = random_channel(n, m, rng);
     const WmmseResult result = wmmse(s, budget, parameters, random_beamformer(n, m, budget.power, rng));
     REQUIRE(result.history.size() == 61);
+    CHECK(result.status == Status::iteration_limit);  // tolerance 0: no convergence test passes
+    CHECK(result.iterations == 60);
     for (std::size_t i = 1; i < result.history.size(); ++i) {
       CHECK(result.history[i] >= result.history[i - 1] - 1e-9 * result.history[i - 1]);
     }
@@ -33,17 +35,17 @@ TEST_CASE("WMMSE never lowers the sum-rate and never exceeds the budget", "[mimo
 }
 
 TEST_CASE("WMMSE bisection makes the power constraint bind", "[mimo][wmmse]") {
-  std::mt19937_64 rng(5);
+  Rng rng(5);
   const LinkBudget budget = LinkBudget::from_snr_db(20.0);
   const ComplexMatrix s = random_channel(4, 4, rng);
   const WmmseResult result = wmmse(s, budget);
-  CHECK(result.converged);
+  CHECK(result.status == Status::converged);
   CHECK(transmit_power(result.beamformer) == Approx(budget.power).epsilon(1e-8));
   CHECK(result.sum_rate > sum_rate(s, mmse_beamformer(s, budget)));
 }
 
 TEST_CASE("WMMSE rejects bad parameters and input", "[mimo][wmmse][errors]") {
-  std::mt19937_64 rng(5);
+  Rng rng(5);
   const ComplexMatrix s = random_channel(3, 3, rng);
   const LinkBudget budget = LinkBudget::from_snr_db(10.0);
   WmmseParameters bad;

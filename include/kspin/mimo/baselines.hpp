@@ -8,6 +8,7 @@
 #pragma once
 
 #include "kspin/mimo/channel.hpp"
+#include "kspin/mimo/common.hpp"
 
 #include <Eigen/Cholesky>
 
@@ -18,7 +19,7 @@
 
 namespace kspin::mimo {
 
-namespace internal {
+namespace detail {
 
 inline void require_problem(ConstMatrixRef<Complex> channel, const LinkBudget& budget, const char* where) {
   require_channel(channel, where);
@@ -63,7 +64,7 @@ inline ComplexMatrix zero_forcing_directions(ConstMatrixRef<Complex> channel, co
   return inverse_gram_directions(channel, 0.0, where);
 }
 
-}  // namespace internal
+}  // namespace detail
 
 // Water-filling: p_m = max(0, level - noise_levels[m]) with sum_m p_m = power. Returns p.
 inline Vector<double> water_filling(ConstVectorRef<double> noise_levels, double power) {
@@ -93,32 +94,32 @@ inline Vector<double> water_filling(ConstVectorRef<double> noise_levels, double 
 }
 
 inline ComplexMatrix mrt_beamformer(ConstMatrixRef<Complex> channel, const LinkBudget& budget) {
-  internal::require_problem(channel, budget, "mrt_beamformer");
+  detail::require_problem(channel, budget, "mrt_beamformer");
   ComplexMatrix w = channel;
-  internal::equal_power_columns(w, budget.power);
+  detail::equal_power_columns(w, budget.power);
   return w;
 }
 
 inline ComplexMatrix zf_beamformer(ConstMatrixRef<Complex> channel, const LinkBudget& budget) {
-  ComplexMatrix w = internal::zero_forcing_directions(channel, budget, "zf_beamformer");
-  internal::equal_power_columns(w, budget.power);
+  ComplexMatrix w = detail::zero_forcing_directions(channel, budget, "zf_beamformer");
+  detail::equal_power_columns(w, budget.power);
   return w;
 }
 
 // Regularized ZF with the MMSE regularization M sigma^2 / P (Peel, Hochwald, Swindlehurst 2005).
 inline ComplexMatrix mmse_beamformer(ConstMatrixRef<Complex> channel, const LinkBudget& budget) {
   constexpr const char* where = "mmse_beamformer";
-  internal::require_problem(channel, budget, where);
+  detail::require_problem(channel, budget, where);
   const double regularization = static_cast<double>(channel.cols()) * budget.noise_variance / budget.power;
-  ComplexMatrix w = internal::inverse_gram_directions(channel, regularization, where);
-  internal::equal_power_columns(w, budget.power);
+  ComplexMatrix w = detail::inverse_gram_directions(channel, regularization, where);
+  detail::equal_power_columns(w, budget.power);
   return w;
 }
 
 // ZF directions d_m / |d_m| (s_m^H d_m = 1, so user m's gain is g_m = 1 / |d_m|^2) with the
 // water-filling powers over the noise levels sigma^2 / g_m.
 inline ComplexMatrix zf_water_filling_beamformer(ConstMatrixRef<Complex> channel, const LinkBudget& budget) {
-  ComplexMatrix w = internal::zero_forcing_directions(channel, budget, "zf_water_filling_beamformer");
+  ComplexMatrix w = detail::zero_forcing_directions(channel, budget, "zf_water_filling_beamformer");
   Vector<double> noise_levels(w.cols());
   for (Index m = 0; m < w.cols(); ++m) noise_levels[m] = budget.noise_variance * w.col(m).squaredNorm();
   const Vector<double> powers = water_filling(noise_levels, budget.power);

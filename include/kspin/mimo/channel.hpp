@@ -7,12 +7,10 @@
 //     P = 10^(SNR / 10)      (SNR 10 dB -> P = 10, 20 dB -> P = 100).
 #pragma once
 
-#include "kspin/core/error.hpp"
-#include "kspin/core/types.hpp"
+#include "kspin/mimo/common.hpp"
 
 #include <cmath>
 #include <complex>
-#include <random>
 
 namespace kspin::mimo {
 
@@ -38,24 +36,26 @@ struct LinkBudget {
   }
 };
 
-// An N x M channel with i.i.d. CN(0, variance) entries drawn from `rng` (the caller seeds it).
-inline ComplexMatrix random_channel(Index antennas, Index users, std::mt19937_64& rng, double variance = 1.0) {
+// An N x M channel with i.i.d. CN(0, variance) entries drawn from `rng` (the caller seeds it):
+// entry by entry in column-major order, the real part then the imaginary part, each
+// sqrt(variance / 2) * kspin::standard_normal(rng), so a seed gives the same channel everywhere.
+inline ComplexMatrix random_channel(Index antennas, Index users, Rng& rng, double variance = 1.0) {
   constexpr const char* where = "random_channel";
   detail::require(antennas >= 1, where, "antennas (N) must be >= 1, got ", antennas);
   detail::require(users >= 1, where, "users (M) must be >= 1, got ", users);
   detail::require(std::isfinite(variance) && variance > 0.0, where, "variance must be finite and > 0");
-  std::normal_distribution<double> gaussian(0.0, std::sqrt(variance / 2.0));
+  const double deviation = std::sqrt(variance / 2.0);
   ComplexMatrix channel(antennas, users);
   for (Index i = 0; i < channel.size(); ++i) {
-    const double re = gaussian(rng);
-    const double im = gaussian(rng);
+    const double re = deviation * standard_normal(rng);
+    const double im = deviation * standard_normal(rng);
     channel(i) = Complex(re, im);
   }
   return channel;
 }
 
 // A random beamformer (CN(0, 1) entries) rescaled to use the whole budget, |W|_F^2 = P.
-inline ComplexMatrix random_beamformer(Index antennas, Index users, double power, std::mt19937_64& rng) {
+inline ComplexMatrix random_beamformer(Index antennas, Index users, double power, Rng& rng) {
   detail::require(std::isfinite(power) && power > 0.0, "random_beamformer", "power must be finite and > 0");
   ComplexMatrix w = random_channel(antennas, users, rng);
   w *= std::sqrt(power) / w.norm();
@@ -71,7 +71,7 @@ inline void fit_to_budget(MatrixRef<Complex> beamformer, double power) {
   for (int attempt = 0; attempt < 8 && beamformer.squaredNorm() > power; ++attempt) beamformer *= 1.0 - 1e-15;
 }
 
-namespace internal {
+namespace detail {
 inline void require_channel(ConstMatrixRef<Complex> channel, const char* where) {
   detail::require(channel.rows() >= 1 && channel.cols() >= 1, where,
                          "channel (S) must be N x M with N, M >= 1, got ", channel.rows(), " x ", channel.cols());
@@ -84,6 +84,6 @@ inline void require_beamformer(ConstMatrixRef<Complex> channel, ConstMatrixRef<C
                          " like the channel, got ", beamformer.rows(), " x ", beamformer.cols());
   detail::require_finite(beamformer, where, "beamformer (W)");
 }
-}  // namespace internal
+}  // namespace detail
 
 }  // namespace kspin::mimo

@@ -22,23 +22,28 @@
 // respect to W inside each step is analytic, the one with respect to theta is numerical). The
 // curriculum option first trains on the convex-in-spirit MMSE surrogate sum_k sum_m MSE_m(W^k).
 // The best iterate W^0..W^K (by sum-rate) is returned, so the result never falls below MMSE.
+// Threads: a LearnedBeamformer is plain data (share it freely); a LearnedWorkspace and a
+// LearnedObjective hold scratch and must not be used by two threads at once (one per thread).
 #pragma once
 
 #include "kspin/core/finite_difference.hpp"
 #include "kspin/core/optimize.hpp"
 #include "kspin/mimo/baselines.hpp"
+#include "kspin/mimo/common.hpp"
 #include "kspin/mimo/objective.hpp"
 
 #include <Eigen/Cholesky>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <iomanip>
 #include <limits>
 #include <optional>
-#include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace kspin::mimo {
@@ -87,16 +92,21 @@ struct LearnedWorkspace {
   Vector<double> roots;      // sqrt(d_m)
   SumRateWorkspace rates;    // products = A = G X
   Eigen::LLT<ComplexMatrix> llt;
-  std::vector<ComplexMatrix>* trace = nullptr;  // when set, receives X^0..X^K (training)
+  bool record_trace = false;          // when set, every run fills `trace`
+  std::vector<ComplexMatrix> trace;   // X^0..X^K of the last run (record_trace; training)
 };
 
+// status: Status::completed (the K steps ran) or Status::non_finite (an iterate's sum-rate was
+// NaN/Inf, which a degenerate channel can cause; the best finite iterate is returned).
 struct LearnedResult {
   ComplexMatrix beamformer;
-  double sum_rate = 0.0;
-  Index best_step = 0;  // 0: the MMSE start
+  double sum_rate = 0.0;        // of the best iterate W^0..W^K (the returned beamformer)
+  Index best_step = 0;          // 0: the MMSE start
+  double final_sum_rate = 0.0;  // of the last iterate W^K itself (no keep-best)
+  Status status = Status::completed;
 };
 
-namespace internal {
+namespace detail {
 
 // |S X|_F^2 = Re tr(X^H G X), with G X already in `gx`.
 inline double user_space_power(const ComplexMatrix& x, const ComplexMatrix& gx) {
@@ -121,16 +131,27 @@ inline void user_space_mmse(const LinkBudget& budget, LearnedWorkspace& work) {
   }
 }
 
-// Runs the K steps from work.gram; returns the best sum-rate, the best X in work.best.
-inline double run_learned(const LearnedBeamformer& model, LearnedWorkspace& work, Index& best_step) {
+// What run_learned reports besides work.best.
+struct LearnedRun {
+  double best_rate = 0.0;
+  Index best_step = 0;
+  double final_rate = 0.0;  // of X^K
+  bool finite = true;       // every iterate's sum-rate was finite
+};
+
+// Runs the K steps from work.gram; the best X in work.best.
+inline LearnedRun run_learned(const LearnedBeamformer& model, LearnedWorkspace& work) {
   const LinkBudget& budget = model.budget;
   const Index users = work.gram.rows();
   user_space_mmse(budget, work);
   powers_from_products(budget.noise_variance, work.rates);
-  double best_rate = rate_from_powers(work.rates);
+  LearnedRun run;
+  run.best_rate = rate_from_powers(work.rates);
+  run.final_rate = run.best_rate;
+  run.finite = std::isfinite(run.best_rate);
   work.best = work.current;
-  best_step = 0;
-  if (work.trace != nullptr) work.trace->push_back(work.current);
+  work.trace.clear();
+  if (work.record_trace) work.trace.push_back(work.current);
   work.targets.setZero(users, users);
   work.gains.resize(users);
   for (Index k = 0; k < model.steps(); ++k) {
@@ -179,14 +200,18 @@ inline double run_learned(const LearnedBeamformer& model, LearnedWorkspace& work
     work.rates.products *= scale;
     powers_from_products(budget.noise_variance, work.rates);
     const double rate = rate_from_powers(work.rates);
-    if (work.trace != nullptr) work.trace->push_back(work.current);
-    if (rate > best_rate) {
-      best_rate = rate;
-      work.best = work.current;
-      best_step = k + 1;
+    if (work.record_trace) work.trace.push_back(work.current);
+    run.final_rate = rate;
+    if (!std::isfinite(rate)) run.finite = false;
+    if (rate > run.best_rate || !std::isfinite(run.best_rate)) {
+      if (std::isfinite(rate)) {
+        run.best_rate = rate;
+        work.best = work.current;
+        run.best_step = k + 1;
+      }
     }
   }
-  return best_rate;
+  return run;
 }
 
 inline void require_model_channel(const LearnedBeamformer& model, ConstMatrixRef<Complex> channel, const char* where) {
@@ -196,18 +221,22 @@ inline void require_model_channel(const LearnedBeamformer& model, ConstMatrixRef
                   model.antennas, " antennas and M = ", model.users, " users");
 }
 
-}  // namespace internal
+}  // namespace detail
 
 // Applies the trained update to one channel: K cheap steps from MMSE, the best iterate returned.
 inline LearnedResult learned_beamform(const LearnedBeamformer& model, ConstMatrixRef<Complex> channel,
                                       LearnedWorkspace& work) {
   constexpr const char* where = "learned_beamform";
   model.validate();
-  internal::require_model_channel(model, channel, where);
+  detail::require_model_channel(model, channel, where);
   work.gram.resize(channel.cols(), channel.cols());
   work.gram.noalias() = channel.adjoint() * channel;
+  const detail::LearnedRun run = detail::run_learned(model, work);
   LearnedResult result;
-  result.sum_rate = internal::run_learned(model, work, result.best_step);
+  result.sum_rate = run.best_rate;
+  result.best_step = run.best_step;
+  result.final_sum_rate = run.final_rate;
+  result.status = run.finite ? Status::completed : Status::non_finite;
   result.beamformer.noalias() = channel * work.best;
   fit_to_budget(result.beamformer, model.budget.power);  // rounding can leave |W|^2 ulps above P
   return result;
@@ -226,7 +255,7 @@ struct LearnedTrainingParameters {
   Index warmup_iterations = 0;      // curriculum: Adam iterations on the MMSE surrogate first (>= 0)
   double learning_rate = 0.05;      // Adam step on theta (> 0)
   double finite_difference_step = 1e-4;  // central-difference step on theta (> 0)
-  std::uint64_t seed = 1;           // seed of the training channels
+  std::uint64_t seed = 1;           // seed of the training channels (kspin::Rng, random_channel)
 
   void validate() const {
     constexpr const char* where = "LearnedTrainingParameters";
@@ -240,29 +269,39 @@ struct LearnedTrainingParameters {
   }
 };
 
+// status: Status::completed (the fixed warm-up and Adam iterations ran; there is no convergence
+// test) or Status::non_finite (an Adam run met a NaN/Inf objective or gradient and stopped there).
 struct LearnedTrainingReport {
   double initial_objective = 0.0;  // mean Eq. 28 over the training channels with theta = 0
   double final_objective = 0.0;    // the same with the trained theta
+  Status status = Status::completed;
 };
 
 // The training objective: the mean over channels of Eq. 28 (sum over iterates 1..K of the
-// sum-rate) through the engine, or of sum_k sum_m MSE_m (the curriculum's surrogate).
+// sum-rate) through the engine, or of sum_k sum_m MSE_m (the curriculum's surrogate). Owns its
+// channels (a copy, or moved in). mean_objective() writes its scratch (and each channel's
+// Hamiltonian, whose local term has scratch too), so one instance must not be used by two threads
+// at once; copies are independent.
 class LearnedObjective {
  public:
-  LearnedObjective(const std::vector<ComplexMatrix>& channels, Index antennas, Index users, const LinkBudget& budget,
+  LearnedObjective(std::vector<ComplexMatrix> channels, Index antennas, Index users, const LinkBudget& budget,
                    Index steps)
-      : channels_(&channels), antennas_(antennas), users_(users), budget_(budget), steps_(steps) {
-    detail::require(!channels.empty(), "LearnedObjective", "channels must not be empty");
-    hamiltonians_.reserve(channels.size());
-    grams_.reserve(channels.size());
-    for (const ComplexMatrix& channel : channels) {
+      : channels_(std::move(channels)), antennas_(antennas), users_(users), budget_(budget), steps_(steps) {
+    detail::require(!channels_.empty(), "LearnedObjective", "channels must not be empty");
+    detail::require(steps >= 1 && steps <= 1000, "LearnedObjective", "steps must lie in [1, 1000], got ", steps);
+    budget.validate();
+    hamiltonians_.reserve(channels_.size());
+    grams_.reserve(channels_.size());
+    for (const ComplexMatrix& channel : channels_) {
       detail::require(channel.rows() == antennas && channel.cols() == users, "LearnedObjective",
                       "every training channel must be N x M = ", antennas, " x ", users);
       hamiltonians_.push_back(beamforming_hamiltonian(channel, budget));
       grams_.push_back(channel.adjoint() * channel);
     }
-    work_.trace = &trace_;
+    work_.record_trace = true;
   }
+
+  const std::vector<ComplexMatrix>& channels() const { return channels_; }
 
   // The model that theta (log_mu_scale then extrapolation, 2K entries) stands for.
   LearnedBeamformer model(ConstVectorRef<double> theta) const {
@@ -274,38 +313,35 @@ class LearnedObjective {
     const LearnedBeamformer current = model(theta);
     double total = 0.0;
     iterates_.resize(antennas_ * users_, steps_);
-    for (std::size_t c = 0; c < channels_->size(); ++c) {
-      const ComplexMatrix& channel = (*channels_)[c];
-      trace_.clear();
+    for (std::size_t c = 0; c < channels_.size(); ++c) {
+      const ComplexMatrix& channel = channels_[c];
       work_.gram = grams_[c];
-      Index best_step = 0;
-      internal::run_learned(current, work_, best_step);
+      detail::run_learned(current, work_);
       for (Index k = 1; k <= steps_; ++k) {
         Eigen::Map<ComplexMatrix> w(iterates_.col(k - 1).data(), antennas_, users_);
-        w.noalias() = channel * trace_[static_cast<std::size_t>(k)];
+        w.noalias() = channel * work_.trace[static_cast<std::size_t>(k)];
         if (use_mse) total += sum_mse(channel, w, budget_.noise_variance, mse_work_);
       }
       if (!use_mse) total += k_iterate_sum_rate(hamiltonians_[c], iterates_, chain_work_);
     }
-    return total / static_cast<double>(channels_->size());
+    return total / static_cast<double>(channels_.size());
   }
 
  private:
-  const std::vector<ComplexMatrix>* channels_;
+  std::vector<ComplexMatrix> channels_;
   Index antennas_;
   Index users_;
   LinkBudget budget_;
   Index steps_;
   std::vector<BeamformingHamiltonian> hamiltonians_;
   std::vector<ComplexMatrix> grams_;
-  std::vector<ComplexMatrix> trace_;
   LearnedWorkspace work_;
   ComplexMatrix iterates_;
   ChainWorkspace<Complex> chain_work_;
   SumRateWorkspace mse_work_;
 };
 
-namespace internal {
+namespace detail {
 // theta -> the quantity to minimize (-Eq. 28 or the MSE sum), with a central-difference gradient.
 struct LearnedTrainingProblem {
   LearnedObjective* objective;
@@ -321,7 +357,7 @@ struct LearnedTrainingProblem {
     out = central_difference_gradient([&](const Vector<double>& t) { return value(t); }, theta, step);
   }
 };
-}  // namespace internal
+}  // namespace detail
 
 // Trains theta for N x M channels at `budget` over `training_channels` seeded CN(0, 1) channels.
 inline LearnedBeamformer train_learned_beamformer(Index antennas, Index users, const LinkBudget& budget,
@@ -331,31 +367,35 @@ inline LearnedBeamformer train_learned_beamformer(Index antennas, Index users, c
   detail::require(antennas >= 1 && users >= 1, where, "antennas and users must be >= 1");
   budget.validate();
   parameters.validate();
-  std::mt19937_64 rng(parameters.seed);
+  Rng rng(parameters.seed);
   std::vector<ComplexMatrix> channels;
   channels.reserve(static_cast<std::size_t>(parameters.training_channels));
   for (Index c = 0; c < parameters.training_channels; ++c) channels.push_back(random_channel(antennas, users, rng));
-  LearnedObjective objective(channels, antennas, users, budget, parameters.steps);
+  LearnedObjective objective(std::move(channels), antennas, users, budget, parameters.steps);
   Vector<double> theta = Vector<double>::Zero(2 * parameters.steps);
+  Status status = Status::completed;
   if (report != nullptr) report->initial_objective = objective.mean_objective(theta, false);
   AdamParameters adam;
   adam.learning_rate = parameters.learning_rate;
   if (parameters.warmup_iterations > 0) {
-    internal::LearnedTrainingProblem warmup{&objective, true, parameters.finite_difference_step};
+    detail::LearnedTrainingProblem warmup{&objective, true, parameters.finite_difference_step};
     adam.max_iterations = parameters.warmup_iterations;
-    Adam(adam).optimize(warmup, theta);
+    if (Adam(adam).optimize(warmup, theta).status == Status::non_finite) status = Status::non_finite;
   }
   if (parameters.iterations > 0) {
-    internal::LearnedTrainingProblem problem{&objective, false, parameters.finite_difference_step};
+    detail::LearnedTrainingProblem problem{&objective, false, parameters.finite_difference_step};
     adam.max_iterations = parameters.iterations;
     KeepBest<Vector<double>> best;
-    Adam(adam).optimize(problem, theta, best);
-    theta = best.best_x;  // the best theta seen on the training objective
+    if (Adam(adam).optimize(problem, theta, best).status == Status::non_finite) status = Status::non_finite;
+    if (best.best_iteration >= 0) theta = best.best_x;  // the best theta seen on the training objective
   }
   // Keep theta inside the ranges validate() accepts.
   for (Index i = 0; i < parameters.steps; ++i) theta[i] = std::clamp(theta[i], -30.0, 30.0);
   for (Index i = parameters.steps; i < theta.size(); ++i) theta[i] = std::clamp(theta[i], -10.0, 10.0);
-  if (report != nullptr) report->final_objective = objective.mean_objective(theta, false);
+  if (report != nullptr) {
+    report->final_objective = objective.mean_objective(theta, false);
+    report->status = status;
+  }
   LearnedBeamformer model = objective.model(theta);
   model.validate();
   return model;
@@ -372,12 +412,15 @@ inline LearnedBeamformer train_learned_beamformer(Index antennas, Index users, c
 //     log_mu_scale t_0 .. t_{K-1}
 //     extrapolation t_0 .. t_{K-1}
 // Numbers are written with 17 significant digits, so a load returns the saved model exactly.
+// Errors: a file that cannot be opened, read or written raises std::runtime_error (fail_io); a
+// malformed file or one outside validate()'s ranges is bad input, std::invalid_argument naming
+// the file and the line.
 inline constexpr int learned_file_version = 1;
 
 inline void save_learned_beamformer(const LearnedBeamformer& model, const std::string& path) {
   model.validate();
   std::ofstream out(path);
-  detail::require(static_cast<bool>(out), "save_learned_beamformer", "cannot open '", path, "' for writing");
+  if (!out) detail::fail_io("save_learned_beamformer", "cannot open '", path, "' for writing");
   out << std::setprecision(17);
   out << "kspin-mimo-learned " << learned_file_version << '\n';
   out << "antennas " << model.antennas << '\n' << "users " << model.users << '\n';
@@ -389,10 +432,10 @@ inline void save_learned_beamformer(const LearnedBeamformer& model, const std::s
   for (Index k = 0; k < model.steps(); ++k) out << ' ' << model.extrapolation[k];
   out << '\n';
   out.close();
-  detail::require(!out.fail(), "save_learned_beamformer", "writing '", path, "' failed");
+  if (out.fail()) detail::fail_io("save_learned_beamformer", "writing '", path, "' failed");
 }
 
-namespace internal {
+namespace detail {
 // The whole of `text` as a finite number, or nothing.
 inline std::optional<double> parse_finite_number(const std::string& text) {
   std::size_t used = 0;
@@ -410,7 +453,7 @@ inline std::optional<double> parse_finite_number(const std::string& text) {
 class LearnedFileReader {
  public:
   explicit LearnedFileReader(const std::string& path) : path_(path), in_(path) {
-    detail::require(static_cast<bool>(in_), "load_learned_beamformer", "cannot open '", path, "'");
+    if (!in_) detail::fail_io("load_learned_beamformer", "cannot open '", path, "'");
   }
   [[noreturn]] void fail(const std::string& what) const {
     detail::fail("load_learned_beamformer", path_, ":", line_, ": ", what);
@@ -418,7 +461,10 @@ class LearnedFileReader {
   std::vector<std::string> fields(const std::string& key, std::size_t count) {
     std::string text;
     ++line_;
-    if (!std::getline(in_, text)) fail("expected '" + key + "', found the end of the file");
+    if (!std::getline(in_, text)) {
+      if (in_.bad()) detail::fail_io("load_learned_beamformer", "reading '", path_, "' failed");
+      fail("expected '" + key + "', found the end of the file");
+    }
     std::istringstream words(text);
     std::vector<std::string> parts;
     for (std::string word; words >> word;) parts.push_back(word);
@@ -447,6 +493,7 @@ class LearnedFileReader {
       ++line_;
       if (text.find_first_not_of(" \t\r") != std::string::npos) fail("unexpected content after the model");
     }
+    if (in_.bad()) detail::fail_io("load_learned_beamformer", "reading '", path_, "' failed");
   }
 
  private:
@@ -454,10 +501,10 @@ class LearnedFileReader {
   std::ifstream in_;
   Index line_ = 0;
 };
-}  // namespace internal
+}  // namespace detail
 
 inline LearnedBeamformer load_learned_beamformer(const std::string& path) {
-  internal::LearnedFileReader reader(path);
+  detail::LearnedFileReader reader(path);
   const std::vector<std::string> header = reader.fields("kspin-mimo-learned", 1);
   if (header[0] != std::to_string(learned_file_version)) {
     reader.fail("unsupported version '" + header[0] + "' (this kspin reads version " +

@@ -12,6 +12,7 @@
 #include "kspin/core/domains.hpp"
 #include "kspin/core/hamiltonian.hpp"
 #include "kspin/core/tensor.hpp"
+#include "kspin/mimo/common.hpp"
 #include "kspin/mimo/sum_rate.hpp"
 
 #include <memory>
@@ -27,7 +28,7 @@ class NegativeSumRate {
 
   NegativeSumRate(ComplexMatrix channel, double noise_variance = 1.0)
       : channel_(std::move(channel)), noise_variance_(noise_variance) {
-    internal::require_channel(channel_, "NegativeSumRate");
+    detail::require_channel(channel_, "NegativeSumRate");
     detail::require(std::isfinite(noise_variance) && noise_variance > 0.0, "NegativeSumRate",
                     "noise_variance must be finite and > 0");
   }
@@ -37,7 +38,7 @@ class NegativeSumRate {
   double noise_variance() const { return noise_variance_; }
 
   double energy(ConstVectorRef<Complex> x) const {
-    return -internal::sum_rate_unchecked(channel_, as_beamformer(x), noise_variance_, work_);
+    return -detail::sum_rate_unchecked(channel_, as_beamformer(x), noise_variance_, work_);
   }
   void add_gradient(ConstVectorRef<Complex> x, double weight, VectorRef<Complex> g) const {
     add_energy_and_gradient(x, weight, g);
@@ -45,7 +46,7 @@ class NegativeSumRate {
   double add_energy_and_gradient(ConstVectorRef<Complex> x, double weight, VectorRef<Complex> g) const {
     detail::require(g.size() == channel_.size(), "NegativeSumRate", "the gradient must have N M entries");
     Eigen::Map<ComplexMatrix> gradient(g.data(), channel_.rows(), channel_.cols());
-    return -internal::add_sum_rate_gradient_unchecked(channel_, as_beamformer(x), noise_variance_, -weight, gradient,
+    return -detail::add_sum_rate_gradient_unchecked(channel_, as_beamformer(x), noise_variance_, -weight, gradient,
                                                       work_);
   }
 
@@ -61,11 +62,12 @@ class NegativeSumRate {
   mutable SumRateWorkspace work_;
 };
 
+// Its energy and gradient, though const, write the local term's scratch: one instance per thread.
 using BeamformingHamiltonian = Hamiltonian<NoCoupling<Complex>, NegativeSumRate>;
 
 // H(W^1..W^K) = -sum_k R(W^k) for one channel (Eq. 28 with the sign of an energy).
 inline BeamformingHamiltonian beamforming_hamiltonian(ConstMatrixRef<Complex> channel, const LinkBudget& budget) {
-  internal::require_channel(channel, "beamforming_hamiltonian");
+  detail::require_channel(channel, "beamforming_hamiltonian");
   budget.validate();
   return make_hamiltonian(NoCoupling<Complex>(channel.size()), NegativeSumRate(channel, budget.noise_variance));
 }

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "kspin/mimo/channel.hpp"
+#include "kspin/mimo/common.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -23,7 +24,7 @@ struct SumRateWorkspace {
   Vector<double> interference;   // I_m
 };
 
-namespace internal {
+namespace detail {
 
 // T and I from the products A already in work.products; no checks.
 inline void powers_from_products(double noise_variance, SumRateWorkspace& work) {
@@ -84,16 +85,16 @@ inline void require_rate_input(ConstMatrixRef<Complex> channel, ConstMatrixRef<C
   detail::require(std::isfinite(noise_variance) && noise_variance > 0.0, where, "noise_variance must be finite and > 0");
 }
 
-}  // namespace internal
+}  // namespace detail
 
 // SINR_m of Eq. 24 for every user, into `sinr` (size M).
 inline void sinr(ConstMatrixRef<Complex> channel, ConstMatrixRef<Complex> beamformer, double noise_variance,
                  VectorRef<double> sinr_out) {
   constexpr const char* where = "sinr";
-  internal::require_rate_input(channel, beamformer, noise_variance, where);
+  detail::require_rate_input(channel, beamformer, noise_variance, where);
   detail::require(sinr_out.size() == channel.cols(), where, "sinr must have M = ", channel.cols(), " entries");
   SumRateWorkspace work;
-  internal::received_powers(channel, beamformer, noise_variance, work);
+  detail::received_powers(channel, beamformer, noise_variance, work);
   for (Index m = 0; m < channel.cols(); ++m) sinr_out[m] = std::norm(work.products(m, m)) / work.interference[m];
 }
 
@@ -101,8 +102,8 @@ inline void sinr(ConstMatrixRef<Complex> channel, ConstMatrixRef<Complex> beamfo
 inline double sum_rate(ConstMatrixRef<Complex> channel, ConstMatrixRef<Complex> beamformer, double noise_variance,
                        SumRateWorkspace& work) {
   constexpr const char* where = "sum_rate";
-  internal::require_rate_input(channel, beamformer, noise_variance, where);
-  return internal::sum_rate_unchecked(channel, beamformer, noise_variance, work);
+  detail::require_rate_input(channel, beamformer, noise_variance, where);
+  return detail::sum_rate_unchecked(channel, beamformer, noise_variance, work);
 }
 
 inline double sum_rate(ConstMatrixRef<Complex> channel, ConstMatrixRef<Complex> beamformer,
@@ -115,11 +116,11 @@ inline double sum_rate(ConstMatrixRef<Complex> channel, ConstMatrixRef<Complex> 
 inline double sum_rate_with_gradient(ConstMatrixRef<Complex> channel, ConstMatrixRef<Complex> beamformer,
                                      double noise_variance, MatrixRef<Complex> gradient, SumRateWorkspace& work) {
   constexpr const char* where = "sum_rate_with_gradient";
-  internal::require_rate_input(channel, beamformer, noise_variance, where);
+  detail::require_rate_input(channel, beamformer, noise_variance, where);
   detail::require(gradient.rows() == channel.rows() && gradient.cols() == channel.cols(), where,
                   "gradient must be N x M = ", channel.rows(), " x ", channel.cols());
   gradient.setZero();
-  return internal::add_sum_rate_gradient_unchecked(channel, beamformer, noise_variance, 1.0, gradient, work);
+  return detail::add_sum_rate_gradient_unchecked(channel, beamformer, noise_variance, 1.0, gradient, work);
 }
 
 inline double sum_rate_with_gradient(ConstMatrixRef<Complex> channel, ConstMatrixRef<Complex> beamformer,
@@ -133,8 +134,8 @@ inline double sum_rate_with_gradient(ConstMatrixRef<Complex> channel, ConstMatri
 inline double sum_mse(ConstMatrixRef<Complex> channel, ConstMatrixRef<Complex> beamformer, double noise_variance,
                       SumRateWorkspace& work) {
   constexpr const char* where = "sum_mse";
-  internal::require_rate_input(channel, beamformer, noise_variance, where);
-  internal::received_powers(channel, beamformer, noise_variance, work);
+  detail::require_rate_input(channel, beamformer, noise_variance, where);
+  detail::received_powers(channel, beamformer, noise_variance, work);
   return (work.interference.array() / work.total.array()).sum();
 }
 

@@ -13,6 +13,7 @@
 #pragma once
 
 #include "kspin/mimo/baselines.hpp"
+#include "kspin/mimo/common.hpp"
 #include "kspin/mimo/sum_rate.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -40,11 +41,13 @@ struct WmmseParameters {
   }
 };
 
+// status: Status::converged (an iteration raised the sum-rate by <= tolerance * its value) or
+// Status::iteration_limit (max_iterations ran without that); the beamformer is the last iterate.
 struct WmmseResult {
   ComplexMatrix beamformer;
   double sum_rate = 0.0;
   Index iterations = 0;
-  bool converged = false;
+  Status status = Status::iteration_limit;
   std::vector<double> history;  // sum-rate of the start and of every iterate (record_history)
 };
 
@@ -58,7 +61,7 @@ struct WmmseWorkspace {
   Eigen::SelfAdjointEigenSolver<ComplexMatrix> eigen;
 };
 
-namespace internal {
+namespace detail {
 
 // One WMMSE update of `beamformer` in place.
 inline void wmmse_step(ConstMatrixRef<Complex> channel, const LinkBudget& budget, const WmmseParameters& parameters,
@@ -116,7 +119,7 @@ inline void wmmse_step(ConstMatrixRef<Complex> channel, const LinkBudget& budget
   fit_to_budget(beamformer, budget.power);  // rounding can leave |W|^2 a few ulps above P
 }
 
-}  // namespace internal
+}  // namespace detail
 
 // WMMSE from `start` (default: the MMSE beamformer), until the relative sum-rate gain of an
 // iteration is <= tolerance or max_iterations. A start outside the budget is scaled onto it.
@@ -124,27 +127,27 @@ inline WmmseResult wmmse(ConstMatrixRef<Complex> channel, const LinkBudget& budg
                          const WmmseParameters& parameters, WmmseWorkspace& work,
                          std::optional<ComplexMatrix> start = std::nullopt) {
   constexpr const char* where = "wmmse";
-  internal::require_problem(channel, budget, where);
+  detail::require_problem(channel, budget, where);
   parameters.validate();
   WmmseResult result;
   if (start) {
-    internal::require_beamformer(channel, *start, where);
+    detail::require_beamformer(channel, *start, where);
     result.beamformer = std::move(*start);
     fit_to_budget(result.beamformer, budget.power);
   } else {
     result.beamformer = mmse_beamformer(channel, budget);
   }
-  double rate = internal::sum_rate_unchecked(channel, result.beamformer, budget.noise_variance, work.rates);
+  double rate = detail::sum_rate_unchecked(channel, result.beamformer, budget.noise_variance, work.rates);
   if (parameters.record_history) result.history.push_back(rate);
   for (Index iteration = 1; iteration <= parameters.max_iterations; ++iteration) {
-    internal::wmmse_step(channel, budget, parameters, result.beamformer, work);
-    const double next = internal::sum_rate_unchecked(channel, result.beamformer, budget.noise_variance, work.rates);
+    detail::wmmse_step(channel, budget, parameters, result.beamformer, work);
+    const double next = detail::sum_rate_unchecked(channel, result.beamformer, budget.noise_variance, work.rates);
     if (parameters.record_history) result.history.push_back(next);
     result.iterations = iteration;
     const bool small_gain = next - rate <= parameters.tolerance * std::abs(next);
     rate = next;
     if (small_gain) {
-      result.converged = true;
+      result.status = Status::converged;
       break;
     }
   }
