@@ -3,6 +3,8 @@
 // environment steps. Its own executable because the probe replaces global hooks.
 #include "support/allocation_probe.hpp"
 
+#include <kspin/rl/rl.hpp>
+
 using namespace kspin;
 using namespace kspin::rl;
 using namespace kspin::testing;
@@ -10,7 +12,7 @@ using namespace kspin::testing;
 TEST_CASE("Mlp forward and backward allocate nothing after warm-up", "[rl][allocations]") {
   Mlp<double> mlp = make_mlp(MlpArchitecture{3, {64, 64}, 2, Activation::tanh, Activation::identity});
   initialize_orthogonal(mlp, 1);
-  std::mt19937_64 rng(2);
+  kspin::Rng rng(2);
   const Matrix<double> large = random_matrix<double>(3, 256, rng);
   const Matrix<double> small = large.leftCols(37);
   const Matrix<double> upstream = random_matrix<double>(2, 256, rng);
@@ -43,7 +45,7 @@ TEST_CASE("Mlp forward and backward allocate nothing after warm-up", "[rl][alloc
 }
 
 TEST_CASE("policies allocate nothing after warm-up", "[rl][allocations]") {
-  std::mt19937_64 rng(3);
+  kspin::Rng rng(3);
   const Matrix<double> observations = random_matrix<double>(3, 64, rng);
   const Matrix<double> actions = random_matrix<double>(1, 64, rng);
   const Vector<double> weights = random_vector<double>(64, rng);

@@ -11,7 +11,7 @@ using namespace kspin;
 using namespace kspin::rl;
 
 namespace {
-Vector<double> one(double value) { return Vector<double>::Constant(1, value); }
+Vector<double> toy_action(double value) { return Vector<double>::Constant(1, value); }
 }  // namespace
 
 static_assert(Environment<ShortestPathParameters>);
@@ -27,24 +27,24 @@ TEST_CASE("shortest path: staying pays c and going pays b and terminates", "[rl]
   Vector<double> observation(1);
   reset(parameters, state, 1, observation);
   CHECK(observation[0] == 1.0);
-  StepResult result = step(parameters, state, one(0), observation);
+  StepResult result = step(parameters, state, toy_action(0), observation);
   CHECK(result.reward == 0.5);
   CHECK_FALSE(result.terminated);
   CHECK(observation[0] == 1.0);
-  result = step(parameters, state, one(1), observation);
+  result = step(parameters, state, toy_action(1), observation);
   CHECK(result.reward == 2.0);
   CHECK(result.terminated);
   CHECK(observation[0] == 0.0);
   reset(parameters, state, observation);
-  step(parameters, state, one(0), observation);
-  step(parameters, state, one(0), observation);
-  result = step(parameters, state, one(0), observation);
+  step(parameters, state, toy_action(0), observation);
+  step(parameters, state, toy_action(0), observation);
+  result = step(parameters, state, toy_action(0), observation);
   CHECK(result.truncated);
   reset(parameters, state, observation);
-  REQUIRE_INVALID(step(parameters, state, one(0.5), observation), "step (ShortestPath)",
+  REQUIRE_INVALID(step(parameters, state, toy_action(0.5), observation), "step (ShortestPath)",
                   "action[0] must be an integer in [0, 2), got 0.5");
-  REQUIRE_INVALID(step(parameters, state, one(2), observation), "integer in [0, 2)");
-  REQUIRE_INVALID(step(parameters, state, one(-1), observation), "integer in [0, 2)");
+  REQUIRE_INVALID(step(parameters, state, toy_action(2), observation), "integer in [0, 2)");
+  REQUIRE_INVALID(step(parameters, state, toy_action(-1), observation), "integer in [0, 2)");
   CHECK(spec(parameters).action_count == 2);
 }
 
@@ -53,29 +53,29 @@ TEST_CASE("blackmailer: the demand is paid and the victim refuses with probabili
   BlackmailerState state;
   Vector<double> observation(1);
   reset(parameters, state, 9, observation);
-  StepResult result = step(parameters, state, one(1.0), observation);
+  StepResult result = step(parameters, state, toy_action(1.0), observation);
   CHECK(result.reward == 1.0);
   CHECK(result.terminated);  // a = 1 always ends the game
   reset(parameters, state, observation);
-  CHECK(step(parameters, state, one(7.0), observation).reward == 1.0);  // clipped to 1
+  CHECK(step(parameters, state, toy_action(7.0), observation).reward == 1.0);  // clipped to 1
   const int trials = 20000;
   int refusals = 0;
   for (int t = 0; t < trials; ++t) {
     reset(parameters, state, observation);
-    result = step(parameters, state, one(0.25), observation);
+    result = step(parameters, state, toy_action(0.25), observation);
     CHECK(result.reward == 0.25);
     refusals += result.terminated ? 1 : 0;
   }
   CHECK(std::abs(refusals / static_cast<double>(trials) - 0.25) < 5 * std::sqrt(0.25 * 0.75 / trials));
   reset(parameters, state, observation);
-  CHECK(step(parameters, state, one(0.0), observation).reward == parameters.min_demand);
+  CHECK(step(parameters, state, toy_action(0.0), observation).reward == parameters.min_demand);
   // same seed, same refusals
   BlackmailerState a, b;
   reset(parameters, a, 4, observation);
   reset(parameters, b, 4, observation);
   for (int t = 0; t < 50; ++t) {
-    const StepResult ra = step(parameters, a, one(0.1), observation);
-    const StepResult rb = step(parameters, b, one(0.1), observation);
+    const StepResult ra = step(parameters, a, toy_action(0.1), observation);
+    const StepResult rb = step(parameters, b, toy_action(0.1), observation);
     CHECK(ra.terminated == rb.terminated);
     if (ra.terminated) {
       reset(parameters, a, observation);
@@ -97,16 +97,16 @@ TEST_CASE("optimal stopping: continue shrinks x at cost |x| or c in the cone and
   CHECK(r <= 2.0);
   state.x = 0.0;
   state.y = 1.5;  // outside the cone
-  StepResult result = step(parameters, state, one(0), observation);
+  StepResult result = step(parameters, state, toy_action(0), observation);
   CHECK(result.reward == -1.5);
   CHECK(observation[1] == 0.75);
   CHECK_FALSE(result.terminated);
   state.x = 0.3;
   state.y = 0.01;  // inside the cone
-  result = step(parameters, state, one(0), observation);
+  result = step(parameters, state, toy_action(0), observation);
   CHECK(result.reward == -1.0);
   CHECK(state.x == 0.15);
-  result = step(parameters, state, one(1), observation);
+  result = step(parameters, state, toy_action(1), observation);
   CHECK(result.reward == -1.0);
   CHECK(result.terminated);
   CHECK(observation.norm() == 0.0);

@@ -12,7 +12,7 @@ using namespace kspin::testing;
 
 namespace {
 SegmentBatch random_batch(Index k, Index segments, Index observation_size, Index action_size, std::uint64_t seed) {
-  std::mt19937_64 gen(seed);
+  kspin::Rng gen(seed);
   SegmentBatch batch;
   batch.observations = random_matrix<double>(observation_size, k * segments, gen);
   batch.actions = random_matrix<double>(action_size, k * segments, gen, -1.5, 1.5);
@@ -31,7 +31,7 @@ template <class LogProb> Matrix<double> scores_by_differences(const SegmentBatch
 
 TEST_CASE("the Gaussian policy's H-term gradient equals lambda times Eq. 5", "[rl][hterm]") {
   GaussianPolicy<double> policy = make_gaussian_policy(MlpArchitecture{3, {4}, 2}, 1, -0.2);
-  std::mt19937_64 gen(2);
+  kspin::Rng gen(2);
   policy.mean_network.parameters = random_vector<double>(policy.mean_network.parameter_count(), gen);
   const Index k = 4, segments = 3;
   const SegmentBatch batch = random_batch(k, segments, 3, 2, 3);
@@ -65,7 +65,7 @@ TEST_CASE("the Gaussian policy's H-term gradient equals lambda times Eq. 5", "[r
 TEST_CASE("the deterministic actor's H-term gradient equals lambda times Eq. 5 with Eq. 29's Gaussian", "[rl][hterm]") {
   const Vector<double> low = Vector<double>::Constant(1, -2.0), high = Vector<double>::Constant(1, 2.0);
   DeterministicActor<double> actor = make_deterministic_actor<double>(MlpArchitecture{3, {5}, 1}, low, high, 4);
-  std::mt19937_64 gen(5);
+  kspin::Rng gen(5);
   actor.network.parameters = random_vector<double>(actor.network.parameter_count(), gen);
   const Index k = 5, segments = 2;
   const SegmentBatch batch = random_batch(k, segments, 3, 1, 6);
@@ -111,7 +111,7 @@ TEST_CASE("the off-policy correction weights rewards by clipped per-decision rat
 
   // through the policy: the corrected gradient equals the uncorrected one on pre-weighted rewards
   GaussianPolicy<double> policy = make_gaussian_policy(MlpArchitecture{3, {4}, 1}, 2, -0.5);
-  std::mt19937_64 gen(7);
+  kspin::Rng gen(7);
   policy.mean_network.parameters = random_vector<double>(policy.mean_network.parameter_count(), gen);
   SegmentBatch segments = random_batch(3, 4, 3, 1, 8);
   GaussianPolicyWorkspace<double> ws;

@@ -14,7 +14,7 @@ namespace {
 
 Mlp<double> random_mlp(const MlpArchitecture& architecture, std::uint64_t seed) {
   Mlp<double> mlp = make_mlp(architecture);
-  std::mt19937_64 rng(seed);
+  kspin::Rng rng(seed);
   mlp.parameters = random_vector<double>(mlp.parameter_count(), rng, -0.8, 0.8);
   return mlp;
 }
@@ -71,7 +71,7 @@ TEST_CASE("forward equals the per-sample loop for every activation", "[rl][mlp]"
     for (Activation output : {Activation::identity, Activation::tanh}) {
       MlpArchitecture architecture{4, {6, 3}, 2, hidden, output};
       const Mlp<double> mlp = random_mlp(architecture, 1);
-      std::mt19937_64 rng(2);
+      kspin::Rng rng(2);
       const Matrix<double> input = random_matrix<double>(4, 9, rng, -2.0, 2.0);
       MlpWorkspace<double> ws;
       const Matrix<double> output_batch = forward(mlp, ws, input);
@@ -89,7 +89,7 @@ TEST_CASE("backward equals central differences for parameters and inputs", "[rl]
       for (Index batch : {1, 5}) {
         MlpArchitecture architecture{3, {4, 5}, 2, hidden, output};
         Mlp<double> mlp = random_mlp(architecture, 3);
-        std::mt19937_64 rng(4);
+        kspin::Rng rng(4);
         const Matrix<double> input = random_matrix<double>(3, batch, rng, -1.5, 1.5);
         const Matrix<double> upstream = random_matrix<double>(2, batch, rng);  // loss = sum(upstream .* output)
         MlpWorkspace<double> ws;
@@ -119,7 +119,7 @@ TEST_CASE("backward equals central differences for parameters and inputs", "[rl]
 
 TEST_CASE("backward adds into the gradient and a workspace serves several batch sizes", "[rl][mlp]") {
   const Mlp<double> mlp = random_mlp(MlpArchitecture{2, {3}, 1, Activation::tanh, Activation::identity}, 5);
-  std::mt19937_64 rng(6);
+  kspin::Rng rng(6);
   const Matrix<double> large = random_matrix<double>(2, 8, rng);
   const Matrix<double> small = large.leftCols(3);
   MlpWorkspace<double> ws, fresh;
@@ -140,7 +140,7 @@ TEST_CASE("float networks agree with double ones", "[rl][mlp]") {
   const Mlp<double> mlp = random_mlp(MlpArchitecture{3, {8}, 2, Activation::tanh, Activation::identity}, 7);
   Mlp<float> single = make_mlp<float>(MlpArchitecture{3, {8}, 2, Activation::tanh, Activation::identity});
   single.parameters = mlp.parameters.cast<float>();
-  std::mt19937_64 rng(8);
+  kspin::Rng rng(8);
   const Matrix<double> input = random_matrix<double>(3, 4, rng);
   MlpWorkspace<double> ws;
   MlpWorkspace<float> ws_single;

@@ -16,7 +16,7 @@ DeterministicActor<double> test_actor() {
   low << -2.0, 0.0;
   high << 2.0, 1.0;
   DeterministicActor<double> actor = make_deterministic_actor<double>(MlpArchitecture{3, {6}, 2}, low, high, 4);
-  std::mt19937_64 gen(1);
+  kspin::Rng gen(1);
   actor.network.parameters = random_vector<double>(actor.network.parameter_count(), gen, -1.5, 1.5);
   return actor;
 }
@@ -25,7 +25,7 @@ DeterministicActor<double> test_actor() {
 TEST_CASE("actions are the tanh output mapped into the box", "[rl][actor]") {
   const DeterministicActor<double> actor = test_actor();
   CHECK(actor.network.layers.back().activation == Activation::tanh);
-  std::mt19937_64 gen(2);
+  kspin::Rng gen(2);
   const Matrix<double> observations = random_matrix<double>(3, 50, gen, -5.0, 5.0);
   DeterministicActorWorkspace<double> ws;
   const Matrix<double> actions = actor_actions(actor, ws, observations);
@@ -40,7 +40,7 @@ TEST_CASE("actions are the tanh output mapped into the box", "[rl][actor]") {
 
 TEST_CASE("the actor gradient and the Eq. 29 score equal central differences", "[rl][actor]") {
   const DeterministicActor<double> actor = test_actor();
-  std::mt19937_64 gen(3);
+  kspin::Rng gen(3);
   const Matrix<double> observations = random_matrix<double>(3, 4, gen);
   const Matrix<double> upstream = random_matrix<double>(2, 4, gen);  // loss = sum(upstream .* mu)
   DeterministicActorWorkspace<double> ws;

@@ -79,7 +79,7 @@ TEST_CASE("samples have the policy's mean and std and follow the seed", "[rl][ga
 }
 
 TEST_CASE("log-probability gradients equal central differences", "[rl][gaussian]") {
-  std::mt19937_64 gen(2);
+  kspin::Rng gen(2);
   const Matrix<double> mean = random_matrix<double>(3, 4, gen);
   const Matrix<double> actions = random_matrix<double>(3, 4, gen, -2.0, 2.0);
   const Vector<double> log_std = random_vector<double>(3, gen, -0.5, 0.5);
@@ -97,7 +97,7 @@ TEST_CASE("log-probability gradients equal central differences", "[rl][gaussian]
 
 TEST_CASE("the policy's gradient through its network equals central differences", "[rl][gaussian]") {
   GaussianPolicy<double> policy = make_gaussian_policy(MlpArchitecture{3, {5}, 2}, 7, -0.3);
-  std::mt19937_64 gen(3);
+  kspin::Rng gen(3);
   policy.mean_network.parameters = random_vector<double>(policy.mean_network.parameter_count(), gen);  // not 0.01-small
   policy.log_std << 0.2, -0.4;
   const Matrix<double> observations = random_matrix<double>(3, 6, gen);

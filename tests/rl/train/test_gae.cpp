@@ -11,7 +11,7 @@ using namespace kspin::rl;
 using namespace kspin::testing;
 
 TEST_CASE("GAE equals the discounted sum of TD errors within each episode", "[rl][gae]") {
-  std::mt19937_64 gen(1);
+  kspin::Rng gen(1);
   const Index steps = 9, envs = 3;
   const Matrix<double> rewards = random_matrix<double>(steps, envs, gen);
   const Matrix<double> values = random_matrix<double>(steps, envs, gen);

@@ -10,7 +10,7 @@ using namespace kspin::rl;
 using namespace kspin::testing;
 
 TEST_CASE("batch-merged mean and variance equal those of all data with the prior weight", "[rl][running-stats]") {
-  std::mt19937_64 gen(1);
+  kspin::Rng gen(1);
   RunningMeanStd stats = make_running_mean_std(2, 1e-4);
   Matrix<double> all(2, 0);
   for (Index batch : {1, 7, 30}) {
