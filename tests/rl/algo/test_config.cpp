@@ -64,6 +64,65 @@ TEST_CASE("malformed config files name the file, the line and the key", "[rl][co
   REQUIRE_INVALID(apply_config(p, parse("activation = sigmoid\n")), "'activation'", "one of identity, tanh, relu");
   // a value of the right type that validate() refuses: the file and the field are named
   REQUIRE_INVALID(apply_config(p, parse("gamma = 1.5\n")), "test.cfg", "PpoParameters", "gamma");
-  REQUIRE_INVALID(apply_config(p, parse("h_lambda = -1\n")), "test.cfg", "HTermParameters", "lambda");
-  REQUIRE_INVALID(read_config("/nonexistent/kspin.cfg"), "/nonexistent/kspin.cfg", "cannot open");
+  REQUIRE_INVALID(apply_config(p, parse("h_lambda = -1\n")), "test.cfg", "PpoParameters: h_term: HTermParameters",
+                  "lambda");
+  REQUIRE_INVALID(apply_config(p, parse("segment_stride = 99\n")), "test.cfg",
+                  "PpoParameters: segments: SegmentBufferParameters", "stride");
+  // a file that cannot be opened is an I/O failure, not bad input
+  REQUIRE_RUNTIME_ERROR(read_config("/nonexistent/kspin.cfg"), "/nonexistent/kspin.cfg", "cannot open");
+}
+
+// The keys (and their order: format_config's text is what an output directory's config.cfg is
+// compared with on resume) as they were before PPO and DDPG shared visit_h_term_fields; every key
+// of bench/configs/*.cfg is among them.
+TEST_CASE("the config keys of PPO, DDPG and the runner are unchanged", "[rl][config]") {
+  PpoParameters ppo;
+  CHECK(config_keys(ppo) ==
+        "hidden, activation, environments, steps_per_environment, minibatch_size, epochs, learning_rate, "
+        "anneal_learning_rate, adam_epsilon, gamma, gae_lambda, clip_range, clip_value_loss, value_clip_range, "
+        "value_coefficient, entropy_coefficient, max_gradient_norm, normalize_advantages, normalize_observations, "
+        "observation_clip, scale_rewards, reward_clip, initial_log_std, use_h_term, h_lambda, h_gamma, h_segments, "
+        "h_correction, h_ratio_clip, segment_length, segment_capacity, segment_stride, segment_selection, "
+        "segment_cross_episode_ends, segment_reward_normalization, segment_gamma");
+  DdpgParameters ddpg;
+  CHECK(config_keys(ddpg) ==
+        "actor_hidden, critic_hidden, hidden_activation, actor_output_gain, critic_output_gain, actor_learning_rate, "
+        "critic_learning_rate, gamma, tau, batch_size, critic_max_grad_norm, actor_max_grad_norm, environments, "
+        "steps_per_iteration, warmup_steps, updates_per_step, noise_std, replay_capacity, use_per, per_alpha, per_beta0, "
+        "per_epsilon, use_h_term, h_lambda, h_gamma, h_segments, h_delta, h_correction, h_ratio_clip, segment_length, "
+        "segment_capacity, segment_stride, segment_selection, segment_cross_episode_ends, segment_reward_normalization, "
+        "segment_gamma");
+  RunParameters run;
+  CHECK(config_keys(run) == "steps, evaluation_episodes, evaluations");
+  // the shared keys reach the same fields in both
+  const char* shared = "h_lambda = 0.5\nh_gamma = 0.9\nh_segments = 7\nh_correction = clipped_importance\n"
+                       "h_ratio_clip = 3\nsegment_length = 5\nsegment_capacity = 50\nsegment_stride = 2\n"
+                       "segment_selection = highest_return\nsegment_cross_episode_ends = true\n"
+                       "segment_reward_normalization = min_max\nsegment_gamma = 0.8\n";
+  apply_config(ppo, parse(shared));
+  apply_config(ddpg, parse(shared));
+  for (const HTermParameters* h : {&ppo.h_term, &ddpg.h_term}) {
+    CHECK(h->lambda == 0.5);
+    CHECK(h->gamma == 0.9);
+    CHECK(h->segments == 7);
+    CHECK(h->correction == OffPolicyCorrection::clipped_importance);
+    CHECK(h->ratio_clip == 3);
+  }
+  for (const SegmentBufferParameters* s : {&ppo.segments, &ddpg.segments}) {
+    CHECK(s->segment_length == 5);
+    CHECK(s->capacity == 50);
+    CHECK(s->stride == 2);
+    CHECK(s->selection == SegmentSelection::highest_return);
+    CHECK(s->cross_episode_ends);
+    CHECK(s->reward_normalization == RewardNormalization::min_max);
+    CHECK(s->gamma == 0.8);
+  }
+  REQUIRE_INVALID(apply_config(ppo, parse("h_delta = 0.3\n")), "unknown key 'h_delta'");  // DDPG's own
+  // and both round-trip
+  PpoParameters ppo_again;
+  apply_config(ppo_again, parse(format_config(ppo)));
+  CHECK(format_config(ppo_again) == format_config(ppo));
+  DdpgParameters ddpg_again;
+  apply_config(ddpg_again, parse(format_config(ddpg)));
+  CHECK(format_config(ddpg_again) == format_config(ddpg));
 }

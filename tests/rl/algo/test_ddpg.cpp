@@ -11,6 +11,8 @@
 
 #include <cstring>
 #include <filesystem>
+
+#include <unistd.h>
 #include <sstream>
 #include <string>
 
@@ -57,7 +59,7 @@ namespace {
 struct TemporaryFile {
   std::string path;
   explicit TemporaryFile(const std::string& name)
-      : path((std::filesystem::temp_directory_path() / ("kspin_rl_" + name)).string()) {}
+      : path((std::filesystem::temp_directory_path() / ("kspin_rl_" + name + "_" + std::to_string(getpid()))).string()) {}
   ~TemporaryFile() { std::filesystem::remove(path); }
 };
 
@@ -114,16 +116,10 @@ template <class Env, class S> void check_same_state(const DdpgTrainer<Env, S>& a
   }
 }
 
-std::string cfg_path() {
-  // tests/rl/algo/test_ddpg.cpp -> bench/configs/pendulum-ddpg.cfg
-  const std::filesystem::path here(__FILE__);
-  return (here.parent_path().parent_path().parent_path().parent_path() / "bench" / "configs" / "pendulum-ddpg.cfg")
-      .string();
-}
 }  // namespace
 
 TEST_CASE("the critic's loss gradient matches central differences", "[rl][ddpg]") {
-  std::mt19937_64 gen(1);
+  kspin::Rng gen(1);
   Mlp<double> critic = make_mlp<double>(MlpArchitecture{3, {5}, 1, Activation::tanh, Activation::identity});
   critic.parameters = testing::random_vector<double>(critic.parameter_count(), gen, -0.8, 0.8);
   const Matrix<double> observations = testing::random_matrix<double>(2, 6, gen);
@@ -153,7 +149,7 @@ TEST_CASE("the critic's loss gradient matches central differences", "[rl][ddpg]"
 }
 
 TEST_CASE("the actor's loss gradient (through the critic's input gradient) matches central differences", "[rl][ddpg]") {
-  std::mt19937_64 gen(2);
+  kspin::Rng gen(2);
   const Vector<double> low = Vector<double>::Constant(1, -2.0), high = Vector<double>::Constant(1, 2.0);
   DeterministicActor<double> actor =
       make_deterministic_actor<double>(MlpArchitecture{2, {4}, 1, Activation::tanh}, low, high, 3, 1.0);
@@ -178,7 +174,7 @@ TEST_CASE("the actor's loss gradient (through the critic's input gradient) match
 }
 
 TEST_CASE("the targets are r + gamma (1 - terminated) Q'(s', mu'(s'))", "[rl][ddpg]") {
-  std::mt19937_64 gen(4);
+  kspin::Rng gen(4);
   const Vector<double> low = Vector<double>::Constant(1, -1.0), high = Vector<double>::Constant(1, 1.0);
   const DeterministicActor<double> actor =
       make_deterministic_actor<double>(MlpArchitecture{2, {4}, 1, Activation::tanh}, low, high, 5, 1.0);
@@ -236,10 +232,13 @@ TEST_CASE("DdpgParameters validate names the field and round-trip through config
   REQUIRE_INVALID(broken([](DdpgParameters& p) { p.per_alpha = -1; }).validate(), "per_alpha");
   REQUIRE_INVALID(broken([](DdpgParameters& p) { p.critic_hidden = {4, 0}; }).validate(), "critic_hidden[1]");
   REQUIRE_INVALID(broken([](DdpgParameters& p) { p.noise_std = -0.1; }).validate(), "noise_std");
-  REQUIRE_INVALID(broken([](DdpgParameters& p) { p.h_term.lambda = -1; }).validate(), "h_lambda");
-  REQUIRE_INVALID(broken([](DdpgParameters& p) { p.h_term.delta = 0; }).validate(), "h_delta");
-  REQUIRE_INVALID(broken([](DdpgParameters& p) { p.segments.capacity = 0; }).validate(), "segment_capacity");
-  REQUIRE_INVALID(broken([](DdpgParameters& p) { p.segments.stride = 99; }).validate(), "segment_stride");
+  // the nested structs' own validate(), rethrown with the field path (as PPO does)
+  REQUIRE_INVALID(broken([](DdpgParameters& p) { p.h_term.lambda = -1; }).validate(),
+                  "DdpgParameters: h_term: HTermParameters: lambda");
+  REQUIRE_INVALID(broken([](DdpgParameters& p) { p.h_term.delta = 0; }).validate(), "h_term: HTermParameters: delta");
+  REQUIRE_INVALID(broken([](DdpgParameters& p) { p.segments.capacity = 0; }).validate(),
+                  "DdpgParameters: segments: SegmentBufferParameters: capacity");
+  REQUIRE_INVALID(broken([](DdpgParameters& p) { p.segments.stride = 99; }).validate(), "segments: SegmentBufferParameters: stride");
 
   DdpgParameters changed;
   changed.actor_hidden = {7, 3};
@@ -265,10 +264,13 @@ TEST_CASE("DdpgParameters validate names the field and round-trip through config
   CHECK(reloaded.h_term.correction == OffPolicyCorrection::clipped_importance);
   CHECK(reloaded.actor_hidden == changed.actor_hidden);
 
-  // the shipped Pendulum config names only known keys and valid values
+  // a config in bench/configs/pendulum-ddpg.cfg's form (tests read no file outside tests/; the
+  // key lists are pinned in test_config.cpp)
+  std::istringstream pendulum_cfg("steps = 20000\ngamma = 0.99\nwarmup_steps = 1000\nh_delta = 0.2\n");
   DdpgParameters pendulum;
-  apply_config(pendulum, read_config(cfg_path()), is_run_parameter);  // `steps` is the runner's
+  apply_config(pendulum, parse_config(pendulum_cfg, "pendulum-ddpg.cfg"), is_run_parameter);  // `steps` is the runner's
   CHECK(pendulum.gamma == 0.99);
+  CHECK(pendulum.h_term.delta == 0.2);
   CHECK_FALSE(pendulum.use_h_term);
   std::istringstream bad("tau = 0\n");
   REQUIRE_INVALID(apply_config(pendulum, parse_config(bad, "bad.cfg")), "bad.cfg", "tau");

@@ -235,7 +235,7 @@ TEST_CASE("PPO rejects bad parameters and discrete actions", "[rl][ppo]") {
   REQUIRE_INVALID(p.validate(), "hidden[1]");
   p = small_ppo();
   p.h_term.gamma = 2;
-  REQUIRE_INVALID(p.validate(), "PpoParameters", "HTermParameters", "gamma");
+  REQUIRE_INVALID(p.validate(), "PpoParameters: h_term: HTermParameters: gamma");
   p = small_ppo();
   p.learning_rate = std::nan("");
   REQUIRE_INVALID(p.validate(), "learning_rate");

@@ -11,7 +11,8 @@
 // File syntax: one `key = value` per line; `#` starts a comment; blank lines are skipped. Values:
 // numbers (`3e-4`, `256`), booleans (`true` / `false`), integer lists (`64, 64`, or `none` for an
 // empty list), enum names (`most_recent`). An unknown key, a key given twice, a malformed line or
-// a bad value raises std::invalid_argument naming the file, the line and the key.
+// a bad value raises std::invalid_argument naming the file, the line and the key; a file that
+// cannot be opened or read, std::runtime_error (kspin/core/error.hpp's fail_io).
 #pragma once
 
 #include "kspin/rl/common.hpp"
@@ -78,10 +79,14 @@ inline ConfigFile parse_config(std::istream& in, const std::string& source) {
   return file;
 }
 
+// A file that cannot be opened or read raises std::runtime_error (detail::fail_io); malformed
+// content std::invalid_argument.
 inline ConfigFile read_config(const std::string& path) {
   std::ifstream in(path);
-  detail::require(static_cast<bool>(in), path, "cannot open the config file");
-  return parse_config(in, path);
+  if (!in) detail::fail_io(path, "cannot open the config file");
+  ConfigFile file = parse_config(in, path);
+  if (in.bad()) detail::fail_io(path, "cannot read the config file");
+  return file;
 }
 
 // ---------------------------------------------------------------- values
@@ -199,6 +204,32 @@ inline std::string config_value_hint(double) { return "a finite number"; }
 inline std::string config_value_hint(Index) { return "an integer"; }
 inline std::string config_value_hint(bool) { return "true or false"; }
 inline std::string config_value_hint(const std::vector<Index>&) { return "a comma-separated list of integers, or none"; }
+
+// ---------------------------------------------------------------- the H-term's keys
+// The config keys of the H-term (HTermParameters, prefix h_) and of the segment buffer D2
+// (SegmentBufferParameters, prefix segment_): one visitor shared by PpoParameters and
+// DdpgParameters. `after_segments()` is called after h_segments: where a trainer adds keys of its
+// own (DDPG's h_delta), so that every key keeps its place in format_config's text (what an output
+// directory's config.cfg is compared with on resume).
+template <class V, class After>
+void visit_h_term_fields(HTermParameters& h, SegmentBufferParameters& s, V&& visit, After&& after_segments) {
+  visit("h_lambda", h.lambda);
+  visit("h_gamma", h.gamma);
+  visit("h_segments", h.segments);
+  after_segments();
+  visit("h_correction", h.correction);
+  visit("h_ratio_clip", h.ratio_clip);
+  visit("segment_length", s.segment_length);
+  visit("segment_capacity", s.capacity);
+  visit("segment_stride", s.stride);
+  visit("segment_selection", s.selection);
+  visit("segment_cross_episode_ends", s.cross_episode_ends);
+  visit("segment_reward_normalization", s.reward_normalization);
+  visit("segment_gamma", s.gamma);
+}
+template <class V> void visit_h_term_fields(HTermParameters& h, SegmentBufferParameters& s, V&& visit) {
+  visit_h_term_fields(h, s, visit, [] {});
+}
 
 // ---------------------------------------------------------------- applying and writing
 template <class P>

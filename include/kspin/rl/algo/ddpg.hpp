@@ -119,24 +119,8 @@ struct DdpgParameters {
     detail::require(std::isfinite(per_epsilon) && per_epsilon > 0, where, "per_epsilon must be finite and > 0, got ",
                     per_epsilon);
     detail::require(per_beta_steps >= 1, where, "per_beta_steps must be >= 1, got ", per_beta_steps);
-    // the nested H-term and segment-buffer fields, by their flat names
-    detail::require(std::isfinite(h_term.lambda) && h_term.lambda > 0, where, "h_lambda must be finite and > 0, got ",
-                    h_term.lambda);
-    detail::require(std::isfinite(h_term.gamma) && h_term.gamma > 0 && h_term.gamma <= 1, where,
-                    "h_gamma must lie in (0, 1], got ", h_term.gamma);
-    detail::require(h_term.segments >= 1, where, "h_segments must be >= 1, got ", h_term.segments);
-    detail::require(std::isfinite(h_term.delta) && h_term.delta > 0, where, "h_delta must be finite and > 0, got ",
-                    h_term.delta);
-    detail::require(std::isfinite(h_term.ratio_clip) && h_term.ratio_clip > 0, where,
-                    "h_ratio_clip must be finite and > 0, got ", h_term.ratio_clip);
-    detail::require(segments.segment_length >= 1, where, "segment_length must be >= 1, got ", segments.segment_length);
-    detail::require(segments.capacity >= 1, where, "segment_capacity must be >= 1, got ", segments.capacity);
-    detail::require(segments.stride >= 0 && segments.stride <= segments.segment_length, where,
-                    "segment_stride must lie in [0, segment_length], got ", segments.stride);
-    detail::require(std::isfinite(segments.gamma) && segments.gamma > 0 && segments.gamma <= 1, where,
-                    "segment_gamma must lie in (0, 1], got ", segments.gamma);
-    h_term.validate();  // anything the flat checks above missed
-    segments.validate();
+    detail::validate_nested(h_term, where, "h_term");  // config keys h_* (visit_h_term_fields, h_delta)
+    detail::validate_nested(segments, where, "segments");  // config keys segment_*
   }
 };
 
@@ -145,7 +129,8 @@ inline ReplayParameters replay_parameters(const DdpgParameters& p) {
   return {p.replay_capacity, p.use_per, p.per_alpha, p.per_beta0, p.per_epsilon};
 }
 
-// Every field, the nested H-term and segment-buffer parameters flat with prefixes h_ and segment_.
+// Every field, the nested H-term and segment-buffer parameters flat with prefixes h_ and segment_
+// (visit_h_term_fields, shared with PPO).
 template <class V> void visit_fields(DdpgParameters& p, V&& visit) {
   visit("actor_hidden", p.actor_hidden);
   visit("critic_hidden", p.critic_hidden);
@@ -170,19 +155,8 @@ template <class V> void visit_fields(DdpgParameters& p, V&& visit) {
   visit("per_beta0", p.per_beta0);
   visit("per_epsilon", p.per_epsilon);
   visit("use_h_term", p.use_h_term);
-  visit("h_lambda", p.h_term.lambda);
-  visit("h_gamma", p.h_term.gamma);
-  visit("h_segments", p.h_term.segments);
-  visit("h_delta", p.h_term.delta);
-  visit("h_correction", p.h_term.correction);
-  visit("h_ratio_clip", p.h_term.ratio_clip);
-  visit("segment_length", p.segments.segment_length);
-  visit("segment_capacity", p.segments.capacity);
-  visit("segment_stride", p.segments.stride);
-  visit("segment_selection", p.segments.selection);
-  visit("segment_cross_episode_ends", p.segments.cross_episode_ends);
-  visit("segment_reward_normalization", p.segments.reward_normalization);
-  visit("segment_gamma", p.segments.gamma);
+  // the shared h_* / segment_* keys, and DDPG's own h_delta (Eq. 29's std) after h_segments
+  visit_h_term_fields(p.h_term, p.segments, visit, [&] { visit("h_delta", p.h_term.delta); });
 }
 
 // ---------------------------------------------------------------- losses and their gradients
@@ -286,6 +260,9 @@ template <class S> void soft_update(OutVector<S> target, const InVector<S>& onli
 }
 
 // ---------------------------------------------------------------- the trainer
+// Plain data: copies of the parameters and the environment's, no reference to the caller's objects.
+// Its workspaces, buffers and random streams change on every call, so one trainer belongs to one
+// thread at a time (the runner gives each seed its own); copying it forks the run.
 template <class Env, class S = float> struct DdpgTrainer {
   using Scalar = S;
   DdpgParameters parameters;

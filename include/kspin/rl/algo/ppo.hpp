@@ -107,14 +107,8 @@ struct PpoParameters {
     detail::require(std::isfinite(observation_clip) && observation_clip > 0, where, "observation_clip must be finite and > 0");
     detail::require(std::isfinite(reward_clip) && reward_clip > 0, where, "reward_clip must be finite and > 0");
     detail::require(std::isfinite(initial_log_std), where, "initial_log_std must be finite");
-    try {
-      h_term.validate();
-      segments.validate();
-    } catch (const std::invalid_argument& error) {
-      std::string_view message = error.what();
-      if (message.starts_with("kspin: ")) message.remove_prefix(7);
-      detail::fail(where, message);
-    }
+    detail::validate_nested(h_term, where, "h_term");  // config keys h_* (visit_h_term_fields)
+    detail::validate_nested(segments, where, "segments");  // config keys segment_*
   }
 };
 
@@ -144,21 +138,13 @@ template <class V> void visit_fields(PpoParameters& p, V&& visit) {
   visit("reward_clip", p.reward_clip);
   visit("initial_log_std", p.initial_log_std);
   visit("use_h_term", p.use_h_term);
-  visit("h_lambda", p.h_term.lambda);
-  visit("h_gamma", p.h_term.gamma);
-  visit("h_segments", p.h_term.segments);
-  visit("h_correction", p.h_term.correction);
-  visit("h_ratio_clip", p.h_term.ratio_clip);
-  visit("segment_length", p.segments.segment_length);
-  visit("segment_capacity", p.segments.capacity);
-  visit("segment_stride", p.segments.stride);
-  visit("segment_selection", p.segments.selection);
-  visit("segment_cross_episode_ends", p.segments.cross_episode_ends);
-  visit("segment_reward_normalization", p.segments.reward_normalization);
-  visit("segment_gamma", p.segments.gamma);
+  visit_h_term_fields(p.h_term, p.segments, visit);
 }
 
-// Everything one seed's PPO run holds; make it with make_ppo_trainer.
+// Everything one seed's PPO run holds; make it with make_ppo_trainer. Plain data: it owns copies of
+// the parameters and the environment's, no reference to the caller's objects. Its workspaces and
+// random streams change on every call, so one trainer belongs to one thread at a time (the runner
+// gives each seed its own); copying it forks the run.
 template <class Env, class S = float> struct PpoTrainer {
   PpoParameters parameters;
   VectorEnvironment<Env> env;
