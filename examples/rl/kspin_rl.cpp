@@ -14,8 +14,11 @@
 //       stderr and a summary over seeds (mean, std, IQM, 95% bootstrap CI of the final returns).
 //       --config reads `key = value` hyperparameters (bench/configs/); --out writes per-seed CSVs,
 //       checkpoints, curve.csv and summary.json, and a rerun with the same --out resumes.
-// Bad arguments: a message on stderr and exit code 2; a failure while running (e.g. an output
-// directory that cannot be written): a message and exit code 1.
+// Exit codes (kspin/core/cli.hpp): 0 success; 2 bad input (an unknown or malformed option, a
+// malformed config file, an unknown key, a checkpoint or output directory of another
+// configuration); 1 a failure while running (a config file that does not exist or cannot be read,
+// an output directory or log that cannot be created or written).
+#include <kspin/core/cli.hpp>
 #include <kspin/kspin.hpp>
 
 #include <algorithm>
@@ -58,40 +61,34 @@ struct ToyOptions {
   bool json = false;
 };
 
+using kspin::cli::bad_argument;
+
+// A discount in (0, 1]: cli::parse_real checks [0, 1], and 0 is refused here.
 double parse_gamma(const std::string& text) {
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || !std::isfinite(value) || value <= 0 || value > 1)
-    throw std::invalid_argument("--gamma must be a number in (0, 1], got '" + text + "'");
+  const double value = kspin::cli::parse_real("--gamma", text, 0.0, 1.0);
+  if (value <= 0) bad_argument("--gamma must lie in (0, 1], got " + text);
   return value;
 }
 
 ToyOptions parse_toy(int argc, char** argv) {
   ToyOptions options;
-  for (int i = 2; i < argc; ++i) {
-    const std::string flag = argv[i];
+  kspin::cli::ArgumentCursor arguments(argc, argv, 2);
+  while (!arguments.done()) {
+    const std::string flag = arguments.next();
     if (flag == "--json") {
       options.json = true;
-    } else if (flag == "--problem" || flag == "--gamma") {
-      if (i + 1 >= argc) throw std::invalid_argument(flag + " needs a value");
-      const std::string value = argv[++i];
-      if (flag == "--problem") {
-        if (value != "shortest-path" && value != "blackmailer" && value != "optimal-stopping")
-          throw std::invalid_argument("--problem must be shortest-path, blackmailer or optimal-stopping, got '" + value + "'");
-        options.problem = value;
-      } else {
-        options.gamma = parse_gamma(value);
-      }
+    } else if (flag == "--problem") {
+      const std::string value = arguments.value_of(flag);
+      if (value != "shortest-path" && value != "blackmailer" && value != "optimal-stopping")
+        bad_argument("--problem must be shortest-path, blackmailer or optimal-stopping, got '" + value + "'");
+      options.problem = value;
+    } else if (flag == "--gamma") {
+      options.gamma = parse_gamma(arguments.value_of(flag));
     } else {
-      throw std::invalid_argument("unknown option: " + flag);
+      bad_argument("unknown option: " + flag);
     }
   }
-  if (options.problem.empty()) throw std::invalid_argument("toy needs --problem");
+  if (options.problem.empty()) bad_argument("toy needs --problem");
   return options;
 }
 
@@ -133,33 +130,32 @@ struct TrainOptions {
   bool json = false;
 };
 
+constexpr long long largest_count = 1LL << 40;
+
 kspin::Index parse_count(const std::string& flag, const std::string& text, kspin::Index low) {
-  kspin::Index value = 0;
-  if (!rl::parse_config_value(text, value) || value < low)
-    throw std::invalid_argument(flag + " must be an integer >= " + std::to_string(low) + ", got '" + text + "'");
-  return value;
+  return static_cast<kspin::Index>(kspin::cli::parse_integer(flag, text, low, largest_count));
 }
 
 TrainOptions parse_train(int argc, char** argv) {
   TrainOptions o;
-  for (int i = 2; i < argc; ++i) {
-    const std::string flag = argv[i];
+  kspin::cli::ArgumentCursor arguments(argc, argv, 2);
+  while (!arguments.done()) {
+    const std::string flag = arguments.next();
     if (flag == "--json") {
       o.json = true;
       continue;
     }
     if (flag != "--env" && flag != "--algo" && flag != "--steps" && flag != "--seeds" && flag != "--threads" &&
         flag != "--config" && flag != "--out" && flag != "--first-seed" && flag != "--checkpoint-every")
-      throw std::invalid_argument("unknown option: " + flag);
-    if (i + 1 >= argc) throw std::invalid_argument(flag + " needs a value");
-    const std::string value = argv[++i];
+      bad_argument("unknown option: " + flag);
+    const std::string value = arguments.value_of(flag);
     if (flag == "--env") {
       if (value != "pendulum" && value != "mountaincar")
-        throw std::invalid_argument("--env must be pendulum or mountaincar, got '" + value + "'");
+        bad_argument("--env must be pendulum or mountaincar, got '" + value + "'");
       o.env = value;
     } else if (flag == "--algo") {
       if (value != "ppo" && value != "ppo+h" && value != "ddpg" && value != "ddpg+h")
-        throw std::invalid_argument("--algo must be ppo, ppo+h, ddpg or ddpg+h, got '" + value + "'");
+        bad_argument("--algo must be ppo, ppo+h, ddpg or ddpg+h, got '" + value + "'");
       o.algo = value;
     } else if (flag == "--steps") {
       o.steps = parse_count(flag, value, 1);
@@ -170,17 +166,16 @@ TrainOptions parse_train(int argc, char** argv) {
     } else if (flag == "--first-seed") {
       o.first_seed = parse_count(flag, value, 0);
     } else if (flag == "--checkpoint-every") {
-      if (!rl::parse_config_value(value, o.checkpoint_every_s) || o.checkpoint_every_s < 0)
-        throw std::invalid_argument("--checkpoint-every must be a number of seconds >= 0, got '" + value + "'");
+      o.checkpoint_every_s = kspin::cli::parse_real(flag, value, 0.0, 1e9);
     } else if (flag == "--config") {
       o.config = value;
     } else {
       o.out = value;
     }
   }
-  if (o.env.empty()) throw std::invalid_argument("train needs --env");
-  if (o.algo.empty()) throw std::invalid_argument("train needs --algo");
-  if (o.seeds == 0) throw std::invalid_argument("train needs --seeds");
+  if (o.env.empty()) bad_argument("train needs --env");
+  if (o.algo.empty()) bad_argument("train needs --algo");
+  if (o.seeds == 0) bad_argument("train needs --seeds");
   return o;
 }
 
@@ -201,13 +196,13 @@ int train_with(const TrainOptions& o, const Env& env, Parameters parameters, con
   const bool with_h = o.algo.ends_with("+h");
   for (const rl::ConfigEntry& e : file.entries)
     if (e.key == "use_h_term" && (e.value == "true") != with_h)
-      throw std::invalid_argument(file.source + ":" + std::to_string(e.line) + ": use_h_term = " + e.value +
-                                  " contradicts --algo " + o.algo);
+      bad_argument(file.source + ":" + std::to_string(e.line) + ": use_h_term = " + e.value + " contradicts --algo " +
+                   o.algo);
   parameters.use_h_term = with_h;
   if (o.steps > 0) run.steps = o.steps;
   if (o.steps == 0 && std::none_of(file.entries.begin(), file.entries.end(),
                                    [](const rl::ConfigEntry& e) { return e.key == "steps"; }))
-    throw std::invalid_argument("train needs --steps (or `steps = N` in the config)");
+    bad_argument("train needs --steps (or `steps = N` in the config)");
   run.seeds = o.seeds;
   run.threads = o.threads;
   run.first_seed = o.first_seed;
@@ -223,15 +218,19 @@ int train_with(const TrainOptions& o, const Env& env, Parameters parameters, con
   std::fprintf(stderr, "kspin-rl train: %s on %s, %lld steps x %lld seeds, %lld thread(s)\n", o.algo.c_str(),
                env_name.c_str(), static_cast<long long>(run.steps), static_cast<long long>(run.seeds),
                static_cast<long long>(run.threads));
-  const auto progress = [&](const rl::RunProgress& p) {
-    std::fprintf(stderr, "seed %llu: evaluation %lld/%lld at %lld steps: return %.2f +- %.2f (%.1f s)\n",
-                 static_cast<unsigned long long>(p.seed), static_cast<long long>(p.evaluation),
-                 static_cast<long long>(run.evaluations), static_cast<long long>(p.environment_steps),
-                 p.record.mean_return, p.record.std_return, p.seconds);
+  // the runner's on_step hook (kspin/rl/algo/runner.hpp), called under its lock: the progress line
+  struct PrintProgress {
+    kspin::Index evaluations;
+    void on_step(const rl::RunProgress& p) const {
+      std::fprintf(stderr, "seed %llu: evaluation %lld/%lld at %lld steps: return %.2f +- %.2f (%.1f s)\n",
+                   static_cast<unsigned long long>(p.seed), static_cast<long long>(p.evaluation),
+                   static_cast<long long>(evaluations), static_cast<long long>(p.environment_steps),
+                   p.record.mean_return, p.record.std_return, p.seconds);
+    }
   };
   const auto make_trainer = [&](std::uint64_t seed) { return make(parameters, seed); };
   const std::vector<rl::SeedResult> results =
-      rl::run_seeds(make_trainer, env, run, kind, config_text, std::filesystem::path(o.out), progress);
+      rl::run_seeds(make_trainer, env, run, kind, config_text, std::filesystem::path(o.out), PrintProgress{run.evaluations});
   std::vector<double> finals;
   double seconds = 0, goal = 0;
   kspin::Index reaching = 0;  // seeds whose deterministic policy ends at the goal in >= half the episodes
@@ -259,7 +258,11 @@ int train_with(const TrainOptions& o, const Env& env, Parameters parameters, con
        << "}";
   if (!o.out.empty()) {
     rl::write_curve_csv(results, std::filesystem::path(o.out) / "curve.csv");
-    std::ofstream(std::filesystem::path(o.out) / "summary.json") << json.str() << '\n';
+    const std::filesystem::path summary = std::filesystem::path(o.out) / "summary.json";
+    std::ofstream out(summary, std::ios::trunc);
+    out << json.str() << '\n';
+    out.close();
+    if (!out) kspin::detail::fail_io(summary.string(), "cannot write the summary");
   }
   if (o.json) std::printf("%s\n", json.str().c_str());
   return 0;
@@ -286,23 +289,15 @@ int run_train(const TrainOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
-      std::cout << usage;
-      return 0;
-    }
-    if (argc < 2) throw std::invalid_argument("missing command");
+  if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    std::cout << usage;
+    return 0;
+  }
+  return kspin::cli::run_program("kspin-rl", usage, [&] {
+    if (argc < 2) bad_argument("missing command");
     const std::string command = argv[1];
     if (command == "toy") return run_toy(parse_toy(argc, argv));
     if (command == "train") return run_train(parse_train(argc, argv));
-    throw std::invalid_argument("unknown command '" + command + "' (commands: toy, train)");
-  } catch (const std::invalid_argument& error) {
-    std::string_view message = error.what();
-    if (message.starts_with("kspin: ")) message.remove_prefix(7);  // the library's own prefix
-    std::cerr << "kspin-rl: " << message << '\n' << usage;
-    return 2;
-  } catch (const std::exception& error) {  // e.g. an output directory that cannot be written
-    std::cerr << "kspin-rl: " << error.what() << '\n';
-    return 1;
-  }
+    bad_argument("unknown command '" + command + "' (commands: toy, train)");
+  });
 }

@@ -33,7 +33,7 @@ if(KSPIN_BUILD_EXAMPLES)
     "\"problem\": \"shortest-path\", \"gamma\": 1, \"initial_values\": 12, \"without_h\": {\"terminal_fraction\": 0.416667}, \"with_h\": {\"terminal_fraction\": 0.583333}, \"with_paper_h\": {\"terminal_fraction\": 1.000000}}"
     COMMAND $<TARGET_FILE:kspin-rl> toy --problem shortest-path --json)
   kspin_cli_test("rl-cli: kspin-rl rejects a bad gamma" 2
-    "kspin-rl: --gamma must be a number in \\(0, 1\\], got '1.5'"
+    "kspin-rl: --gamma must lie in \\[0, 1\\], got 1.5"
     COMMAND $<TARGET_FILE:kspin-rl> toy --problem blackmailer --gamma 1.5)
   kspin_cli_test("rl-cli: kspin-rl rejects an unknown command" 2 "kspin-rl: unknown command 'fly'"
     COMMAND $<TARGET_FILE:kspin-rl> fly)
@@ -67,6 +67,17 @@ if(KSPIN_BUILD_EXAMPLES)
   kspin_cli_test("rl-cli: kspin-rl train rejects an unknown algorithm" 2
     "--algo must be ppo, ppo\\+h, ddpg or ddpg\\+h, got 'sac'"
     COMMAND $<TARGET_FILE:kspin-rl> train --env pendulum --algo sac --steps 10 --seeds 1)
-  kspin_cli_test("rl-cli: kspin-rl train rejects zero seeds" 2 "--seeds must be an integer >= 1, got '0'"
+  kspin_cli_test("rl-cli: kspin-rl train rejects zero seeds" 2 "--seeds must lie in \\[1, [0-9]+\\], got 0"
     COMMAND $<TARGET_FILE:kspin-rl> train --env pendulum --algo ppo --steps 10 --seeds 0)
+  kspin_cli_test("rl-cli: kspin-rl toy rejects a zero gamma" 2 "kspin-rl: --gamma must lie in \\(0, 1\\], got 0"
+    COMMAND $<TARGET_FILE:kspin-rl> toy --problem blackmailer --gamma 0)
+  # I/O failures exit with 1, bad input with 2 (kspin/core/cli.hpp)
+  kspin_cli_test("rl-cli: kspin-rl train fails on a config file that does not exist" 1
+    "kspin-rl: kspin: .*no-such-file.cfg: cannot open the config file"
+    COMMAND $<TARGET_FILE:kspin-rl> train --env pendulum --algo ppo --steps 10 --seeds 1
+            --config ${CMAKE_CURRENT_SOURCE_DIR}/data/no-such-file.cfg)
+  kspin_cli_test("rl-cli: kspin-rl train fails on an --out that cannot be created" 1
+    "kspin-rl: kspin: .*bad-value.cfg/out: cannot create the output directory"
+    COMMAND $<TARGET_FILE:kspin-rl> train --env pendulum --algo ppo --steps 10 --seeds 1
+            --out ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-value.cfg/out)
 endif()

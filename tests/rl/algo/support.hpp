@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <string>
 
+#include <unistd.h>
+
 // A point on a line, pushed by the action, paid -x^2 per step. Learnable in a few thousand steps
 // by a few-unit network, so the tests stay fast under the sanitizers; the optimum moves x to 0
 // and keeps it there.
@@ -47,10 +49,13 @@ inline kspin::rl::StepResult step(const Parameters& p, State& s, const kspin::rl
 }  // namespace reach_target
 
 namespace kspin::testing {
-// A fresh directory under the system's temporary directory, removed with everything in it.
+// A fresh directory under the system's temporary directory, removed with everything in it. The
+// name holds the process id, so that test runs side by side (ctest -j, other checkouts) do not
+// share one.
 struct TemporaryDirectory {
   std::filesystem::path path;
-  explicit TemporaryDirectory(const std::string& name) : path(std::filesystem::temp_directory_path() / ("kspin_algo_" + name)) {
+  explicit TemporaryDirectory(const std::string& name)
+      : path(std::filesystem::temp_directory_path() / ("kspin_algo_" + name + "_" + std::to_string(getpid()))) {
     std::filesystem::remove_all(path);
     std::filesystem::create_directories(path);
   }

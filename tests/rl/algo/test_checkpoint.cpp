@@ -100,7 +100,10 @@ TEST_CASE("a checkpoint of another kind, shape or length is refused", "[rl][chec
         }(),
         std::invalid_argument);
   }
-  REQUIRE_INVALID(CheckpointReader((dir.path / "missing.bin").string(), "x"), "cannot open the checkpoint");
+  REQUIRE_RUNTIME_ERROR(CheckpointReader((dir.path / "missing.bin").string(), "x"), "cannot open the checkpoint");
+  // a checkpoint that cannot be created is an I/O failure too
+  REQUIRE_RUNTIME_ERROR(CheckpointWriter((dir.path / "no-such-dir" / "state.bin").string(), "x"),
+                        "no-such-dir", "cannot write the checkpoint");
 }
 
 TEST_CASE("an unfinished checkpoint writer leaves no file", "[rl][checkpoint]") {

@@ -6,8 +6,15 @@
 
 #include <catch2/catch.hpp>
 
+#include <chrono>
+#include <csignal>
 #include <fstream>
 #include <sstream>
+#include <thread>
+
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace kspin;
 using namespace kspin::rl;
@@ -43,7 +50,31 @@ std::string read_file(const std::filesystem::path& path) {
   return text.str();
 }
 
-struct KilledRun {};  // thrown from the progress hook to stop a run midway, as a kill would
+// Collects the runner's on_step reports (kspin::hooks style); stops the run at seed
+// `stop_seed`'s evaluation `stop_at` (0: never).
+struct Recorder {
+  std::vector<std::uint64_t> seeds;
+  std::uint64_t stop_seed = 0;
+  Index stop_at = 0;
+  int begun = 0, ended = 0;
+  void on_begin(const RunParameters&) { ++begun; }
+  bool on_step(const RunProgress& r) {
+    seeds.push_back(r.seed);
+    return r.seed == stop_seed && r.evaluation == stop_at;
+  }
+  void on_end(const std::vector<SeedResult>&) { ++ended; }
+};
+
+// The files of one seed's run, compared byte for byte.
+void check_same_logs(const std::filesystem::path& resumed, const std::filesystem::path& straight, std::size_t seeds) {
+  for (std::size_t i = 0; i < seeds; ++i) {
+    const std::string seed = "seed-" + std::to_string(i + 1);
+    for (const char* file : {"episodes.csv", "evaluations.csv"}) {
+      INFO(seed << "/" << file);
+      CHECK(read_file(resumed / seed / file) == read_file(straight / seed / file));
+    }
+  }
+}
 }  // namespace
 
 TEST_CASE("the runner trains every seed, evaluates on schedule and writes its files", "[rl][runner]") {
@@ -52,16 +83,16 @@ TEST_CASE("the runner trains every seed, evaluates on schedule and writes its fi
   RunParameters run = tiny_run();
   run.threads = 2;
   const auto make = [&](std::uint64_t seed) { return make_ppo_trainer(Env{}, p, seed); };
-  std::vector<std::uint64_t> progressed;
-  const std::vector<SeedResult> results =
-      run_seeds(make, Env{}, run, "ppo ReachTarget", format_config(p), dir.path, [&](const RunProgress& r) {
-        progressed.push_back(r.seed);
-      });
+  Recorder recorder;
+  const std::vector<SeedResult> results = run_seeds(make, Env{}, run, "ppo ReachTarget", format_config(p), dir.path, recorder);
   REQUIRE(results.size() == 3);
-  CHECK(progressed.size() == 12);  // 4 evaluations x 3 seeds
+  CHECK(recorder.seeds.size() == 12);  // 4 evaluations x 3 seeds
+  CHECK(recorder.begun == 1);
+  CHECK(recorder.ended == 1);
   for (std::size_t i = 0; i < 3; ++i) {
     const SeedResult& r = results[i];
     CHECK(r.seed == i + 1);
+    CHECK(r.status == Status::completed);
     CHECK(r.environment_steps == 400);
     CHECK(r.episodes == 2 * 400 / 40);  // 20-step episodes on 2 copies
     REQUIRE(r.evaluations.size() == 4);
@@ -80,14 +111,74 @@ TEST_CASE("the runner trains every seed, evaluates on schedule and writes its fi
   write_curve_csv(results, dir.path / "curve.csv");
   const std::string curve = read_file(dir.path / "curve.csv");
   CHECK(std::count(curve.begin(), curve.end(), '\n') == 1 + 4);
-  // threads do not change results: one thread, no files, same numbers
+  // threads do not change results: one thread, no files, no callbacks, same numbers
   run.threads = 1;
-  const std::vector<SeedResult> serial = run_seeds(make, Env{}, run, "ppo ReachTarget", "", {}, [](const RunProgress&) {});
+  const std::vector<SeedResult> serial = run_seeds(make, Env{}, run, "ppo ReachTarget", "", {});
   for (std::size_t i = 0; i < 3; ++i)
     CHECK(serial[i].final_evaluation.mean_return == results[i].final_evaluation.mean_return);
+  // run_seed: one seed, the same hooks (its on_end gets the SeedResult)
+  struct SeedHooks {
+    int steps = 0;
+    Status ended = Status::failed;
+    void on_step(const RunProgress&) { ++steps; }  // void: never stops
+    void on_end(const SeedResult& r) { ended = r.status; }
+  } hooks;
+  const SeedResult one = run_seed(make, Env{}, run, 2, "ppo ReachTarget", {}, hooks);
+  CHECK(hooks.steps == 4);
+  CHECK(hooks.ended == Status::completed);
+  CHECK(one.final_evaluation.mean_return == results[1].final_evaluation.mean_return);
 }
 
-TEST_CASE("a killed run resumes and ends exactly as the uninterrupted one", "[rl][runner][checkpoint]") {
+TEST_CASE("a hook's on_step stops the run, and running again resumes it exactly", "[rl][runner][checkpoint]") {
+  testing::TemporaryDirectory straight_dir("runner_hook_straight"), stopped_dir("runner_hook_stopped");
+  PpoParameters p = tiny_ppo();
+  p.use_h_term = true;
+  p.segments.segment_length = 4;
+  p.h_term.segments = 2;
+  const RunParameters run = tiny_run();
+  const auto make = [&](std::uint64_t seed) { return make_ppo_trainer(Env{}, p, seed); };
+  const std::string config = format_config(p);
+  const std::vector<SeedResult> straight = run_seeds(make, Env{}, run, "ppo+h ReachTarget", config, straight_dir.path);
+  // the first session stops at seed 2's third evaluation; seed 1 finished, seed 3 never started
+  Recorder stop_at_seed_2;
+  stop_at_seed_2.stop_seed = 2;
+  stop_at_seed_2.stop_at = 3;
+  const std::vector<SeedResult> first =
+      run_seeds(make, Env{}, run, "ppo+h ReachTarget", config, stopped_dir.path, stop_at_seed_2);
+  CHECK(stop_at_seed_2.seeds.size() == 4 + 3);
+  CHECK(stop_at_seed_2.ended == 1);
+  CHECK(first[0].status == Status::completed);
+  CHECK(first[1].status == Status::stopped_by_callback);
+  CHECK(first[1].evaluations.size() == 3);
+  CHECK(first[1].environment_steps < run.steps);
+  CHECK(first[2].status == Status::stopped_by_callback);
+  CHECK(first[2].evaluations.empty());
+  CHECK(std::filesystem::exists(stopped_dir.path / "seed-1" / "result.cfg"));
+  CHECK_FALSE(std::filesystem::exists(stopped_dir.path / "seed-2" / "result.cfg"));
+  CHECK_FALSE(std::filesystem::exists(stopped_dir.path / "seed-3"));
+  const std::vector<SeedResult> resumed = run_seeds(make, Env{}, run, "ppo+h ReachTarget", config, stopped_dir.path);
+  CHECK(resumed[0].resumed);
+  CHECK(resumed[1].resumed);
+  CHECK_FALSE(resumed[2].resumed);
+  for (std::size_t i = 0; i < 3; ++i) {
+    CHECK(resumed[i].status == Status::completed);
+    CHECK(resumed[i].final_evaluation.mean_return == straight[i].final_evaluation.mean_return);
+    CHECK(resumed[i].episodes == straight[i].episodes);
+  }
+  check_same_logs(stopped_dir.path, straight_dir.path, 3);
+  // a directory started with another configuration is refused
+  PpoParameters other = p;
+  other.learning_rate *= 2;
+  REQUIRE_INVALID(run_seeds(make, Env{}, run, "ppo+h ReachTarget", format_config(other), stopped_dir.path),
+                  "config.cfg", "another configuration");
+}
+
+// The README's "kills one midway": a child process runs the runner into a scratch directory and
+// is SIGKILLed by this process midway (at seed 2's third evaluation, where the child waits to be
+// killed, so the kill lands at the same point on every machine; its CSV streams hold unflushed
+// rows and its last checkpoint is one iteration old). This process then resumes the directory
+// and checks that the logs are byte-identical to an uninterrupted run's.
+TEST_CASE("a SIGKILLed run resumes and ends exactly as the uninterrupted one", "[rl][runner][checkpoint]") {
   testing::TemporaryDirectory straight_dir("runner_straight"), killed_dir("runner_killed");
   PpoParameters p = tiny_ppo();
   p.use_h_term = true;
@@ -96,35 +187,77 @@ TEST_CASE("a killed run resumes and ends exactly as the uninterrupted one", "[rl
   const RunParameters run = tiny_run();
   const auto make = [&](std::uint64_t seed) { return make_ppo_trainer(Env{}, p, seed); };
   const std::string config = format_config(p);
-  const std::vector<SeedResult> straight =
-      run_seeds(make, Env{}, run, "ppo+h ReachTarget", config, straight_dir.path, [](const RunProgress&) {});
-  // the first session dies at seed 2's third evaluation; seed 1 finished, seed 3 never started
-  int evaluations = 0;
-  REQUIRE_THROWS_AS(run_seeds(make, Env{}, run, "ppo+h ReachTarget", config, killed_dir.path,
-                              [&](const RunProgress& r) {
-                                if (r.seed == 2 && ++evaluations == 3) throw KilledRun{};
-                              }),
-                    KilledRun);
+  const std::vector<SeedResult> straight = run_seeds(make, Env{}, run, "ppo+h ReachTarget", config, straight_dir.path);
+  const std::filesystem::path marker = killed_dir.path / "child-waits";
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {  // the child: no Catch macros, and _exit so that nothing of the parent's unwinds here
+    struct WaitForTheKill {
+      std::filesystem::path marker;
+      void on_step(const RunProgress& r) const {
+        if (r.seed != 2 || r.evaluation != 3) return;
+        std::ofstream(marker) << "killed here\n";
+        while (true) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    };
+    try {
+      run_seeds(make, Env{}, run, "ppo+h ReachTarget", config, killed_dir.path, WaitForTheKill{marker});
+    } catch (...) {
+      _exit(3);
+    }
+    _exit(4);  // not killed: the run ended by itself
+  }
+  // the parent: wait for the child to reach the point, then kill it
+  int status = 0;
+  bool exited = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  while (!std::filesystem::exists(marker) && std::chrono::steady_clock::now() < deadline) {
+    if (waitpid(child, &status, WNOHANG) == child) {
+      exited = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (!exited) {
+    kill(child, SIGKILL);
+    REQUIRE(waitpid(child, &status, 0) == child);
+  }
+  INFO("child exit status " << (WIFEXITED(status) ? WEXITSTATUS(status) : -1));
+  REQUIRE(WIFSIGNALED(status));
+  REQUIRE(WTERMSIG(status) == SIGKILL);
   CHECK(std::filesystem::exists(killed_dir.path / "seed-1" / "result.cfg"));
   CHECK_FALSE(std::filesystem::exists(killed_dir.path / "seed-2" / "result.cfg"));
-  const std::vector<SeedResult> resumed =
-      run_seeds(make, Env{}, run, "ppo+h ReachTarget", config, killed_dir.path, [](const RunProgress&) {});
+  CHECK(std::filesystem::exists(killed_dir.path / "seed-2" / "checkpoint.bin"));
+  const std::vector<SeedResult> resumed = run_seeds(make, Env{}, run, "ppo+h ReachTarget", config, killed_dir.path);
   CHECK(resumed[0].resumed);
   CHECK(resumed[1].resumed);
   CHECK_FALSE(resumed[2].resumed);
   for (std::size_t i = 0; i < 3; ++i) {
     CHECK(resumed[i].final_evaluation.mean_return == straight[i].final_evaluation.mean_return);
     CHECK(resumed[i].episodes == straight[i].episodes);
-    const std::string seed = "seed-" + std::to_string(i + 1);
-    for (const char* file : {"episodes.csv", "evaluations.csv"})
-      CHECK(read_file(killed_dir.path / seed / file) == read_file(straight_dir.path / seed / file));
   }
-  // a directory started with another configuration is refused
-  PpoParameters other = p;
-  other.learning_rate *= 2;
-  REQUIRE_INVALID(run_seeds(make, Env{}, run, "ppo+h ReachTarget", format_config(other), killed_dir.path,
-                            [](const RunProgress&) {}),
-                  "config.cfg", "another configuration");
+  check_same_logs(killed_dir.path, straight_dir.path, 3);
+}
+
+TEST_CASE("the runner's files: I/O failures are runtime errors, bad content invalid arguments", "[rl][runner]") {
+  testing::TemporaryDirectory dir("runner_errors");
+  const PpoParameters p = tiny_ppo();
+  RunParameters run = tiny_run();
+  run.seeds = 1;
+  const auto make = [&](std::uint64_t seed) { return make_ppo_trainer(Env{}, p, seed); };
+  // an output directory under a regular file cannot be created
+  std::ofstream(dir.path / "a-file") << "x\n";
+  REQUIRE_RUNTIME_ERROR(run_seeds(make, Env{}, run, "ppo ReachTarget", "", dir.path / "a-file" / "out"), "a-file",
+                        "cannot create the output directory");
+  REQUIRE_RUNTIME_ERROR(write_curve_csv({SeedResult{}}, dir.path / "a-file" / "curve.csv"), "cannot write the curve");
+  // a malformed evaluation log is bad input
+  run_seeds(make, Env{}, run, "ppo ReachTarget", "", dir.path / "run");
+  std::filesystem::remove(dir.path / "run" / "seed-1" / "result.cfg");
+  std::ofstream(dir.path / "run" / "seed-1" / "evaluations.csv", std::ios::app) << "400,x,1,0,3\n";
+  REQUIRE_INVALID(run_seeds(make, Env{}, run, "ppo ReachTarget", "", dir.path / "run"), "evaluations.csv", "malformed row");
+  // a checkpoint of another kind is bad input
+  REQUIRE_INVALID(run_seeds(make, Env{}, run, "ddpg ReachTarget", "", dir.path / "run"), "checkpoint.bin",
+                  "not a checkpoint of this kind");
 }
 
 TEST_CASE("RunParameters::validate names the field", "[rl][runner]") {

@@ -6,6 +6,8 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+
+#include <unistd.h>
 #include <fstream>
 #include <sstream>
 
@@ -43,7 +45,7 @@ Mlp<double> read_text(const std::string& text) {
 struct TemporaryFile {
   std::string path;
   explicit TemporaryFile(const std::string& name)
-      : path((std::filesystem::temp_directory_path() / ("kspin_rl_" + name)).string()) {}
+      : path((std::filesystem::temp_directory_path() / ("kspin_rl_" + name + "_" + std::to_string(getpid()))).string()) {}
   ~TemporaryFile() { std::filesystem::remove(path); }
 };
 
@@ -90,10 +92,10 @@ TEST_CASE("malformed files are rejected with the file and line", "[rl][serialize
   const std::string text = saved_text();
   REQUIRE_INVALID(read_text(text.substr(0, text.find("parameters"))), "net.txt:4:", "unexpected end of file");
   REQUIRE_INVALID(read_text(""), "net.txt:1:", "unexpected end of file");
-  REQUIRE_INVALID(load_mlp("/nonexistent/kspin.txt"), "load_mlp", "cannot open '/nonexistent/kspin.txt'");
+  REQUIRE_RUNTIME_ERROR(load_mlp("/nonexistent/kspin.txt"), "load_mlp", "cannot open '/nonexistent/kspin.txt'");
   TemporaryFile file("other.txt");
   save_mlp(small_network(), file.path);
   Mlp<double> other = make_mlp(MlpArchitecture{2, {4}, 1});
   REQUIRE_INVALID(load_mlp_parameters(other, file.path), "load_mlp_parameters", "different architecture");
-  REQUIRE_INVALID(save_mlp(other, "/nonexistent/dir/x.txt"), "save_mlp", "cannot open");
+  REQUIRE_RUNTIME_ERROR(save_mlp(other, "/nonexistent/dir/x.txt"), "save_mlp", "cannot open");
 }

@@ -8,6 +8,11 @@
 // [name length u32][name][type u8][rows i64][cols i64][payload], then the end marker "end".
 // Payloads are raw host-endian bytes: a checkpoint is meant to be resumed on the machine that
 // wrote it. Files are written to "<path>.tmp" and renamed, so a kill never leaves half a file.
+//
+// Errors: a file that cannot be created, opened, read or written raises std::runtime_error
+// (detail::fail_io); a file of another kind or version, a record of another name, type or shape,
+// or a truncated file raises std::invalid_argument (bad input: it names the file and the record).
+// Writer and reader hold their open file (they are not copyable); each belongs to one thread.
 #pragma once
 
 #include "kspin/rl/common.hpp"
@@ -39,7 +44,7 @@ class CheckpointWriter {
  public:
   CheckpointWriter(const std::string& path, const std::string& kind) : path_(path), temporary_(path + ".tmp") {
     out_.open(temporary_, std::ios::binary | std::ios::trunc);
-    detail::require(static_cast<bool>(out_), path_, "cannot write the checkpoint");
+    if (!out_) detail::fail_io(temporary_, "cannot write the checkpoint");
     const std::string header = "kspin-checkpoint " + std::to_string(checkpoint_version) + " " + kind + "\n";
     out_.write(header.data(), static_cast<std::streamsize>(header.size()));
   }
@@ -87,8 +92,10 @@ class CheckpointWriter {
     out_.write(reinterpret_cast<const char*>(&end), sizeof end);
     out_.write("end", 3);
     out_.close();
-    detail::require(!out_.fail(), path_, "writing the checkpoint failed");
-    std::filesystem::rename(temporary_, path_);
+    if (out_.fail()) detail::fail_io(temporary_, "writing the checkpoint failed");
+    std::error_code error;
+    std::filesystem::rename(temporary_, path_, error);
+    if (error) detail::fail_io(path_, "cannot move the checkpoint into place (", error.message(), ")");
     committed_ = true;
   }
 
@@ -115,7 +122,7 @@ class CheckpointReader {
  public:
   CheckpointReader(const std::string& path, const std::string& kind) : path_(path) {
     in_.open(path, std::ios::binary);
-    detail::require(static_cast<bool>(in_), path_, "cannot open the checkpoint");
+    if (!in_) detail::fail_io(path_, "cannot open the checkpoint");
     std::string header;
     std::getline(in_, header);
     const std::string expected = "kspin-checkpoint " + std::to_string(checkpoint_version) + " " + kind;
@@ -185,6 +192,7 @@ class CheckpointReader {
     in_.read(reinterpret_cast<char*>(&length), sizeof length);
     char end[3] = {};
     in_.read(end, 3);
+    check_read();
     detail::require(in_ && length == 0 && std::memcmp(end, "end", 3) == 0, path_,
                     "the checkpoint has more records than this configuration reads, or is truncated");
   }
@@ -199,12 +207,14 @@ class CheckpointReader {
     Header h;
     std::uint32_t length = 0;
     in_.read(reinterpret_cast<char*>(&length), sizeof length);
+    check_read();
     detail::require(in_ && length > 0 && length < 256, path_, "truncated or corrupt checkpoint");
     h.name.resize(length);
     in_.read(h.name.data(), length);
     in_.read(reinterpret_cast<char*>(&h.type), sizeof h.type);
     in_.read(reinterpret_cast<char*>(&h.rows), sizeof h.rows);
     in_.read(reinterpret_cast<char*>(&h.cols), sizeof h.cols);
+    check_read();
     detail::require(static_cast<bool>(in_), path_, "truncated checkpoint");
     return h;
   }
@@ -218,7 +228,12 @@ class CheckpointReader {
   }
   void payload(void* data, std::size_t bytes) {
     if (bytes > 0) in_.read(static_cast<char*>(data), static_cast<std::streamsize>(bytes));
+    check_read();
     detail::require(static_cast<bool>(in_), path_, "truncated checkpoint");
+  }
+  // A read error of the device (not the end of a short file) is an I/O failure.
+  void check_read() {
+    if (in_.bad()) detail::fail_io(path_, "cannot read the checkpoint");
   }
 
   std::string path_;

@@ -16,8 +16,34 @@
 // Evaluation k (k = 1..evaluations) runs once training has reached ceil(k steps / evaluations)
 // environment steps: evaluation_episodes episodes of the deterministic policy, seeded from the
 // run's seed and k; the last one is the seed's final return.
+//
+// Callbacks (kspin/core/callbacks.hpp, the one callback style of kspin): run_seeds and run_seed
+// take `callbacks...` after their arguments, each with any of
+//     void on_begin(const RunParameters& p);               // once, before any seed starts
+//     bool on_step(const RunProgress& progress);           // after every evaluation of every seed
+//     void on_end(const std::vector<SeedResult>& results); // once, after the last seed (run_seeds)
+//     void on_end(const SeedResult& result);               // (run_seed: its one seed)
+// on_step is called under a lock from the seed's thread (run_seeds trains seeds in threads), so a
+// callback needs no locking of its own; on_begin and on_end run on the calling thread. An on_step
+// returning true stops the run: the seed that reported stops at once, every other running seed
+// after its current iteration, and no further seed starts. A stopped seed saves its checkpoint
+// (with an output directory), so running again resumes it as after a kill; its SeedResult has
+// status stopped_by_callback (a seed that never started too, with no evaluations), while a seed
+// whose steps ran out has status completed.
+//
+// Errors: a file or directory that cannot be created, opened, read or written raises
+// std::runtime_error (detail::fail_io: kspin-rl exits with 1); a malformed CSV row, a checkpoint of
+// another kind, version or shape, or an output directory of another configuration raises
+// std::invalid_argument (exit code 2).
+//
+// Thread safety: the functions hold no state between calls. One run_seeds call's seeds share the
+// caller's environment parameters (read only), the callbacks (called under the lock) and
+// make_trainer, which the seeds' threads call at the same time: it must be safe to call
+// concurrently (a lambda that builds a trainer from parameters it captures is).
 #pragma once
 
+#include "kspin/core/callbacks.hpp"
+#include "kspin/core/status.hpp"
 #include "kspin/rl/algo/checkpoint.hpp"
 #include "kspin/rl/algo/config.hpp"
 #include "kspin/rl/algo/training.hpp"
@@ -88,9 +114,13 @@ struct SeedResult {
   Index episodes = 0;                        // training episodes finished
   double seconds = 0;                        // training and evaluation time, over all sessions
   bool resumed = false;                      // continued from a checkpoint or read back finished
+  // completed: the seed trained to RunParameters::steps and made every evaluation (or was read back
+  // finished); stopped_by_callback: a callback's on_step stopped the run before that (a seed that
+  // never started has no evaluations).
+  Status status = Status::completed;
 };
 
-// What the runner reports while it works (called under a lock, from the seed's thread).
+// What the runner reports to on_step after each evaluation.
 struct RunProgress {
   std::uint64_t seed = 0;
   std::int64_t environment_steps = 0;
@@ -100,6 +130,28 @@ struct RunProgress {
 };
 
 namespace detail {
+// Writes `text` to `path` (truncating it); fail_io(path, what) when that fails.
+inline void write_text_file(const std::filesystem::path& path, const std::string& text, const char* what) {
+  std::ofstream out(path, std::ios::trunc);
+  if (out) out << text;
+  if (out) out.close();
+  if (!out) fail_io(path.string(), what);
+}
+
+inline std::string read_text_file(const std::filesystem::path& path, const char* what) {
+  std::ifstream in(path);
+  if (!in) fail_io(path.string(), what);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) fail_io(path.string(), what);
+  return text;
+}
+
+inline void create_output_directory(const std::filesystem::path& directory) {
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  if (error) fail_io(directory.string(), "cannot create the output directory (", error.message(), ")");
+}
+
 inline std::int64_t evaluation_target(const RunParameters& p, Index k) {
   return (static_cast<std::int64_t>(k) * p.steps + p.evaluations - 1) / p.evaluations;
 }
@@ -108,6 +160,7 @@ inline std::int64_t evaluation_target(const RunParameters& p, Index k) {
 inline void truncate_csv(const std::filesystem::path& path, std::int64_t max_steps) {
   if (!std::filesystem::exists(path)) return;
   std::ifstream in(path);
+  if (!in) fail_io(path.string(), "cannot open the CSV log");
   std::string line, kept;
   bool header = true;
   while (std::getline(in, line)) {
@@ -121,8 +174,9 @@ inline void truncate_csv(const std::filesystem::path& path, std::int64_t max_ste
     std::istringstream(line.substr(0, comma)) >> steps;
     if (steps <= max_steps) kept += line + "\n";
   }
+  if (in.bad()) fail_io(path.string(), "cannot read the CSV log");
   in.close();
-  std::ofstream(path, std::ios::trunc) << kept;
+  write_text_file(path, kept, "cannot rewrite the CSV log");
 }
 
 inline std::string format_evaluation_row(const EvaluationRecord& r) {
@@ -144,19 +198,23 @@ inline EvaluationRecord parse_evaluation_row(const std::string& line, const std:
 inline std::vector<EvaluationRecord> read_evaluations(const std::filesystem::path& path) {
   std::vector<EvaluationRecord> records;
   std::ifstream in(path);
+  if (!in) fail_io(path.string(), "cannot open the evaluation log");
   std::string line;
   std::getline(in, line);  // header
   while (std::getline(in, line))
     if (!line.empty()) records.push_back(parse_evaluation_row(line, path.string()));
+  if (in.bad()) fail_io(path.string(), "cannot read the evaluation log");
   return records;
 }
 }  // namespace detail
 
-// Trains one seed to p.steps. make_trainer(seed) builds a fresh trainer; kind names the
-// algorithm and environment in checkpoints. `directory` empty: nothing is written.
-template <class MakeTrainer, class Env, class Progress>
-SeedResult run_seed(MakeTrainer&& make_trainer, const Env& env, const RunParameters& p, std::uint64_t seed,
-                    const std::string& kind, const std::filesystem::path& directory, Progress&& progress) {
+namespace detail {
+// One seed (run_seed's work). report(progress) is called after every evaluation and returns true
+// to stop; `stop` (may be null) is polled after every iteration: another seed asked to stop.
+template <class MakeTrainer, class Env, class Report>
+SeedResult run_one_seed(MakeTrainer& make_trainer, const Env& env, const RunParameters& p, std::uint64_t seed,
+                        const std::string& kind, const std::filesystem::path& directory, Report&& report,
+                        const std::atomic<bool>* stop) {
   using T = std::decay_t<decltype(make_trainer(seed))>;
   static_assert(Trainer<T>, "kspin: run_seed needs a trainer type that satisfies kspin::rl::Trainer (training.hpp)");
   p.validate();
@@ -169,8 +227,8 @@ SeedResult run_seed(MakeTrainer&& make_trainer, const Env& env, const RunParamet
   const fs::path episodes_csv = directory / "episodes.csv", evaluations_csv = directory / "evaluations.csv";
   if (writing && fs::exists(done)) {
     const ConfigFile finished = read_config(done.string());
-    result.evaluations = detail::read_evaluations(evaluations_csv);
-    detail::require(!result.evaluations.empty(), evaluations_csv.string(), "a finished seed has no evaluations");
+    result.evaluations = read_evaluations(evaluations_csv);
+    require(!result.evaluations.empty(), evaluations_csv.string(), "a finished seed has no evaluations");
     result.final_evaluation = result.evaluations.back();
     for (const ConfigEntry& e : finished.entries) {
       if (e.key == "seconds") parse_config_value(e.value, result.seconds);
@@ -183,8 +241,10 @@ SeedResult run_seed(MakeTrainer&& make_trainer, const Env& env, const RunParamet
   T trainer = make_trainer(seed);
   double previous_seconds = 0;
   Index next_evaluation = 1;
+  const char* const episodes_header = "environment_steps,episode_return,length,terminated\n";
+  const char* const evaluations_header = "environment_steps,mean_return,std_return,goal_fraction,episodes\n";
   if (writing) {
-    fs::create_directories(directory);
+    create_output_directory(directory);
     if (fs::exists(checkpoint)) {
       CheckpointReader in(checkpoint.string(), kind);
       load_state(in, trainer);
@@ -195,15 +255,15 @@ SeedResult run_seed(MakeTrainer&& make_trainer, const Env& env, const RunParamet
       in.finish();
       result.resumed = true;
       const std::int64_t at = environment_steps(trainer);
-      detail::truncate_csv(episodes_csv, at);
-      detail::truncate_csv(evaluations_csv, at);
-      result.evaluations = detail::read_evaluations(evaluations_csv);
-      while (next_evaluation <= p.evaluations && detail::evaluation_target(p, next_evaluation) <= at) ++next_evaluation;
-      detail::require(static_cast<Index>(result.evaluations.size()) == next_evaluation - 1, evaluations_csv.string(),
-                      "does not match the checkpoint (expected ", next_evaluation - 1, " evaluations)");
+      truncate_csv(episodes_csv, at);
+      truncate_csv(evaluations_csv, at);
+      result.evaluations = read_evaluations(evaluations_csv);
+      while (next_evaluation <= p.evaluations && evaluation_target(p, next_evaluation) <= at) ++next_evaluation;
+      require(static_cast<Index>(result.evaluations.size()) == next_evaluation - 1, evaluations_csv.string(),
+              "does not match the checkpoint (expected ", next_evaluation - 1, " evaluations)");
     } else {
-      std::ofstream(episodes_csv, std::ios::trunc) << "environment_steps,episode_return,length,terminated\n";
-      std::ofstream(evaluations_csv, std::ios::trunc) << "environment_steps,mean_return,std_return,goal_fraction,episodes\n";
+      write_text_file(episodes_csv, episodes_header, "cannot write the CSV log");
+      write_text_file(evaluations_csv, evaluations_header, "cannot write the CSV log");
     }
   }
   std::ofstream episodes_out, evaluations_out;
@@ -211,7 +271,7 @@ SeedResult run_seed(MakeTrainer&& make_trainer, const Env& env, const RunParamet
     episodes_out.open(episodes_csv, std::ios::app);
     evaluations_out.open(evaluations_csv, std::ios::app);
     episodes_out << std::setprecision(10);
-    detail::require(episodes_out && evaluations_out, directory.string(), "cannot write the CSV logs");
+    if (!episodes_out || !evaluations_out) fail_io(directory.string(), "cannot write the CSV logs");
   }
   const auto elapsed = [&] {
     return previous_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -220,6 +280,7 @@ SeedResult run_seed(MakeTrainer&& make_trainer, const Env& env, const RunParamet
   const auto save = [&] {
     episodes_out.flush();
     evaluations_out.flush();
+    if (!episodes_out || !evaluations_out) fail_io(directory.string(), "cannot write the CSV logs");
     CheckpointWriter out(checkpoint.string(), kind);
     save_state(out, static_cast<const T&>(trainer));
     out.write("runner.seconds", elapsed());
@@ -230,7 +291,8 @@ SeedResult run_seed(MakeTrainer&& make_trainer, const Env& env, const RunParamet
   const auto act = [&](InMatrix<double> observations, OutMatrix<double> actions) {
     act_deterministic(trainer, observations, actions);
   };
-  while (environment_steps(trainer) < p.steps || next_evaluation <= p.evaluations) {
+  bool stopped = false;
+  while (!stopped && (environment_steps(trainer) < p.steps || next_evaluation <= p.evaluations)) {
     if (environment_steps(trainer) < p.steps) train_iteration(trainer);
     for (const EpisodeRecord& e : trainer.episode_log) {
       if (writing)
@@ -240,71 +302,110 @@ SeedResult run_seed(MakeTrainer&& make_trainer, const Env& env, const RunParamet
     }
     trainer.episode_log.clear();
     const std::int64_t at = environment_steps(trainer);
-    while (next_evaluation <= p.evaluations && detail::evaluation_target(p, next_evaluation) <= at) {
+    while (!stopped && next_evaluation <= p.evaluations && evaluation_target(p, next_evaluation) <= at) {
       EvaluationRecord record = evaluate_policy(env, p.evaluation_episodes,
                                                 mix_seed(seed, 0x5EED0000ULL + static_cast<std::uint64_t>(next_evaluation)), act);
       record.environment_steps = at;
       result.evaluations.push_back(record);
-      if (writing) evaluations_out << detail::format_evaluation_row(record);
-      progress(RunProgress{seed, at, next_evaluation, record, elapsed()});
+      if (writing) evaluations_out << format_evaluation_row(record);
+      stopped = report(RunProgress{seed, at, next_evaluation, record, elapsed()});
       ++next_evaluation;
     }
-    if (writing && std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
-                       p.checkpoint_interval_s)
+    stopped = stopped || (stop != nullptr && stop->load());
+    // a stopped seed that is not done checkpoints now, so that a later run resumes it
+    const bool unfinished = environment_steps(trainer) < p.steps || next_evaluation <= p.evaluations;
+    if (writing && ((stopped && unfinished) || std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                                             last_checkpoint).count() >= p.checkpoint_interval_s))
       save();
+    if (stopped && unfinished) result.status = Status::stopped_by_callback;
   }
   result.environment_steps = environment_steps(trainer);
-  result.final_evaluation = result.evaluations.back();
+  if (!result.evaluations.empty()) result.final_evaluation = result.evaluations.back();
   result.seconds = elapsed();
-  if (writing) {
+  if (writing && result.status == Status::completed) {
     save();
-    std::ofstream out(done.string() + ".tmp", std::ios::trunc);
-    out << std::setprecision(10) << "seed = " << seed << "\nfinal_return = " << result.final_evaluation.mean_return
-        << "\nenvironment_steps = " << result.environment_steps << "\nepisodes = " << result.episodes
-        << "\nseconds = " << result.seconds << "\n";
-    out.close();
-    fs::rename(done.string() + ".tmp", done);
+    std::ostringstream text;
+    text << std::setprecision(10) << "seed = " << seed << "\nfinal_return = " << result.final_evaluation.mean_return
+         << "\nenvironment_steps = " << result.environment_steps << "\nepisodes = " << result.episodes
+         << "\nseconds = " << result.seconds << "\n";
+    write_text_file(done.string() + ".tmp", text.str(), "cannot write the seed's result");
+    std::error_code error;
+    fs::rename(done.string() + ".tmp", done, error);
+    if (error) fail_io(done.string(), "cannot rename the seed's result into place (", error.message(), ")");
   }
+  return result;
+}
+
+// The callbacks' on_step, in order, none skipped: whether one asked to stop.
+template <class... Callbacks> bool report_step(const RunProgress& progress, Callbacks&... callbacks) {
+  bool stop = false;
+  ((stop = hooks::step(callbacks, progress) || stop), ...);
+  return stop;
+}
+}  // namespace detail
+
+// Trains one seed to p.steps. make_trainer(seed) builds a fresh trainer; kind names the
+// algorithm and environment in checkpoints. `directory` empty: nothing is written. Callbacks:
+// on_begin(p), on_step(progress) (true stops: the seed checkpoints and ends with status
+// stopped_by_callback), on_end(result); see the top of this file.
+template <class MakeTrainer, class Env, class... Callbacks>
+SeedResult run_seed(MakeTrainer&& make_trainer, const Env& env, const RunParameters& p, std::uint64_t seed,
+                    const std::string& kind, const std::filesystem::path& directory, Callbacks&&... callbacks) {
+  p.validate();
+  (hooks::begin(callbacks, p), ...);
+  const SeedResult result = detail::run_one_seed(
+      make_trainer, env, p, seed, kind, directory,
+      [&](const RunProgress& progress) { return detail::report_step(progress, callbacks...); }, nullptr);
+  (hooks::end(callbacks, result), ...);
   return result;
 }
 
 // Trains seeds first_seed .. first_seed + seeds - 1 on p.threads threads; results are in seed
 // order. When a seed throws, no further seed starts, the running ones finish, and the first
-// error (in seed order) is rethrown. `config_text` (the configuration as key = value lines) goes to <out>/config.cfg; an
-// existing directory with a different one is refused.
-template <class MakeTrainer, class Env, class Progress>
+// error (in seed order) is rethrown (on_end is not called). `config_text` (the configuration as
+// key = value lines) goes to <out>/config.cfg; an existing directory with a different one is
+// refused. Callbacks: on_begin(p), on_step(progress) under a lock (true stops the run),
+// on_end(results); see the top of this file.
+template <class MakeTrainer, class Env, class... Callbacks>
 std::vector<SeedResult> run_seeds(MakeTrainer&& make_trainer, const Env& env, const RunParameters& p,
                                   const std::string& kind, const std::string& config_text,
-                                  const std::filesystem::path& out, Progress&& progress) {
+                                  const std::filesystem::path& out, Callbacks&&... callbacks) {
   p.validate();
   namespace fs = std::filesystem;
   if (!out.empty()) {
-    fs::create_directories(out);
+    detail::create_output_directory(out);
     const fs::path config = out / "config.cfg";
     if (fs::exists(config)) {
-      std::ifstream in(config);
-      const std::string previous((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      const std::string previous = detail::read_text_file(config, "cannot read the recorded configuration");
       detail::require(previous == config_text, config.string(),
                       "this output directory was started with another configuration; use a new --out or remove it");
     } else {
-      std::ofstream(config) << config_text;
+      detail::write_text_file(config, config_text, "cannot write the configuration");
     }
   }
+  (hooks::begin(callbacks, p), ...);
   std::vector<SeedResult> results(static_cast<std::size_t>(p.seeds));
+  for (std::size_t i = 0; i < results.size(); ++i) {  // what a seed that never starts reports
+    results[i].seed = static_cast<std::uint64_t>(p.first_seed) + i;
+    results[i].status = Status::stopped_by_callback;
+  }
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(p.seeds));
   std::atomic<Index> next{0};
   std::atomic<bool> failed{false};  // after an error no new seed starts
+  std::atomic<bool> stop{false};    // a callback asked to stop
   std::mutex lock;
-  const auto locked_progress = [&](const RunProgress& r) {
+  const auto report = [&](const RunProgress& progress) {
     std::lock_guard guard(lock);
-    progress(r);
+    if (detail::report_step(progress, callbacks...)) stop = true;
+    return stop.load();
   };
   const auto work = [&] {
-    for (Index i = next++; i < p.seeds && !failed; i = next++) {
+    for (Index i = next++; i < p.seeds && !failed && !stop; i = next++) {
       const std::uint64_t seed = static_cast<std::uint64_t>(p.first_seed + i);
       try {
         const fs::path directory = out.empty() ? fs::path() : out / ("seed-" + std::to_string(seed));
-        results[static_cast<std::size_t>(i)] = run_seed(make_trainer, env, p, seed, kind, directory, locked_progress);
+        results[static_cast<std::size_t>(i)] =
+            detail::run_one_seed(make_trainer, env, p, seed, kind, directory, report, &stop);
       } catch (...) {
         errors[static_cast<std::size_t>(i)] = std::current_exception();
         failed = true;
@@ -321,6 +422,7 @@ std::vector<SeedResult> run_seeds(MakeTrainer&& make_trainer, const Env& env, co
   }
   for (const std::exception_ptr& error : errors)
     if (error) std::rethrow_exception(error);
+  (hooks::end(callbacks, static_cast<const std::vector<SeedResult>&>(results)), ...);
   return results;
 }
 
@@ -329,7 +431,7 @@ std::vector<SeedResult> run_seeds(MakeTrainer&& make_trainer, const Env& env, co
 inline void write_curve_csv(const std::vector<SeedResult>& results, const std::filesystem::path& path) {
   detail::require(!results.empty(), "write_curve_csv", "no results");
   std::ofstream out(path, std::ios::trunc);
-  detail::require(static_cast<bool>(out), path.string(), "cannot write the curve");
+  if (!out) detail::fail_io(path.string(), "cannot write the curve");
   out << "environment_steps,mean_return,std_return,min_return,max_return,seeds\n" << std::setprecision(10);
   const std::size_t count = results.front().evaluations.size();
   for (std::size_t k = 0; k < count; ++k) {
@@ -347,6 +449,8 @@ inline void write_curve_csv(const std::vector<SeedResult>& results, const std::f
     out << static_cast<std::int64_t>(std::llround(steps / n)) << ',' << mean << ','
         << std::sqrt(std::max(0.0, squares / n - mean * mean)) << ',' << low << ',' << high << ',' << results.size() << '\n';
   }
+  out.close();
+  if (!out) detail::fail_io(path.string(), "cannot write the curve");
 }
 
 }  // namespace kspin::rl

@@ -47,15 +47,16 @@ template <class S> void write_mlp(std::ostream& out, const Mlp<S>& mlp) {
 
 template <class S> void save_mlp(const Mlp<S>& mlp, const std::string& path) {
   std::ofstream file(path);
-  detail::require(static_cast<bool>(file), "save_mlp", "cannot open '", path, "' for writing");
+  if (!file) detail::fail_io("save_mlp", "cannot open '", path, "' for writing");
   write_mlp(file, mlp);
   file.flush();
-  detail::require(static_cast<bool>(file), "save_mlp", "writing '", path, "' failed");
+  if (!file) detail::fail_io("save_mlp", "writing '", path, "' failed");
 }
 
 namespace detail {
 
-// Reads a text file line by line and reports errors as "<source>:<line>: ...".
+// Reads a text file line by line and reports errors as "<source>:<line>: ...". Holds a reference
+// to the caller's stream (a stream cannot be copied): a local of one read_mlp call, not to be kept.
 class LineReader {
  public:
   LineReader(std::istream& in, std::string source) : in_(in), source_(std::move(source)) {}
@@ -142,7 +143,7 @@ template <class S = double> Mlp<S> read_mlp(std::istream& in, const std::string&
 
 template <class S = double> Mlp<S> load_mlp(const std::string& path) {
   std::ifstream file(path);
-  detail::require(static_cast<bool>(file), "load_mlp", "cannot open '", path, "'");
+  if (!file) detail::fail_io("load_mlp", "cannot open '", path, "'");
   return read_mlp<S>(file, path);
 }
 
