@@ -27,6 +27,29 @@ TabularResult solve(const FiniteMdp& mdp, double initial_value, const ValueItera
   return value_iteration(mdp, Vector<double>::Constant(mdp.state_count, initial_value), p);
 }
 
+// The K-step segment return G^pi_K(s, a) = E[sum_{k<K} gamma^k R_k | s, a, then pi] by dynamic
+// programming: what bellman.hpp computed before the H-term went through the engine, kept as the
+// reference of TabularSegmentHamiltonian (H^pi = -G^pi_K). States x actions, 0 at terminal states.
+Matrix<double> dp_segment_returns(const FiniteMdp& mdp, const std::vector<Index>& policy, double gamma, Index k_steps) {
+  const auto backup = [&](Index s, Index a, const Vector<double>& values) {
+    double total = 0;
+    for (const FiniteTransition& t : mdp.outcomes(s, a)) total += t.probability * (t.reward + gamma * values[t.next]);
+    return total;
+  };
+  Vector<double> to_go = Vector<double>::Zero(mdp.state_count);  // G^pi_k(s)
+  Vector<double> next(mdp.state_count);
+  for (Index k = 1; k < k_steps; ++k) {  // G^pi_{K-1}
+    for (Index s = 0; s < mdp.state_count; ++s)
+      next[s] = mdp.is_terminal(s) ? 0.0 : backup(s, policy[static_cast<std::size_t>(s)], to_go);
+    to_go.swap(next);
+  }
+  Matrix<double> result = Matrix<double>::Zero(mdp.state_count, mdp.action_count);
+  for (Index s = 0; s < mdp.state_count; ++s)
+    if (!mdp.is_terminal(s))
+      for (Index a = 0; a < mdp.action_count; ++a) result(s, a) = backup(s, a, to_go);
+  return result;
+}
+
 constexpr Index stay = ShortestPathParameters::stay;
 constexpr Index go = ShortestPathParameters::go;
 const std::vector<double> sweep{-5.0, 0.0, 0.5, 0.99, 1.0, 1.1, 1.2, 2.0, 10.0, 1000.0};
@@ -285,6 +308,45 @@ TEST_CASE("Q-learning on the blackmailer follows value iteration's picture", "[r
   CHECK(mdp.action_values[static_cast<std::size_t>(high_h.policy[1])] == 1.0);
   // Without H at gamma = 1 every demand has Q*(1, a) = 1: sampled Q-learning ends among tied
   // actions, so which one it picks from Q0 = 20 depends on the seed and is not asserted.
+}
+
+TEST_CASE("the tabular H-term through the engine equals the segment-return dynamic programming", "[rl][tabular]") {
+  // H^pi(s, a) from the segment Hamiltonian's gradient (connected_segment_tensor, the engine's
+  // chain energy) against -G^pi_K(s, a) from the DP bellman.hpp used before, on the three App. B
+  // MDPs, for gamma = 1 and 0.9, K = 1, 3, 16 and seeded random deterministic policies.
+  Rng rng(11);
+  for (double gamma : {1.0, 0.9}) {
+    for (const char* problem : {"shortest-path", "blackmailer", "optimal-stopping"}) {
+      const FiniteMdp mdp = app_b_mdp(problem, gamma);
+      for (Index k : {1, 3, 16}) {
+        const TabularSegmentHamiltonian hamiltonian(mdp, gamma, k);
+        for (int trial = 0; trial < 5; ++trial) {
+          std::vector<Index> policy(static_cast<std::size_t>(mdp.state_count), -1);
+          for (Index s = 0; s < mdp.state_count; ++s)
+            if (!mdp.is_terminal(s))
+              policy[static_cast<std::size_t>(s)] =
+                  static_cast<Index>(uniform_index(rng, static_cast<std::uint64_t>(mdp.action_count)));
+          Matrix<double> h_term;
+          const double total = hamiltonian.evaluate(policy, h_term);
+          const Matrix<double> reference = dp_segment_returns(mdp, policy, gamma, k);
+          INFO(problem << ", gamma " << gamma << ", K " << k << ", trial " << trial);
+          REQUIRE(h_term.rows() == mdp.state_count);
+          REQUIRE(h_term.cols() == mdp.action_count);
+          const double scale = 1.0 + reference.cwiseAbs().maxCoeff();
+          CHECK((h_term + reference).cwiseAbs().maxCoeff() <= 1e-13 * scale);
+          // the energy is -sum_s G^pi_K(s, pi(s)) over the live states
+          double expected = 0;
+          for (Index s = 0; s < mdp.state_count; ++s)
+            if (!mdp.is_terminal(s)) expected -= reference(s, policy[static_cast<std::size_t>(s)]);
+          CHECK(total == Approx(expected).epsilon(1e-13).margin(1e-13));
+        }
+      }
+    }
+  }
+  REQUIRE_INVALID(TabularSegmentHamiltonian(app_b_mdp("shortest-path", 1.0), 1.0, 0), "segment_length");
+  Matrix<double> unused;
+  REQUIRE_INVALID(TabularSegmentHamiltonian(app_b_mdp("shortest-path", 1.0), 1.0, 2).evaluate({0}, unused),
+                  "policy must have one action per state");
 }
 
 TEST_CASE("bad tabular input is rejected", "[rl][tabular]") {

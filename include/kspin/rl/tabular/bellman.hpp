@@ -6,9 +6,13 @@
 //   segment_return  - the H-term exactly as Eq. 4-6 define it and the library's estimator
 //                     computes it: H^pi(s, a) = -E[sum_{k<K} gamma^k R(mu_k) | s, a, then pi], the
 //                     negated K-step segment return. The actor maximizes J - lambda H, i.e. picks
-//                         pi_{t+1}(s) = argmax_a  Q_t(s, a) + lambda G^{pi_t}_K(s, a),   G = -H,
+//                         pi_{t+1}(s) = argmax_a  Q_t(s, a) - lambda H^{pi_t}(s, a),
 //                     and the critic evaluates it: V_{t+1}(s) = Q_t(s, pi_{t+1}(s)) with the plain
 //                     Q_t(s, a) = sum P (R + gamma V_t(s')) (Eq. 6's critic has no H).
+//                     H^pi is computed by the engine (TabularSegmentHamiltonian below): the
+//                     segment Hamiltonian of Eq. 2-3 over the MDP's transitions (core's
+//                     connected_segment_tensor) with the policy's probabilities as the spins; H^pi(s, a)
+//                     is its gradient along the first step of (s, a)'s transitions.
 //   paper_divergent - App. B's own computation: every live (non-terminal) state has H = -infinity
 //                     (H(1) = -sum_{k>=1} b in B.1 (a)) and the terminal state H = 0, and lambda H
 //                     is added to the successor's value inside Bellman's operator,
@@ -19,6 +23,8 @@
 // policy changes only for a strictly better action); the first policy breaks ties toward index 0.
 #pragma once
 
+#include "kspin/core/hamiltonian.hpp"
+#include "kspin/core/tensor.hpp"
 #include "kspin/rl/common.hpp"
 #include "kspin/rl/random.hpp"
 #include "kspin/rl/tabular/finite_mdp.hpp"
@@ -26,6 +32,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace kspin::rl {
@@ -57,7 +64,7 @@ struct ValueIterationParameters {
     detail::require(max_iterations >= 1, where, "max_iterations must be >= 1");
     detail::require(std::isfinite(tolerance) && tolerance >= 0, where, "tolerance must be finite and >= 0");
     detail::require(std::isfinite(tie_tolerance) && tie_tolerance >= 0, where, "tie_tolerance must be finite and >= 0");
-    if (h_term.mode != HTermMode::none) h_term.validate();
+    if (h_term.mode != HTermMode::none) detail::validate_nested(h_term, where, "h_term");
   }
 };
 
@@ -106,28 +113,89 @@ template <class Score> Index greedy_action(Index actions, Index previous, double
   return best_action;
 }
 
-// G^pi_K(s, a) = E[sum_{k<K} gamma^k R_k | s, a, then pi] for every live (s, a), as a state-major
-// table (s * actions + a).
-inline std::vector<double> segment_returns(const FiniteMdp& mdp, const std::vector<Index>& policy, double gamma,
-                                           Index segment_length) {
-  Vector<double> to_go = Vector<double>::Zero(mdp.state_count);  // G^pi_{k}(s) for the policy
-  Vector<double> next(mdp.state_count);
-  auto no_penalty = [](Index) { return 0.0; };
-  for (Index k = 1; k < segment_length; ++k) {  // G^pi_{K-1}
-    for (Index s = 0; s < mdp.state_count; ++s)
-      next[s] = mdp.is_terminal(s) ? 0.0 : backup(mdp, s, policy[static_cast<std::size_t>(s)], to_go, gamma, no_penalty);
-    to_go.swap(next);
-  }
-  std::vector<double> result(static_cast<std::size_t>(mdp.state_count * mdp.action_count), 0.0);
-  for (Index s = 0; s < mdp.state_count; ++s) {
-    if (mdp.is_terminal(s)) continue;
-    for (Index a = 0; a < mdp.action_count; ++a)
-      result[static_cast<std::size_t>(s * mdp.action_count + a)] = backup(mdp, s, a, to_go, gamma, no_penalty);
-  }
-  return result;
-}
-
 }  // namespace detail
+
+// ---------------------------------------------------------------- the segment Hamiltonian
+// The H-term of Eq. 4-6 on a FiniteMdp, through the engine. One spin per transition
+// mu = (s, a, s') of a live state (terminal states have none, so a chain ends there); K = segment_length
+// replicas; the connected tensor (kspin/core/tensor.hpp) with T(mu, mu') = [s'(mu) = s(mu')],
+// a(mu) = 1 (every state starts a segment), R(mu) the reward and the Ising sign -1 (Eq. 3):
+//     H(s) = -sum_k gamma^k sum_{mu_0..mu_k} a(mu_0) s^0_{mu_0} T s^1_{mu_1} ... T s^k_{mu_k} R(mu_k).
+// With the spins s^k_mu = pi(a|s) P(s'|s, a) (the policy's probabilities; pi deterministic here),
+// energy(H) = -sum_s E[sum_{k<K} gamma^k R_k | s, then pi], and the gradient along the first step,
+// dH/ds^0_mu = -(R(mu) + E[sum_{1<=k<K} gamma^k R_k | mu, then pi]), gives the H-term of (s, a):
+//     H^pi(s, a) = sum_{s'} P(s'|s, a) dH/ds^0_{(s,a,s')} = -E[sum_{k<K} gamma^k R_k | s, a, then pi].
+// A plain value (copies of the MDP's transitions, no reference to the MDP); evaluate() keeps its
+// scratch in locals, so one object may be shared between threads.
+class TabularSegmentHamiltonian {
+ public:
+  TabularSegmentHamiltonian(const FiniteMdp& mdp, double gamma, Index segment_length)
+      : states_(mdp.state_count), actions_(mdp.action_count), segment_length_(segment_length),
+        hamiltonian_(make_hamiltonian(build_tensor(mdp, gamma))) {
+    detail::require(segment_length >= 1, "TabularSegmentHamiltonian", "segment_length must be >= 1, got ", segment_length);
+  }
+
+  Index transition_count() const { return static_cast<Index>(steps_.size()); }
+  Index segment_length() const { return segment_length_; }
+
+  // The spins of a deterministic policy (one action per state, -1 or anything at terminal
+  // states): s^k_mu = [a(mu) = policy(s(mu))] P(mu) on every replica k. transitions x K.
+  Matrix<double> policy_spins(const std::vector<Index>& policy) const {
+    detail::require(static_cast<Index>(policy.size()) == states_, "TabularSegmentHamiltonian",
+                    "policy must have one action per state (", states_, "), got ", policy.size());
+    Matrix<double> spins(transition_count(), segment_length_);
+    for (Index m = 0; m < transition_count(); ++m) {
+      const Step& step = steps_[static_cast<std::size_t>(m)];
+      const bool taken = policy[static_cast<std::size_t>(step.state)] == step.action;
+      spins.row(m).setConstant(taken ? step.probability : 0.0);
+    }
+    return spins;
+  }
+
+  // The H-term table H^pi(s, a) (states x actions; 0 at terminal states); returns the energy
+  // -sum_s E[sum_{k<K} gamma^k R_k | s, then pi].
+  double evaluate(const std::vector<Index>& policy, Matrix<double>& h_term) const {
+    const Matrix<double> spins = policy_spins(policy);
+    Matrix<double> spin_gradient(spins.rows(), spins.cols());
+    const double total = energy_with_gradient(hamiltonian_, spins, spin_gradient);
+    h_term.setZero(states_, actions_);
+    for (Index m = 0; m < transition_count(); ++m) {
+      const Step& step = steps_[static_cast<std::size_t>(m)];
+      h_term(step.state, step.action) += step.probability * spin_gradient(m, 0);
+    }
+    return total;
+  }
+
+ private:
+  struct Step {
+    Index state = 0, action = 0;
+    double probability = 0;
+  };
+  using Tensor = SegmentRewardTensor<double, SparseTransfer<double>>;
+
+  Tensor build_tensor(const FiniteMdp& mdp, double gamma) {
+    mdp.validate();
+    std::vector<Transition> transitions;
+    std::vector<double> rewards;
+    for (Index s = 0; s < mdp.state_count; ++s) {
+      if (mdp.is_terminal(s)) continue;
+      for (Index a = 0; a < mdp.action_count; ++a)
+        for (const FiniteTransition& t : mdp.outcomes(s, a)) {
+          transitions.push_back({s, t.next});
+          rewards.push_back(t.reward);
+          steps_.push_back({s, a, t.probability});
+        }
+    }
+    detail::require(!transitions.empty(), "TabularSegmentHamiltonian", "the MDP has no live state");
+    const Vector<double> start = Vector<double>::Ones(mdp.state_count);
+    return connected_segment_tensor(transitions, start, Eigen::Map<const Vector<double>>(rewards.data(), rewards.size()),
+                                    gamma, -1.0);
+  }
+
+  Index states_, actions_, segment_length_;
+  std::vector<Step> steps_;  // per transition: its state, action and probability
+  Hamiltonian<Tensor> hamiltonian_;
+};
 
 // The paper's truncated H per state (paper_divergent): 0 at terminal states, -K r_max elsewhere.
 inline Vector<double> paper_state_energy(const FiniteMdp& mdp, Index segment_length) {
@@ -159,10 +227,17 @@ inline TabularResult value_iteration(const FiniteMdp& mdp, const Vector<double>&
   for (Index s = 0; s < mdp.state_count; ++s)
     if (mdp.is_terminal(s)) result.values[s] = 0;
   Vector<double> next(mdp.state_count);
-  std::vector<double> segment;
+  // H^pi depends on the policy only: evaluated (through the engine) when the policy changed
+  std::optional<TabularSegmentHamiltonian> segment_hamiltonian;
+  if (mode == HTermMode::segment_return)
+    segment_hamiltonian.emplace(mdp, gamma, parameters.h_term.segment_length);
+  Matrix<double> h_term;
+  std::vector<Index> h_term_policy;  // the policy h_term was evaluated for
   for (Index iteration = 1; iteration <= parameters.max_iterations; ++iteration) {
-    if (mode == HTermMode::segment_return && iteration > 1)
-      segment = detail::segment_returns(mdp, policy, gamma, parameters.h_term.segment_length);
+    if (mode == HTermMode::segment_return && iteration > 1 && policy != h_term_policy) {
+      segment_hamiltonian->evaluate(policy, h_term);
+      h_term_policy = policy;
+    }
     bool policy_changed = false;
     for (Index s = 0; s < mdp.state_count; ++s) {
       const std::size_t k = static_cast<std::size_t>(s);
@@ -177,7 +252,7 @@ inline TabularResult value_iteration(const FiniteMdp& mdp, const Vector<double>&
         chosen = detail::greedy_action(mdp.action_count, policy[k], parameters.tie_tolerance, score);
         next[s] = score(chosen);
       } else if (mode == HTermMode::segment_return && iteration > 1) {
-        auto score = [&](Index a) { return plain(a) + lambda * segment[static_cast<std::size_t>(s * mdp.action_count + a)]; };
+        auto score = [&](Index a) { return plain(a) - lambda * h_term(s, a); };
         chosen = detail::greedy_action(mdp.action_count, policy[k], parameters.tie_tolerance, score);
         next[s] = plain(chosen);
       } else {  // plain value iteration, and the first (plain greedy) policy of segment_return
@@ -280,7 +355,7 @@ struct QLearningParameters {
     detail::require(episodes >= 1 && max_episode_steps >= 1, where, "episodes and max_episode_steps must be >= 1");
     detail::require(h_term.mode != HTermMode::segment_return, where,
                     "h_term.mode segment_return is available in value_iteration only (it needs the model)");
-    if (h_term.mode != HTermMode::none) h_term.validate();
+    if (h_term.mode != HTermMode::none) detail::validate_nested(h_term, where, "h_term");
   }
 };
 
