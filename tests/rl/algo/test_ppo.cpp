@@ -122,7 +122,7 @@ TEST_CASE("a rollout stores what the policy did and bootstraps truncated episode
   CHECK(t.episode_log[0].episode_return == Approx(sum));  // unscaled rewards: the logged return
 }
 
-TEST_CASE("PPO learns the reach-target task", "[rl][ppo]") {
+TEST_CASE("PPO learns the reach-target task", "[rl][ppo][learning]") {
   PpoParameters p;
   p.hidden = {16};
   p.environments = 4;
