@@ -17,7 +17,6 @@
 #include <algorithm>
 #include <map>
 #include <memory>
-#include <random>
 #include <utility>
 #include <vector>
 
@@ -31,8 +30,8 @@ const std::vector<kspin::WeightedEdge>& random_graph(Index n) {
   static std::map<Index, std::vector<kspin::WeightedEdge>> cache;
   auto found = cache.find(n);
   if (found != cache.end()) return found->second;
-  std::mt19937_64 rng(static_cast<std::uint64_t>(n));
-  std::uniform_int_distribution<Index> vertex(0, n - 1);
+  kspin::Rng rng(static_cast<std::uint64_t>(n));
+  auto vertex = [n](kspin::Rng& r) { return static_cast<Index>(r.uniform_index(static_cast<std::uint64_t>(n))); };
   std::vector<std::pair<Index, Index>> pairs;
   pairs.reserve(static_cast<std::size_t>(3 * n));
   for (Index e = 0; e < 3 * n; ++e) {
@@ -61,10 +60,9 @@ const Tensor& replica_tensor(Index n) {
 }
 
 Matrix<double> relaxed_spins(Index n, Index replicas) {
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  kspin::Rng rng(7);
   Matrix<double> spins(n, replicas);
-  for (Index i = 0; i < spins.size(); ++i) spins(i) = uniform(rng);
+  for (Index i = 0; i < spins.size(); ++i) spins(i) = kspin::uniform(rng, -1.0, 1.0);
   return spins;
 }
 
@@ -134,9 +132,9 @@ struct SegmentData {
 
 SegmentData segment_data(Index steps) {
   const Index segments = 1000;
-  std::mt19937_64 rng(static_cast<std::uint64_t>(steps));
-  std::normal_distribution<double> normal(0.0, 1.0);
-  std::uniform_int_distribution<int> pick(0, SegmentData::actions - 1);
+  kspin::Rng rng(static_cast<std::uint64_t>(steps));
+  auto normal = [](kspin::Rng& r) { return kspin::standard_normal(r); };
+  auto pick = [](kspin::Rng& r) { return static_cast<int>(r.uniform_index(SegmentData::actions)); };
   SegmentData data;
   data.rewards.resize(steps, segments);
   data.phi.resize(SegmentData::features, steps * segments);

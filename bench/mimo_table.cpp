@@ -96,13 +96,7 @@ TableOptions parse(int argc, char** argv) {
     } else if (flag == "--seed") {
       options.seed = cli::parse_seed(flag, cursor.value_of(flag));
     } else if (flag == "--slsqp-max-seconds") {
-      const double seconds = cli::parse_real(flag, cursor.value_of(flag), 0, 1e6);
-#if KSPIN_MIMO_HAS_SLSQP
-      options.settings.slsqp.max_seconds = seconds;
-#else
-      (void)seconds;
-      cli::bad_argument(flag + ": " + mimo::slsqp_unavailable);
-#endif
+      options.settings.set_slsqp_max_seconds(cli::parse_real(flag, cursor.value_of(flag), 0.0, 1e6));
     } else if (flag == "--repetitions") {
       options.repetitions = cli::parse_integer(flag, cursor.value_of(flag), 1, 100);
     } else if (flag == "--steps") {

@@ -19,7 +19,6 @@
 
 #include <benchmark/benchmark.h>
 
-#include <random>
 #include <string>
 
 namespace {
@@ -30,10 +29,9 @@ using kspin::Vector;
 namespace rl = kspin::rl;
 
 template <class S> Matrix<S> random_matrix(Index rows, Index cols, std::uint64_t seed) {
-  std::mt19937_64 gen(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  kspin::Rng gen(seed);
   Matrix<S> m(rows, cols);
-  for (Index i = 0; i < m.size(); ++i) m(i) = static_cast<S>(u(gen));
+  for (Index i = 0; i < m.size(); ++i) m(i) = static_cast<S>(kspin::uniform(gen, -1.0, 1.0));
   return m;
 }
 

@@ -61,8 +61,13 @@ add_subdirectory(rl)
 # find_package(kspin); build a parent project that adds kspin with add_subdirectory().
 if(KSPIN_PACKAGE_TESTS)
   if(KSPIN_INSTALL)
-    add_test(NAME "package: find_package(kspin) from an installed prefix"
+    set(installed_programs "")
+    if(KSPIN_BUILD_EXAMPLES)
+      set(installed_programs "kspin-demo,kspin-maxcut,kspin-mimo,kspin-rl")
+    endif()
+    add_test(NAME "package: find_package(kspin) from an installed prefix, and the installed programs"
       COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
+              -DEXPECT_PROGRAMS=${installed_programs}
               -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package-check -DCXX=${CMAKE_CXX_COMPILER}
               -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check.cmake)
   endif()

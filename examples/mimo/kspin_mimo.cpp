@@ -98,13 +98,7 @@ Options parse(int argc, char** argv) {
     } else if (flag == "--solve-iterations") {
       options.settings.solve.iterations = cli::parse_integer(flag, cursor.value_of(flag), 0, 100000);
     } else if (flag == "--slsqp-max-seconds") {
-      const double seconds = cli::parse_real(flag, cursor.value_of(flag), 0.0, 1e6);
-#if KSPIN_MIMO_HAS_SLSQP
-      options.settings.slsqp.max_seconds = seconds;
-#else
-      (void)seconds;
-      cli::bad_argument(flag + ": " + mimo::slsqp_unavailable);
-#endif
+      options.settings.set_slsqp_max_seconds(cli::parse_real(flag, cursor.value_of(flag), 0.0, 1e6));
     } else {
       cli::bad_argument("unknown option " + flag);
     }

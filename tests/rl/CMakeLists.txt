@@ -1,5 +1,5 @@
 # Tests of include/kspin/rl/ (the folders under it) and of kspin-rl.
-kspin_test_executable(kspin_rl_tests PREFIX rl BATCH 6 SOURCES
+kspin_test_executable(kspin_rl_tests PREFIX rl BATCH 11 SOURCES
   test_random.cpp
   nn/test_mlp.cpp
   nn/test_adam.cpp
@@ -43,7 +43,24 @@ if(KSPIN_BUILD_EXAMPLES)
   kspin_cli_test("rl-cli: kspin-rl train ppo on Pendulum prints the summary as JSON" 0
     "\\{\"env\": \"pendulum\", \"algo\": \"ppo\", \"steps\": 12288, \"seeds\": 2, \"first_seed\": 1, \"final_returns\": \\[-[0-9.]+, -[0-9.]+\\], \"mean\": -[0-9.]+, \"std\": [0-9.]+, \"variance\": [0-9.]+, \"iqm\": -[0-9.]+, \"ci95\": \\[-[0-9.]+, -[0-9.]+\\].*seed [12]: evaluation 10/10 at 12288 steps"
     COMMAND $<TARGET_FILE:kspin-rl> train --env pendulum --algo ppo --steps 12288 --seeds 2 --threads 2
-            --config ${pendulum_ppo} --json)
+            --config ${pendulum_ppo} --out ${CMAKE_CURRENT_BINARY_DIR}/pendulum-ppo --json)
+  add_test(NAME "rl-cli: a fresh directory for the Pendulum run"
+           COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_CURRENT_BINARY_DIR}/pendulum-ppo)
+  set_tests_properties("rl-cli: a fresh directory for the Pendulum run" PROPERTIES FIXTURES_SETUP rl_pendulum_fresh)
+  set_tests_properties("rl-cli: kspin-rl train ppo on Pendulum prints the summary as JSON" PROPERTIES
+    FIXTURES_REQUIRED rl_pendulum_fresh FIXTURES_SETUP rl_pendulum_run LABELS learning)
+  # The plot of that run (scripts/plot_returns.sh, gnuplot), as the paper's Fig. 2 is drawn.
+  find_program(KSPIN_GNUPLOT gnuplot)
+  if(KSPIN_GNUPLOT)
+    add_test(NAME "rl-cli: scripts/plot_returns.sh renders the run as a PNG"
+      COMMAND ${CMAKE_COMMAND} -DSCRIPT=${PROJECT_SOURCE_DIR}/scripts/plot_returns.sh
+              -DRUN=${CMAKE_CURRENT_BINARY_DIR}/pendulum-ppo -DPNG=${CMAKE_CURRENT_BINARY_DIR}/pendulum-ppo.png
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/plot_check.cmake)
+    set_tests_properties("rl-cli: scripts/plot_returns.sh renders the run as a PNG" PROPERTIES
+      FIXTURES_REQUIRED rl_pendulum_run LABELS learning)
+  else()
+    message(STATUS "kspin: gnuplot not found (Debian: gnuplot-nox): the plot test is left out")
+  endif()
   # --out: the second run finds the seed finished and reports it
   set(rl_out ${CMAKE_CURRENT_BINARY_DIR}/kspin_rl_train_out)
   file(REMOVE_RECURSE ${rl_out})

@@ -103,6 +103,15 @@ struct MethodSettings {
     solve.validate();
     training.validate();
   }
+
+  // SLSQP's time limit per channel (0 = none); without NLopt, "slsqp needs kspin built with NLopt".
+  void set_slsqp_max_seconds([[maybe_unused]] double seconds) {
+#if KSPIN_MIMO_HAS_SLSQP
+    slsqp.max_seconds = seconds;
+#else
+    detail::fail("--slsqp-max-seconds", slsqp_unavailable);
+#endif
+  }
 };
 
 struct MethodStats {

@@ -1,0 +1,16 @@
+# Renders the curve of a finished `kspin-rl train --out RUN` with scripts/plot_returns.sh into PNG
+# and checks that it is a real PNG (its 8-byte signature) with more in it than an empty canvas.
+file(REMOVE "${PNG}")
+execute_process(COMMAND bash "${SCRIPT}" "${PNG}" "${RUN}=PPO" RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT code EQUAL 0)
+  message(FATAL_ERROR "plot_returns.sh exited with ${code}:\n${out}${err}")
+endif()
+file(READ "${PNG}" signature LIMIT 8 HEX)
+if(NOT signature STREQUAL "89504e470d0a1a0a")
+  message(FATAL_ERROR "${PNG} is not a PNG (first bytes ${signature})")
+endif()
+file(SIZE "${PNG}" size)
+if(size LESS 20000)
+  message(FATAL_ERROR "${PNG} has only ${size} bytes: an empty plot?")
+endif()
+message("${PNG}: ${size} bytes")
