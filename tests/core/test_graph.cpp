@@ -28,13 +28,13 @@ TEST_CASE("bad graphs throw std::invalid_argument naming the edge", "[graph][err
 TEST_CASE("spectral_radius_estimate reports its iterations and convergence", "[graph]") {
   const SparseTransfer<double> path(symmetric_adjacency(4, {{0, 1, 1.0}, {1, 2, 1.0}, {2, 3, 1.0}}));
   const auto estimate = spectral_radius_estimate(path);
-  CHECK(estimate.converged);
+  CHECK(estimate.status == Status::converged);
   CHECK(estimate.iterations > 1);
   CHECK(estimate.value == Approx((1.0 + std::sqrt(5.0)) / 2.0).epsilon(1e-8));
   PowerIterationParameters short_run;
   short_run.max_iterations = 2;
   const auto cut_short = spectral_radius_estimate(path, short_run);
-  CHECK_FALSE(cut_short.converged);
+  CHECK(cut_short.status == Status::iteration_limit);
   CHECK(cut_short.iterations == 2);
   CHECK(cut_short.value <= estimate.value + 1e-12);  // a lower bound for a symmetric operator
   CHECK(spectral_radius(SparseTransfer<double>(symmetric_adjacency(3, {{0, 1, 0.0}}))) == 0.0);

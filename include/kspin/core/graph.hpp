@@ -3,6 +3,7 @@
 #pragma once
 
 #include "kspin/core/error.hpp"
+#include "kspin/core/status.hpp"
 #include "kspin/core/transfer.hpp"
 #include "kspin/core/types.hpp"
 
@@ -76,7 +77,9 @@ struct PowerIterationParameters {
 template <class Real> struct SpectralRadiusEstimate {
   Real value = 0;         // |T v| for the last unit iterate v: a lower bound on rho for symmetric T
   int iterations = 0;     // matrix-vector products used
-  bool converged = false; // successive estimates agreed to relative_tolerance before max_iterations
+  // converged: successive estimates agreed to relative_tolerance (or T v = 0);
+  // iteration_limit: max_iterations products without that agreement.
+  Status status = Status::iteration_limit;
 };
 
 // Spectral radius rho(T) = max |lambda| of a symmetric operator by power iteration:
@@ -108,7 +111,7 @@ SpectralRadiusEstimate<RealOf<typename Op::Scalar>> spectral_radius_estimate(con
     const Real norm = w.norm();
     if (norm == Real(0)) {  // T v = 0: v is in the null space, and a zero operator has rho = 0
       result.value = 0;
-      result.converged = true;
+      result.status = Status::converged;
       return result;
     }
     const Real previous = result.value;
@@ -116,7 +119,7 @@ SpectralRadiusEstimate<RealOf<typename Op::Scalar>> spectral_radius_estimate(con
     v = w / norm;
     if (iteration > 0 &&
         std::abs(result.value - previous) <= static_cast<Real>(parameters.relative_tolerance) * result.value) {
-      result.converged = true;
+      result.status = Status::converged;
       break;
     }
   }

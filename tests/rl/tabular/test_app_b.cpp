@@ -62,7 +62,7 @@ TEST_CASE("App. B.1 (a): without H the fixed point depends on V0 - stay iff V0(1
   for (double v0 : sweep) {
     const TabularResult r = solve(mdp, v0, vi(1.0, HTermMode::none));
     INFO("V0(1) = " << v0);
-    REQUIRE(r.converged);
+    REQUIRE(r.status == Status::converged);
     if (v0 >= 1.0) {
       CHECK(r.policy[1] == stay);
       CHECK(r.values[1] == v0);  // every V(1) >= b is a fixed point of V(1) = max{V(1), b}
@@ -80,7 +80,7 @@ TEST_CASE("App. B.1 (a): with the paper's H(1) = -sum b the policy goes to 0 fro
   for (double v0 : sweep) {
     const TabularResult r = solve(mdp, v0, vi(1.0, HTermMode::paper_divergent));
     INFO("V0(1) = " << v0);
-    REQUIRE(r.converged);
+    REQUIRE(r.status == Status::converged);
     CHECK(r.policy[1] == go);
     CHECK(r.values[1] == 1.0);
   }
@@ -100,7 +100,7 @@ TEST_CASE("App. B.1 (a) fails for Eq. 4-6's H-term when V0(1) > (1 + lambda) b",
   for (double v0 : sweep) {
     const TabularResult r = solve(mdp, v0, vi(1.0, HTermMode::segment_return));
     INFO("V0(1) = " << v0);
-    REQUIRE(r.converged);
+    REQUIRE(r.status == Status::converged);
     CHECK(r.policy[1] == (v0 < 1.125 ? go : stay));
     CHECK(policy_terminates(mdp, r.policy, 1) == (v0 < 1.125));
   }
@@ -118,14 +118,14 @@ TEST_CASE("App. B.2 (a) fails: for gamma < 1 Bellman's equation has one fixed po
   for (double v0 : sweep) {
     INFO("V0(1) = " << v0);
     const TabularResult plain = solve(mdp, v0, vi(0.9, HTermMode::none));
-    REQUIRE(plain.converged);
+    REQUIRE(plain.status == Status::converged);
     CHECK(plain.values[1] == Approx(2.0).epsilon(1e-10));
     CHECK(plain.policy[1] == stay);
     const TabularResult segment = solve(mdp, v0, vi(0.9, HTermMode::segment_return));
-    REQUIRE(segment.converged);
+    REQUIRE(segment.status == Status::converged);
     CHECK(segment.policy[1] == stay);
     const TabularResult paper = solve(mdp, v0, vi(0.9, HTermMode::paper_divergent));
-    REQUIRE(paper.converged);
+    REQUIRE(paper.status == Status::converged);
     CHECK(paper.policy[1] == go);  // App. B.2 (a)'s conclusion, with H(1) = -infinity
   }
   // The paper's "if V0(1) >= b the agent stays; otherwise it drives to 0" holds for the first sweep only.
@@ -141,7 +141,7 @@ TEST_CASE("App. B.1 (b): without H demands stay minimal from V0(1) > 1 and a = 1
     INFO("V0(1) = " << v0);
     const TabularResult r = solve(mdp, v0, vi(1.0, HTermMode::none, 5000));
     if (v0 <= 1.0) {
-      REQUIRE(r.converged);
+      REQUIRE(r.status == Status::converged);
       CHECK(mdp.action_values[static_cast<std::size_t>(r.policy[1])] == 1.0);
       CHECK(r.values[1] == Approx(1.0).epsilon(1e-12));
     } else {
@@ -158,7 +158,7 @@ TEST_CASE("App. B.1 (b): with either H-term the demand becomes a = 1 from every 
     INFO("V0(1) = " << v0);
     for (HTermMode mode : {HTermMode::paper_divergent, HTermMode::segment_return}) {
       const TabularResult r = solve(mdp, v0, vi(1.0, mode, 200000));
-      REQUIRE(r.converged);
+      REQUIRE(r.status == Status::converged);
       CHECK(mdp.action_values[static_cast<std::size_t>(r.policy[1])] == 1.0);
     }
   }
@@ -179,7 +179,7 @@ TEST_CASE("App. B.2 (b): from V0(1) = c > 1 the demand is a -> 0 for k <= -ceil(
   const double c = 5.0, gamma = 0.9;
   const double log_gamma_c = std::log(c) / std::log(gamma);
   const TabularResult r = solve(mdp, c, vi(gamma, HTermMode::none, 1000));
-  REQUIRE(r.converged);
+  REQUIRE(r.status == Status::converged);
   REQUIRE(r.policy_change_iterations.size() == 2);
   CHECK(r.policy_change_iterations[1] == static_cast<Index>(-std::ceil(log_gamma_c)) + 1);
   CHECK(r.policy_change_iterations[1] != static_cast<Index>(-std::floor(log_gamma_c)) + 1);
@@ -213,7 +213,7 @@ TEST_CASE("App. B.1 (c): without H continue inside radius (1 - alpha) c and stop
   const OptimalStoppingGrid grid = stopping_grid(1.9);  // points 1.9, 0.95, 0.475, ...
   const FiniteMdp mdp = optimal_stopping_mdp(parameters, grid);
   const TabularResult r = solve(mdp, 0.0, vi(1.0, HTermMode::none));
-  REQUIRE(r.converged);
+  REQUIRE(r.status == Status::converged);
   for (Index ray = 0; ray < grid.directions; ++ray) {
     for (Index point = 0; point < grid.depth; ++point) {
       const double norm = grid.radius * std::pow(parameters.alpha, static_cast<double>(point));
@@ -229,7 +229,7 @@ TEST_CASE("App. B.1 (c): without H continue inside radius (1 - alpha) c and stop
   // Bellman's equation has more fixed points: V0 = 2 at every live state (the never-reached limit
   // point keeps it) moves the continuation region out to |x| < (1 - alpha)(c + 2) = 1.5
   const TabularResult shifted = solve(mdp, 2.0, vi(1.0, HTermMode::none));
-  REQUIRE(shifted.converged);
+  REQUIRE(shifted.status == Status::converged);
   CHECK(shifted.policy[static_cast<std::size_t>(optimal_stopping_state(grid, 1, 1))] ==
         OptimalStoppingParameters::continue_action);  // |x| = 0.95
   CHECK(shifted.policy[static_cast<std::size_t>(optimal_stopping_state(grid, 1, 0))] ==
@@ -245,12 +245,12 @@ TEST_CASE("App. B.1 (c): the paper's H makes every point jump to 0 but Eq. 4-6's
   for (double v0 : {0.0, 2.0, 10.0}) {
     INFO("V0 = " << v0);
     const TabularResult paper = solve(mdp, v0, vi(1.0, HTermMode::paper_divergent));
-    REQUIRE(paper.converged);
+    REQUIRE(paper.status == Status::converged);
     for (Index s = 1; s < mdp.state_count; ++s) CHECK(paper.policy[static_cast<std::size_t>(s)] == OptimalStoppingParameters::stop_action);
     // Continuing inside the disk has the higher K-step segment return (-|x| (1 - alpha^K) / (1 - alpha)
     // > -c), so the segment-return H-term keeps the non-terminating policy there.
     const TabularResult segment = solve(mdp, v0, vi(1.0, HTermMode::segment_return));
-    REQUIRE(segment.converged);
+    REQUIRE(segment.status == Status::converged);
     CHECK_FALSE(policy_terminates(mdp, segment.policy, optimal_stopping_state(grid, 1, 2)));
   }
 }
@@ -262,7 +262,7 @@ TEST_CASE("App. B.2 (c) fails: for gamma < 1 the continuation radius is (1 - gam
   const OptimalStoppingGrid grid = stopping_grid(2.08);  // points 2.08, 1.04, 0.52, ...
   const FiniteMdp mdp = optimal_stopping_mdp(parameters, grid, 0.9);
   const TabularResult r = solve(mdp, 0.0, vi(0.9, HTermMode::none));
-  REQUIRE(r.converged);
+  REQUIRE(r.status == Status::converged);
   CHECK(r.policy[static_cast<std::size_t>(optimal_stopping_state(grid, 1, 2))] == OptimalStoppingParameters::continue_action);
   CHECK(r.policy[static_cast<std::size_t>(optimal_stopping_state(grid, 1, 1))] == OptimalStoppingParameters::stop_action);
   // and the fixed point is unique: V0 = 2 gives the same policy

@@ -24,6 +24,7 @@
 #pragma once
 
 #include "kspin/core/hamiltonian.hpp"
+#include "kspin/core/status.hpp"
 #include "kspin/core/tensor.hpp"
 #include "kspin/rl/common.hpp"
 #include "kspin/rl/random.hpp"
@@ -72,7 +73,9 @@ struct TabularResult {
   Vector<double> values;            // V per state (0 at terminal states)
   std::vector<Index> policy;        // the actor's action per state (-1 at terminal states)
   Index iterations = 0;             // sweeps done
-  bool converged = false;
+  // converged: a sweep changed no action and no value by more than the tolerance;
+  // iteration_limit: max_iterations sweeps without that.
+  Status status = Status::iteration_limit;
   std::vector<Index> policy_change_iterations;  // sweeps at which the policy changed (the first policy: 0)
 };
 
@@ -268,7 +271,7 @@ inline TabularResult value_iteration(const FiniteMdp& mdp, const Vector<double>&
     result.iterations = iteration;
     detail::require(result.values.allFinite(), where, "the values diverged (NaN or Inf)");
     if (!policy_changed && change <= parameters.tolerance) {
-      result.converged = true;
+      result.status = Status::converged;
       break;
     }
   }
