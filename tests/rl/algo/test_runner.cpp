@@ -33,6 +33,15 @@ PpoParameters tiny_ppo() {
   return p;
 }
 
+// tiny_ppo with the H-term on short segments, so that the runs below also checkpoint D2.
+PpoParameters tiny_ppo_with_h() {
+  PpoParameters p = tiny_ppo();
+  p.use_h_term = true;
+  p.segments.segment_length = 4;
+  p.h_term.segments = 2;
+  return p;
+}
+
 RunParameters tiny_run() {
   RunParameters run;
   run.steps = 400;  // 10 iterations of 40 steps
@@ -131,10 +140,7 @@ TEST_CASE("the runner trains every seed, evaluates on schedule and writes its fi
 
 TEST_CASE("a hook's on_step stops the run, and running again resumes it exactly", "[rl][runner][checkpoint]") {
   testing::TemporaryDirectory straight_dir("runner_hook_straight"), stopped_dir("runner_hook_stopped");
-  PpoParameters p = tiny_ppo();
-  p.use_h_term = true;
-  p.segments.segment_length = 4;
-  p.h_term.segments = 2;
+  const PpoParameters p = tiny_ppo_with_h();
   const RunParameters run = tiny_run();
   const auto make = [&](std::uint64_t seed) { return make_ppo_trainer(Env{}, p, seed); };
   const std::string config = format_config(p);
@@ -180,10 +186,7 @@ TEST_CASE("a hook's on_step stops the run, and running again resumes it exactly"
 // and checks that the logs are byte-identical to an uninterrupted run's.
 TEST_CASE("a SIGKILLed run resumes and ends exactly as the uninterrupted one", "[rl][runner][checkpoint]") {
   testing::TemporaryDirectory straight_dir("runner_straight"), killed_dir("runner_killed");
-  PpoParameters p = tiny_ppo();
-  p.use_h_term = true;
-  p.segments.segment_length = 4;
-  p.h_term.segments = 2;
+  const PpoParameters p = tiny_ppo_with_h();
   const RunParameters run = tiny_run();
   const auto make = [&](std::uint64_t seed) { return make_ppo_trainer(Env{}, p, seed); };
   const std::string config = format_config(p);
