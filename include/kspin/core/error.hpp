@@ -55,6 +55,20 @@ template <class... Parts> void require(bool ok, std::string_view where, const Pa
   }
 }
 
+// The one way a parameters struct validates a nested one: nested.validate() is the single source
+// of truth for its fields, and its std::invalid_argument is rethrown with the field path, e.g.
+//     "kspin: DdpgParameters: h_term: HTermParameters: lambda must be finite and > 0".
+// Every family's parameter structs use it for their nested structs.
+template <class Nested> void validate_nested(const Nested& nested, std::string_view where, std::string_view field) {
+  try {
+    nested.validate();
+  } catch (const std::invalid_argument& error) {
+    std::string_view message = error.what();
+    if (message.starts_with("kspin: ")) message.remove_prefix(7);
+    fail(where, field, ": ", message);
+  }
+}
+
 // Throws when any coefficient of `values` is NaN or +-Inf; `name` is the parameter's name.
 template <class Derived>
 void require_finite(const Eigen::DenseBase<Derived>& values, std::string_view where,

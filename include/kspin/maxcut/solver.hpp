@@ -88,8 +88,8 @@ struct MaxCutSolverParameters {
 
   void validate() const {
     constexpr const char* where = "MaxCutSolverParameters";
-    relaxation.validate();
-    breakout.validate();
+    detail::validate_nested(relaxation, where, "relaxation");
+    detail::validate_nested(breakout, where, "breakout");
     detail::require(!std::isnan(time_limit_s) && time_limit_s > 0, where, "time_limit_s must be > 0");
     detail::require(move_limit >= 0, where, "move_limit must be >= 0");
     detail::require(trial_limit >= 0, where, "trial_limit must be >= 0");

@@ -35,7 +35,7 @@ struct KSpinSolveParameters {
     detail::require(std::isfinite(learning_rate) && learning_rate > 0.0, where, "learning_rate must be finite and > 0");
     detail::require(beta1 >= 0.0 && beta1 < 1.0, where, "beta1 must lie in [0, 1)");
     detail::require(check_every >= 1, where, "check_every must be >= 1");
-    wmmse.validate();
+    detail::validate_nested(wmmse, where, "wmmse");
   }
 };
 
@@ -74,6 +74,7 @@ struct BestReplica {
   Index best_iteration = 0;
   Vector<double> start_rates{};
   Vector<double> final_rates{};
+  Vector<double> check_rates{};  // scratch of the checks between start and end (no allocation per check)
 
   // The sum-rate of every replica of `parameters` into `rates`; the best one kept.
   void consider(const ComplexMatrix& parameters, Index iteration, Vector<double>& rates) {
@@ -96,8 +97,7 @@ struct BestReplica {
     if (step.iteration == last_iteration) {
       consider(step.x, step.iteration, final_rates);
     } else if (step.iteration % check_every == 0) {
-      Vector<double> rates;
-      consider(step.x, step.iteration, rates);
+      consider(step.x, step.iteration, check_rates);
     }
   }
 };

@@ -69,7 +69,7 @@ struct LearnedBeamformer {
     constexpr const char* where = "LearnedBeamformer";
     detail::require(antennas >= 1, where, "antennas must be >= 1, got ", antennas);
     detail::require(users >= 1, where, "users must be >= 1, got ", users);
-    budget.validate();
+    detail::validate_nested(budget, where, "budget");
     detail::require(log_mu_scale.size() >= 1 && log_mu_scale.size() <= 1000, where,
                     "steps (K) must lie in [1, 1000], got ", log_mu_scale.size());
     detail::require(extrapolation.size() == log_mu_scale.size(), where, "extrapolation must have K = ",

@@ -96,12 +96,13 @@ struct MethodSettings {
   std::optional<std::string> save_model;  // kspin_learned: save after training
 
   void validate() const {
-    wmmse.validate();
+    constexpr const char* where = "MethodSettings";
+    detail::validate_nested(wmmse, where, "wmmse");
 #if KSPIN_MIMO_HAS_SLSQP
-    slsqp.validate();
+    detail::validate_nested(slsqp, where, "slsqp");
 #endif
-    solve.validate();
-    training.validate();
+    detail::validate_nested(solve, where, "solve");
+    detail::validate_nested(training, where, "training");
   }
 
   // SLSQP's time limit per channel (0 = none); without NLopt, "slsqp needs kspin built with NLopt".

@@ -4,8 +4,6 @@
 #include "kspin/core/error.hpp"
 #include "kspin/core/types.hpp"
 
-#include <stdexcept>
-#include <string_view>
 #include <type_traits>
 
 namespace kspin::rl {
@@ -18,20 +16,9 @@ template <class S> using OutMatrix = Eigen::Ref<Matrix<std::type_identity_t<S>>>
 template <class S> using InVector = Eigen::Ref<const Vector<std::type_identity_t<S>>>;
 template <class S> using OutVector = Eigen::Ref<Vector<std::type_identity_t<S>>>;
 namespace detail {
-// kspin::rl::detail extends kspin::detail: `detail::require(...)` inside kspin::rl finds core's.
+// kspin::rl::detail extends kspin::detail: `detail::require(...)` (and validate_nested) inside
+// kspin::rl finds core's.
 using namespace ::kspin::detail;
 
-// The one way a parameters struct validates a nested one: nested.validate() is the single source
-// of truth for its fields, and its std::invalid_argument is rethrown with the field path, e.g.
-//     "kspin: DdpgParameters: h_term: HTermParameters: lambda must be finite and > 0".
-template <class Nested> void validate_nested(const Nested& nested, std::string_view where, std::string_view field) {
-  try {
-    nested.validate();
-  } catch (const std::invalid_argument& error) {
-    std::string_view message = error.what();
-    if (message.starts_with("kspin: ")) message.remove_prefix(7);
-    fail(where, field, ": ", message);
-  }
-}
 }  // namespace detail
 }  // namespace kspin::rl
