@@ -55,6 +55,7 @@ add_subdirectory(core)
 add_subdirectory(maxcut)
 add_subdirectory(mimo)
 add_subdirectory(rl)
+add_subdirectory(tnco)
 
 # Packaging (configures and builds a consumer project each, so the optimized build runs them):
 # install this build into a scratch prefix and build a project that finds it with
