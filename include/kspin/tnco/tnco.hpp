@@ -6,3 +6,6 @@
 #include "kspin/tnco/scaled_number.hpp"
 #include "kspin/tnco/path.hpp"
 #include "kspin/tnco/cost.hpp"
+#include "kspin/tnco/search.hpp"
+#include "kspin/tnco/greedy.hpp"
+#include "kspin/tnco/optimal.hpp"

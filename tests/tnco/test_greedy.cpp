@@ -1,0 +1,166 @@
+// Tests for kspin/tnco/greedy.hpp and optimal.hpp: valid paths, the exact optimum against brute
+// force, determinism, and trains far beyond double's range.
+#include "support/helpers.hpp"
+#include "tnco/support.hpp"
+
+#include "kspin/tnco/greedy.hpp"
+#include "kspin/tnco/optimal.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <functional>
+
+using namespace kspin;
+using namespace kspin::tnco;
+
+namespace {
+// The smallest F over every complete pairwise path (outer products included), by enumeration.
+ScaledNumber brute_force_minimum(const Network& network) {
+  ScaledNumber best = ScaledNumber::power_of_two(100000);
+  SsaPath path;
+  std::vector<Index> alive;
+  for (Index i = 0; i < network.tensor_count(); ++i) alive.push_back(i);
+  std::function<void()> recurse = [&]() {
+    if (alive.size() == 1) {
+      best = std::min(best, contraction_cost(network, path).flops);
+      return;
+    }
+    for (std::size_t x = 0; x < alive.size(); ++x)
+      for (std::size_t y = x + 1; y < alive.size(); ++y) {
+        const std::vector<Index> saved = alive;
+        path.steps.push_back({alive[x], alive[y]});
+        alive.erase(alive.begin() + static_cast<std::ptrdiff_t>(y));
+        alive.erase(alive.begin() + static_cast<std::ptrdiff_t>(x));
+        alive.push_back(network.tensor_count() + static_cast<Index>(path.steps.size()) - 1);
+        recurse();
+        path.steps.pop_back();
+        alive = saved;
+      }
+  };
+  recurse();
+  return best;
+}
+
+Network train(Index cores) {  // open chain, bond 2, one open physical leg of 2 per core
+  Network network;
+  network.tensors.resize(static_cast<std::size_t>(cores));
+  for (Index c = 0; c < cores; ++c) {
+    network.tensors[static_cast<std::size_t>(c)].push_back(network.index_count());
+    network.output.push_back(network.index_count());
+    network.dimensions.push_back(2);
+    if (c + 1 < cores) {
+      network.tensors[static_cast<std::size_t>(c)].push_back(network.index_count());
+      network.tensors[static_cast<std::size_t>(c + 1)].push_back(network.index_count());
+      network.dimensions.push_back(2);
+    }
+  }
+  return network;
+}
+}  // namespace
+
+TEST_CASE("the optimal path equals the brute-force minimum on random networks", "[tnco][optimal]") {
+  Rng rng(5);
+  for (int trial = 0; trial < 25; ++trial) {
+    const Index tensors = 3 + static_cast<Index>(uniform_index(rng, 4));  // 3..6
+    const Network network = test::random_network(rng, tensors, static_cast<Index>(uniform_index(rng, 4)), 5,
+                                                 static_cast<Index>(uniform_index(rng, 3)));
+    const SsaPath optimal = optimal_path(network);
+    REQUIRE_NOTHROW(validate_ssa_path(network.tensor_count(), optimal));
+    const ScaledNumber minimum = brute_force_minimum(network);
+    CHECK(contraction_cost(network, optimal).flops.to_double() == Approx(minimum.to_double()).epsilon(1e-12));
+    // Greedy is valid and never below the optimum.
+    const SsaPath greedy = greedy_path(network);
+    CHECK(contraction_cost(network, greedy).flops >= minimum);
+    // The width objective: no path has a smaller largest intermediate than its optimum.
+    const ContractionCost narrow = contraction_cost(network, optimal_path(network, Objective::width));
+    CHECK(narrow.log2_width <= contraction_cost(network, greedy).log2_width + 1e-12);
+    CHECK(narrow.log2_width <= contraction_cost(network, optimal).log2_width + 1e-12);
+  }
+}
+
+TEST_CASE("greedy follows opt_einsum's rule on a worked example", "[tnco][greedy]") {
+  // A(a b) B(b c) C(c d), dims 2, 3, 4, 5, output a d. Scores size(result) - size(A) - size(B):
+  // (A B): 8 - 6 - 12 = -10; (B C): 15 - 12 - 20 = -17, the smaller, so (B C) goes first.
+  Network network;
+  network.tensors = {{0, 1}, {1, 2}, {2, 3}};
+  network.dimensions = {2, 3, 4, 5};
+  network.output = {0, 3};
+  const SsaPath path = greedy_path(network);
+  REQUIRE(path.steps.size() == 2);
+  CHECK(path.steps[0] == PathStep{1, 2});
+  CHECK(path.steps[1] == PathStep{0, 3});
+  // costmod 0 scores by the result alone: (A B) -> 8 beats (B C) -> 15.
+  GreedyParameters by_result;
+  by_result.costmod = 0;
+  CHECK(greedy_path(network, by_result).steps[0] == PathStep{0, 1});
+}
+
+TEST_CASE("disconnected networks are joined by outer products at the end", "[tnco][greedy]") {
+  Network network;
+  network.tensors = {{0}, {0, 1}, {2}, {2}, {3}};
+  network.dimensions = {2, 3, 4, 5};
+  network.output = {1, 3};
+  const SsaPath path = greedy_path(network);
+  REQUIRE_NOTHROW(validate_ssa_path(5, path));
+  CHECK(contraction_cost(network, path).flops.to_double() ==
+        Approx(contraction_cost(network, optimal_path(network)).flops.to_double()).epsilon(0.5));
+}
+
+TEST_CASE("greedy reaches the train's optimum far past double's range", "[tnco][greedy]") {
+  for (const Index cores : {Index{100}, Index{5000}}) {
+    const Network network = train(cores);
+    const ContractionCost cost = contraction_cost(network, greedy_path(network));
+    // The last step makes the 2^N output from two halves that share one bond: F >= 2^(N+1).
+    CHECK(cost.log10_flops() >= static_cast<double>(cores + 1) * std::log10(2.0) - 1e-12);
+    CHECK(cost.log10_flops() <= static_cast<double>(cores + 1) * std::log10(2.0) + 1e-3);
+    CHECK(cost.log2_width == Approx(static_cast<double>(cores)));
+  }
+  // The DP agrees on a small train.
+  const Network small = train(8);
+  CHECK(contraction_cost(small, greedy_path(small)).flops.to_double() ==
+        contraction_cost(small, optimal_path(small)).flops.to_double());
+}
+
+TEST_CASE("random greedy is seeded, never worse than greedy, and the same on 1 or 2 threads", "[tnco][greedy]") {
+  Rng rng(9);
+  const Network network = test::random_network(rng, 40, 40, 3);
+  SearchBudget budget;
+  budget.trial_limit = 24;
+  budget.time_limit_s = 1e9;
+  budget.seed = 17;
+  const SearchResult one = random_greedy(network, {}, budget);
+  budget.threads = 2;
+  const SearchResult two = random_greedy(network, {}, budget);
+  CHECK(one.path.steps == two.path.steps);
+  CHECK(one.best_trial == two.best_trial);
+  CHECK(one.trials == 24);
+  CHECK(one.status == Status::iteration_limit);
+  CHECK(one.cost.flops <= contraction_cost(network, greedy_path(network)).flops);
+  budget.seed = 18;
+  CHECK(random_greedy(network, {}, budget).trials == 24);
+
+  struct StopAtFirst {
+    int calls = 0;
+    bool on_step(const SearchImprovement&) { return ++calls >= 1; }
+  } stopper;
+  const SearchResult stopped = random_greedy(network, {}, budget, stopper);
+  CHECK(stopped.status == Status::stopped_by_callback);
+  CHECK(stopper.calls == 1);
+}
+
+TEST_CASE("optimizer parameters are validated", "[tnco][greedy]") {
+  Network network;
+  network.tensors = {{0}, {0}};
+  network.dimensions = {2};
+  GreedyParameters bad;
+  bad.temperature = -1;
+  REQUIRE_INVALID(greedy_path(network, bad), "GreedyParameters: temperature must be finite and >= 0");
+  RandomGreedyParameters range;
+  range.costmod_max = 0.01;
+  REQUIRE_INVALID(random_greedy(network, range, SearchBudget{}), "costmod_max must be finite and >= costmod_min");
+  SearchBudget unbounded;
+  unbounded.time_limit_s = std::numeric_limits<double>::infinity();
+  REQUIRE_INVALID(random_greedy(network, {}, unbounded), "trial_limit or a finite time_limit_s must bound the search");
+  Rng rng(1);
+  REQUIRE_INVALID(optimal_path(test::random_network(rng, 30, 0, 2)), "at most 16 tensors; this one has 30");
+}
