@@ -5,6 +5,7 @@ kspin_test_executable(kspin_core_tests PREFIX core BATCH 7 SOURCES
   test_graph.cpp
   test_tensor.cpp
   test_local_terms.cpp
+  test_entropy.cpp
   test_hamiltonian.cpp
   test_domains.cpp
   test_flips.cpp

@@ -6,21 +6,6 @@
 using namespace kspin;
 using namespace kspin::maxcut;
 
-TEST_CASE("the entropy annealing term has the gradient T atanh(x)", "[maxcut][replica]") {
-  auto temperature = std::make_shared<double>(0.7);
-  const EntropyAnnealingTerm term(temperature);
-  Rng rng(3);
-  const Vector<double> x = testing::random_vector<double>(6, rng, -0.9, 0.9);
-  Vector<double> gradient = Vector<double>::Zero(6);
-  term.add_gradient(x, 1.0, gradient);
-  const Vector<double> numeric =
-      central_difference_gradient([&](const Vector<double>& y) { return term.energy(y); }, x, 1e-6);
-  CHECK((gradient - numeric).norm() < 1e-6);
-  // -T S at x = 0 is -T n ln 2; at x = +-1 the entropy vanishes.
-  CHECK(term.energy(Vector<double>::Zero(6)) == Approx(-0.7 * 6 * std::log(2.0)));
-  CHECK(term.energy(Vector<double>::Ones(6)) == Approx(0.0).margin(1e-12));
-}
-
 TEST_CASE("a trial rounds K replicas and repeats exactly with the same seed", "[maxcut][replica]") {
   const Graph graph = testing::random_graph(30, 0.2, 2, testing::Weights::unit);
   ReplicaRelaxationParameters p;

@@ -89,9 +89,9 @@ TEST_CASE("greedy follows opt_einsum's rule on a worked example", "[tnco][greedy
   REQUIRE(path.steps.size() == 2);
   CHECK(path.steps[0] == PathStep{1, 2});
   CHECK(path.steps[1] == PathStep{0, 3});
-  // costmod 0 scores by the result alone: (A B) -> 8 beats (B C) -> 15.
+  // A small costmod scores mostly by the result: (A B) -> 8 beats (B C) -> 15.
   GreedyParameters by_result;
-  by_result.costmod = 0;
+  by_result.costmod = 0.1;
   CHECK(greedy_path(network, by_result).steps[0] == PathStep{0, 1});
 }
 

@@ -18,3 +18,4 @@
 #include "kspin/core/optimize.hpp"
 #include "kspin/core/finite_difference.hpp"
 #include "kspin/core/random.hpp"
+#include "kspin/core/entropy.hpp"

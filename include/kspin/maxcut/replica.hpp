@@ -4,6 +4,7 @@
 #pragma once
 
 #include "kspin/core/domains.hpp"
+#include "kspin/core/entropy.hpp"
 #include "kspin/core/hamiltonian.hpp"
 #include "kspin/core/local_terms.hpp"
 #include "kspin/core/optimize.hpp"
@@ -60,37 +61,6 @@ struct ReplicaRelaxationParameters {
     detail::require(!(final_temperature == 0 && initial_temperature > 0), where,
                     "final_temperature must be > 0 when initial_temperature is (the schedule is geometric)");
   }
-};
-
-// -T sum_i S((1 + x_i) / 2), S(p) = -p ln p - (1-p) ln(1-p); d/dx_i = T atanh(x_i). T is read
-// through a pointer, so the schedule can change it between optimizer steps. This shared mutable
-// state is intended: copies of the term (the one inside the Hamiltonian) all read the same T, and
-// reading it from several threads is safe only while nobody writes it.
-class EntropyAnnealingTerm {
- public:
-  using Scalar = double;
-  explicit EntropyAnnealingTerm(std::shared_ptr<const double> temperature) : temperature_(std::move(temperature)) {}
-
-  double energy(ConstVectorRef<double> x) const {
-    const double t = *temperature_;
-    if (t == 0) return 0;
-    double negative_entropy = 0;
-    for (Index i = 0; i < x.size(); ++i) {
-      const double p = std::clamp(0.5 * (1 + x[i]), 0.0, 1.0);
-      negative_entropy += xlogx(p) + xlogx(1 - p);
-    }
-    return t * negative_entropy;
-  }
-  void add_gradient(ConstVectorRef<double> x, double weight, VectorRef<double> g) const {
-    const double t = *temperature_;
-    if (t == 0) return;
-    constexpr double edge = 1 - 1e-15;
-    for (Index i = 0; i < x.size(); ++i) g[i] += weight * t * std::atanh(std::clamp(x[i], -edge, edge));
-  }
-
- private:
-  static double xlogx(double p) { return p > 0 ? p * std::log(p) : 0.0; }
-  std::shared_ptr<const double> temperature_;
 };
 
 namespace detail {

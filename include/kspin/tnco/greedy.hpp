@@ -1,8 +1,10 @@
 // kspin/tnco/greedy.hpp - the greedy contraction order (opt_einsum's rule) and its randomized
 // form (cotengra's random-greedy): at each step contract the pair of connected tensors with the
 // smallest score
-//     score(a, b) = size(a b) - costmod * (size(a) + size(b))
-// where a b is the result. costmod = 1 and no noise is opt_einsum's "memory removed" rule. With a
+//     score(a, b) = size(a b) / costmod - costmod * (size(a) + size(b))
+// where a b is the result (cotengra's form). costmod = 1 and no noise is opt_einsum's "memory
+// removed" rule; ties go to the pair of lowest SSA ids (opt_einsum breaks them in its own order,
+// so the two can differ where many pairs tie, as on networks whose dimensions are all 2). With a
 // temperature T > 0 the pair minimizes sign(score) ln(1 + |score|) - T * g with g a fresh Gumbel
 // variate per candidate: a Boltzmann choice among the good pairs, as cotengra does (its key is
 // sign(score) ln|score|; the ln(1 + .) here keeps the key monotone in the score). Sizes are
@@ -27,12 +29,12 @@
 namespace kspin::tnco {
 
 struct GreedyParameters {
-  double costmod = 1.0;      // weight of the inputs' sizes in the score; 1 = opt_einsum (>= 0, finite)
+  double costmod = 1.0;      // the score's costmod; 1 = opt_einsum (finite, > 0)
   double temperature = 0.0;  // Gumbel noise scale on the score's signed log; 0 = deterministic (>= 0)
 
   void validate() const {
     constexpr const char* where = "GreedyParameters";
-    detail::require(std::isfinite(costmod) && costmod >= 0, where, "costmod must be finite and >= 0");
+    detail::require(std::isfinite(costmod) && costmod > 0, where, "costmod must be finite and > 0");
     detail::require(std::isfinite(temperature) && temperature >= 0, where, "temperature must be finite and >= 0");
   }
 };
@@ -44,11 +46,11 @@ namespace detail {
 inline double greedy_key(double log2_result, double log2_a, double log2_b, double costmod) {
   const double top = std::max(log2_result, std::max(log2_a, log2_b));
   if (top < 1000) {
-    const double score = std::exp2(log2_result) - costmod * (std::exp2(log2_a) + std::exp2(log2_b));
+    const double score = std::exp2(log2_result) / costmod - costmod * (std::exp2(log2_a) + std::exp2(log2_b));
     return score >= 0 ? std::log1p(score) : -std::log1p(-score);
   }
   // score = 2^top * scaled; ln(1 + |score|) = ln|score| to double precision at this size.
-  const double scaled = std::exp2(log2_result - top) - costmod * (std::exp2(log2_a - top) + std::exp2(log2_b - top));
+  const double scaled = std::exp2(log2_result - top) / costmod - costmod * (std::exp2(log2_a - top) + std::exp2(log2_b - top));
   if (scaled == 0) return 0;
   const double log_abs = std::log(std::abs(scaled)) + top * 0.69314718055994530942;
   return scaled > 0 ? log_abs : -log_abs;
@@ -153,7 +155,7 @@ struct RandomGreedyParameters {
 
   void validate() const {
     constexpr const char* where = "RandomGreedyParameters";
-    detail::require(std::isfinite(costmod_min) && costmod_min >= 0, where, "costmod_min must be finite and >= 0");
+    detail::require(std::isfinite(costmod_min) && costmod_min > 0, where, "costmod_min must be finite and > 0");
     detail::require(std::isfinite(costmod_max) && costmod_max >= costmod_min, where,
                     "costmod_max must be finite and >= costmod_min");
     detail::require(std::isfinite(temperature_min) && temperature_min > 0, where,

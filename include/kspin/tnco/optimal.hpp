@@ -98,8 +98,11 @@ inline SsaPath optimal_subtree(const std::vector<const std::vector<Index>*>& lea
   std::vector<double> keep_log2(subsets, 0);
   for (std::size_t s = 1; s < subsets; ++s) {
     const std::size_t complement = full ^ s;
+    // A single tensor enters its first contraction with all its indices, also those only it has.
+    const bool single = (s & (s - 1)) == 0;
     for (std::size_t w = 0; w < words; ++w)
-      keep_bits[s * words + w] = union_bits[s * words + w] & (union_bits[complement * words + w] | ext[w]);
+      keep_bits[s * words + w] =
+          single ? union_bits[s * words + w] : union_bits[s * words + w] & (union_bits[complement * words + w] | ext[w]);
     keep_log2[s] = set_weight(&keep_bits[s * words], nullptr);
   }
   constexpr double none = -std::numeric_limits<double>::infinity();

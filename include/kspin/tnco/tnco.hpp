@@ -9,3 +9,5 @@
 #include "kspin/tnco/search.hpp"
 #include "kspin/tnco/greedy.hpp"
 #include "kspin/tnco/optimal.hpp"
+#include "kspin/tnco/tree.hpp"
+#include "kspin/tnco/partition.hpp"

@@ -1,0 +1,680 @@
+// kspin/tnco/partition.hpp - the partition search: a contraction tree read off a recursive
+// balanced bisection of the tensor graph, refined, with its knobs hyper-optimized over trials.
+//
+// One trial:
+//   1. Bisect the tensors recursively until a part has at most `leaf_size` tensors. Each
+//      bisection is a balanced min-cut of the graph whose vertices are the part's tensors and
+//      whose edges are their shared indices, weighted by log2 of the dimension (an index on k
+//      tensors adds w/(k-1) to each pair). It is solved as the Ising problem
+//          min  -1/2 sum_ij w_ij x_i x_j  +  beta [(sum_i x_i)^2 - sum_i x_i^2]
+//      (the cut up to a constant, plus a balance term) with K relaxed replicas on the engine:
+//      x = tanh(theta), the replica coupling of Eq. 22 on the negated weights, entropy
+//      annealing, Adam; each replica is rounded, made feasible (each side at most
+//      (1 + imbalance) / 2 of the tensors) and polished by Fiduccia-Mattheyses passes, which
+//      move one tensor at a time under the balance bound. Random starts replace the replicas
+//      when kspin_replicas = 0 (the ablation).
+//   2. Contract each final part optimally (subset DP) when it is small, greedily otherwise; the
+//      tree joins the parts as the bisection nested them.
+//   3. Re-contract every subtree of up to `subtree_size` nodes optimally, and anneal over
+//      rotations.
+// The knobs (imbalance, leaf size, the annealing temperature) are drawn per trial: uniformly at
+// first, then mostly around the best trials so far, in generations of trials whose draws depend
+// only on earlier generations, so that a trial limit gives the same result for every thread
+// count.
+#pragma once
+
+#include "kspin/core/domains.hpp"
+#include "kspin/core/entropy.hpp"
+#include "kspin/core/graph.hpp"
+#include "kspin/core/hamiltonian.hpp"
+#include "kspin/core/local_terms.hpp"
+#include "kspin/core/optimize.hpp"
+#include "kspin/core/problem.hpp"
+#include "kspin/core/random.hpp"
+#include "kspin/core/tensor.hpp"
+#include "kspin/tnco/common.hpp"
+#include "kspin/tnco/cost.hpp"
+#include "kspin/tnco/greedy.hpp"
+#include "kspin/tnco/network.hpp"
+#include "kspin/tnco/optimal.hpp"
+#include "kspin/tnco/path.hpp"
+#include "kspin/tnco/search.hpp"
+#include "kspin/tnco/tree.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <queue>
+#include <tuple>
+#include <vector>
+
+namespace kspin::tnco {
+
+// ---------------------------------------------------------------- one bisection
+struct BisectionParameters {
+  double imbalance = 0.1;       // each side holds at most ceil((1 + imbalance) n / 2) tensors, in [0, 1]
+  Index kspin_replicas = 4;     // K of the replica relaxation; 0 = random balanced starts instead
+  Index kspin_steps = 40;       // Adam steps of the relaxation (>= 1)
+  double gamma = 0.9;           // gamma of the replica coupling (Eq. 22), in (0, 1]
+  double balance_weight = 2.0;  // beta in units of (mean weighted degree) / n (> 0)
+  Index random_starts = 2;      // balanced random starts when kspin_replicas = 0 (>= 1)
+  Index fm_passes = 6;          // Fiduccia-Mattheyses passes per start (>= 0)
+
+  void validate() const {
+    constexpr const char* where = "BisectionParameters";
+    detail::require(imbalance >= 0 && imbalance <= 1, where, "imbalance must lie in [0, 1]");
+    detail::require(kspin_replicas >= 0 && kspin_replicas <= 64, where, "kspin_replicas must lie in [0, 64]");
+    detail::require(kspin_steps >= 1, where, "kspin_steps must be >= 1");
+    detail::require(std::isfinite(gamma) && gamma > 0 && gamma <= 1, where, "gamma must lie in (0, 1]");
+    detail::require(std::isfinite(balance_weight) && balance_weight > 0, where, "balance_weight must be finite and > 0");
+    detail::require(random_starts >= 1, where, "random_starts must be >= 1");
+    detail::require(fm_passes >= 0, where, "fm_passes must be >= 0");
+  }
+};
+
+// A weighted graph in compressed rows (both directions stored).
+struct BisectionGraph {
+  Index vertex_count = 0;
+  std::vector<Index> offsets{0};  // row v is [offsets[v], offsets[v+1])
+  std::vector<Index> targets;
+  std::vector<double> weights;
+  std::vector<WeightedEdge> edges;  // each once, u < v
+};
+
+// The graph of a bisection from its undirected edges (parallel edges are summed).
+inline BisectionGraph make_bisection_graph(Index vertex_count, std::vector<WeightedEdge> edges) {
+  BisectionGraph graph;
+  graph.vertex_count = vertex_count;
+  for (WeightedEdge& e : edges)
+    if (e.u > e.v) std::swap(e.u, e.v);
+  std::sort(edges.begin(), edges.end(), [](const WeightedEdge& a, const WeightedEdge& b) {
+    return a.u != b.u ? a.u < b.u : a.v < b.v;
+  });
+  for (const WeightedEdge& e : edges) {
+    if (!graph.edges.empty() && graph.edges.back().u == e.u && graph.edges.back().v == e.v) graph.edges.back().weight += e.weight;
+    else graph.edges.push_back(e);
+  }
+  std::vector<Index> degree(static_cast<std::size_t>(vertex_count), 0);
+  for (const WeightedEdge& e : graph.edges) {
+    ++degree[static_cast<std::size_t>(e.u)];
+    ++degree[static_cast<std::size_t>(e.v)];
+  }
+  graph.offsets.assign(static_cast<std::size_t>(vertex_count) + 1, 0);
+  for (Index v = 0; v < vertex_count; ++v) graph.offsets[static_cast<std::size_t>(v) + 1] = graph.offsets[static_cast<std::size_t>(v)] + degree[static_cast<std::size_t>(v)];
+  graph.targets.resize(static_cast<std::size_t>(graph.offsets.back()));
+  graph.weights.resize(graph.targets.size());
+  std::vector<Index> fill(graph.offsets.begin(), graph.offsets.end() - 1);
+  for (const WeightedEdge& e : graph.edges) {
+    graph.targets[static_cast<std::size_t>(fill[static_cast<std::size_t>(e.u)])] = e.v;
+    graph.weights[static_cast<std::size_t>(fill[static_cast<std::size_t>(e.u)]++)] = e.weight;
+    graph.targets[static_cast<std::size_t>(fill[static_cast<std::size_t>(e.v)])] = e.u;
+    graph.weights[static_cast<std::size_t>(fill[static_cast<std::size_t>(e.v)]++)] = e.weight;
+  }
+  return graph;
+}
+
+// The weight of the edges between the sides.
+inline double cut_weight(const BisectionGraph& graph, const std::vector<char>& side) {
+  double cut = 0;
+  for (const WeightedEdge& e : graph.edges)
+    if (side[static_cast<std::size_t>(e.u)] != side[static_cast<std::size_t>(e.v)]) cut += e.weight;
+  return cut;
+}
+
+namespace detail {
+
+// beta [(sum x)^2 - sum x^2]: the balance penalty, multilinear (no x_i^2 terms), so that it is
+// exact on +-1 spins up to the constant beta n.
+class BalanceTerm {
+ public:
+  using Scalar = double;
+  static constexpr bool multilinear = true;
+  explicit BalanceTerm(double beta) : beta_(beta) {}
+  double energy(ConstVectorRef<double> x) const {
+    const double sum = x.sum();
+    return beta_ * (sum * sum - x.squaredNorm());
+  }
+  void add_gradient(ConstVectorRef<double> x, double weight, VectorRef<double> g) const {
+    const double sum = x.sum();
+    g.array() += weight * 2 * beta_ * (sum - x.array());
+  }
+
+ private:
+  double beta_;
+};
+
+inline Index max_side_size(Index n, double imbalance) {
+  return std::max<Index>((n + 1) / 2, static_cast<Index>(std::ceil((1 + imbalance) * static_cast<double>(n) / 2 - 1e-9)));
+}
+
+// Fiduccia-Mattheyses: passes that move every tensor once (the best allowed move first, under
+// the balance bound) and keep the best prefix; stop when a pass does not improve. `side` must
+// already satisfy the bound.
+inline void fm_refine(const BisectionGraph& graph, std::vector<char>& side, Index max_side, Index passes) {
+  const Index n = graph.vertex_count;
+  std::vector<double> gain(static_cast<std::size_t>(n));
+  std::vector<std::uint32_t> stamp(static_cast<std::size_t>(n), 0);
+  std::vector<char> locked(static_cast<std::size_t>(n));
+  using Entry = std::tuple<double, Index, std::uint32_t>;  // gain, -vertex (lowest first on ties), stamp
+  for (Index pass = 0; pass < passes; ++pass) {
+    Index sizes[2] = {0, 0};
+    for (Index v = 0; v < n; ++v) ++sizes[side[static_cast<std::size_t>(v)]];
+    std::priority_queue<Entry> heap[2];
+    for (Index v = 0; v < n; ++v) {
+      double g = 0;
+      for (Index p = graph.offsets[static_cast<std::size_t>(v)]; p < graph.offsets[static_cast<std::size_t>(v) + 1]; ++p)
+        g += side[static_cast<std::size_t>(graph.targets[static_cast<std::size_t>(p)])] != side[static_cast<std::size_t>(v)]
+                 ? graph.weights[static_cast<std::size_t>(p)]
+                 : -graph.weights[static_cast<std::size_t>(p)];
+      gain[static_cast<std::size_t>(v)] = g;
+      locked[static_cast<std::size_t>(v)] = 0;
+      heap[side[static_cast<std::size_t>(v)]].emplace(g, -v, ++stamp[static_cast<std::size_t>(v)]);
+    }
+    std::vector<Index> moves;
+    double total = 0, best_total = 0;
+    std::size_t best_prefix = 0;
+    while (true) {
+      // The best move from either side that keeps the other side within the bound.
+      int from = -1;
+      Entry pick{};
+      for (int s = 0; s < 2; ++s) {
+        auto& h = heap[s];
+        while (!h.empty()) {
+          const auto [g, neg_v, st] = h.top();
+          const Index v = -neg_v;
+          if (locked[static_cast<std::size_t>(v)] || st != stamp[static_cast<std::size_t>(v)] || side[static_cast<std::size_t>(v)] != s) {
+            h.pop();
+            continue;
+          }
+          break;
+        }
+        if (h.empty() || sizes[1 - s] + 1 > max_side) continue;
+        if (from < 0 || std::get<0>(h.top()) > std::get<0>(pick)) {
+          from = s;
+          pick = h.top();
+        }
+      }
+      if (from < 0) break;
+      const Index v = -std::get<1>(pick);
+      heap[from].pop();
+      locked[static_cast<std::size_t>(v)] = 1;
+      total += gain[static_cast<std::size_t>(v)];
+      side[static_cast<std::size_t>(v)] = static_cast<char>(1 - from);
+      --sizes[from];
+      ++sizes[1 - from];
+      moves.push_back(v);
+      for (Index p = graph.offsets[static_cast<std::size_t>(v)]; p < graph.offsets[static_cast<std::size_t>(v) + 1]; ++p) {
+        const Index u = graph.targets[static_cast<std::size_t>(p)];
+        if (locked[static_cast<std::size_t>(u)]) continue;
+        const double w = graph.weights[static_cast<std::size_t>(p)];
+        // v joined u's side: u's edge to v is no longer cut (gain -2w), or v left it (+2w).
+        gain[static_cast<std::size_t>(u)] += side[static_cast<std::size_t>(u)] == side[static_cast<std::size_t>(v)] ? -2 * w : 2 * w;
+        heap[side[static_cast<std::size_t>(u)]].emplace(gain[static_cast<std::size_t>(u)], -u, ++stamp[static_cast<std::size_t>(u)]);
+      }
+      if (total > best_total + 1e-12) {
+        best_total = total;
+        best_prefix = moves.size();
+      }
+    }
+    for (std::size_t m = moves.size(); m > best_prefix; --m) {
+      const Index v = moves[m - 1];
+      side[static_cast<std::size_t>(v)] = static_cast<char>(1 - side[static_cast<std::size_t>(v)]);
+    }
+    if (best_prefix == 0) break;
+  }
+}
+
+// Moves tensors from the larger side (the best cut change first) until it meets the bound.
+inline void rebalance(const BisectionGraph& graph, std::vector<char>& side, Index max_side) {
+  const Index n = graph.vertex_count;
+  Index sizes[2] = {0, 0};
+  for (Index v = 0; v < n; ++v) ++sizes[side[static_cast<std::size_t>(v)]];
+  while (sizes[0] > max_side || sizes[1] > max_side) {
+    const char big = sizes[0] > max_side ? 0 : 1;
+    Index best = -1;
+    double best_gain = -std::numeric_limits<double>::infinity();
+    for (Index v = 0; v < n; ++v) {
+      if (side[static_cast<std::size_t>(v)] != big) continue;
+      double g = 0;
+      for (Index p = graph.offsets[static_cast<std::size_t>(v)]; p < graph.offsets[static_cast<std::size_t>(v) + 1]; ++p)
+        g += side[static_cast<std::size_t>(graph.targets[static_cast<std::size_t>(p)])] != big ? graph.weights[static_cast<std::size_t>(p)]
+                                                                                              : -graph.weights[static_cast<std::size_t>(p)];
+      if (g > best_gain) {
+        best_gain = g;
+        best = v;
+      }
+    }
+    side[static_cast<std::size_t>(best)] = static_cast<char>(1 - big);
+    --sizes[big];
+    ++sizes[1 - big];
+  }
+}
+
+}  // namespace detail
+
+// A balanced bisection of `graph` (side[v] in {0, 1}, each side at most
+// max(ceil(n/2), ceil((1 + imbalance) n / 2)) vertices) with a small cut: K-spin replicas (or
+// random starts), each made feasible and polished by FM; the smallest cut wins. n >= 2.
+inline std::vector<char> balanced_bisection(const BisectionGraph& graph, const BisectionParameters& parameters, Rng& rng) {
+  parameters.validate();
+  const Index n = graph.vertex_count;
+  detail::require(n >= 2, "balanced_bisection", "needs at least 2 vertices, got ", n);
+  const Index max_side = detail::max_side_size(n, parameters.imbalance);
+  std::vector<std::vector<char>> starts;
+  if (parameters.kspin_replicas > 0 && !graph.edges.empty()) {
+    // The Ising form of the balanced min-cut on K relaxed replicas (see the top of the file).
+    const Index k_count = parameters.kspin_replicas;
+    std::vector<WeightedEdge> negated = graph.edges;
+    double degree_sum = 0;
+    for (WeightedEdge& e : negated) {
+      degree_sum += 2 * e.weight;
+      e.weight = -e.weight;
+    }
+    const double mean_degree = std::max(degree_sum / static_cast<double>(n), 1e-12);
+    GraphCouplingParameters coupling;
+    coupling.gamma = parameters.gamma;
+    coupling.normalization = CouplingNormalization::max_degree;
+    auto tensor = graph_replica_tensor<double>(n, negated, coupling);
+    IsingQuadratic<double> cut_term(tensor.adjacency(), 0.5);  // -1/2 sum w x x: the couplings are -w
+    auto temperature = std::make_shared<double>(0.0);
+    auto problem = make_problem(make_hamiltonian(std::move(tensor), std::move(cut_term),
+                                                 detail::BalanceTerm(parameters.balance_weight * mean_degree / static_cast<double>(n)),
+                                                 EntropyAnnealingTerm(temperature)),
+                                Box<double>{});
+    Matrix<double> theta(n, k_count);
+    for (Index k = 0; k < k_count; ++k)
+      for (Index v = 0; v < n; ++v) theta(v, k) = 0.05 * (2 * uniform01(rng) - 1);
+    struct Schedule {
+      double* temperature;
+      double initial, final;
+      Index steps;
+      void on_step(const StepInfo<Matrix<double>>& step) {
+        const double progress = std::min(1.0, static_cast<double>(step.iteration + 1) / static_cast<double>(steps));
+        *temperature = initial * std::pow(final / initial, progress);
+      }
+    } schedule{temperature.get(), mean_degree, 0.01 * mean_degree, parameters.kspin_steps};
+    *temperature = mean_degree;
+    AdamParameters adam;
+    adam.learning_rate = 0.1;
+    adam.max_iterations = parameters.kspin_steps;
+    Adam(adam).optimize(problem, theta, schedule);
+    for (Index k = 0; k < k_count; ++k) {
+      std::vector<char> side(static_cast<std::size_t>(n));
+      for (Index v = 0; v < n; ++v) side[static_cast<std::size_t>(v)] = theta(v, k) >= 0 ? 1 : 0;
+      starts.push_back(std::move(side));
+    }
+  } else {
+    for (Index s = 0; s < parameters.random_starts; ++s) {
+      std::vector<Index> order(static_cast<std::size_t>(n));
+      for (Index v = 0; v < n; ++v) order[static_cast<std::size_t>(v)] = v;
+      for (Index v = n - 1; v > 0; --v) std::swap(order[static_cast<std::size_t>(v)], order[uniform_index(rng, static_cast<std::uint64_t>(v + 1))]);
+      std::vector<char> side(static_cast<std::size_t>(n), 0);
+      for (Index v = 0; v < n / 2; ++v) side[static_cast<std::size_t>(order[static_cast<std::size_t>(v)])] = 1;
+      starts.push_back(std::move(side));
+    }
+  }
+  std::vector<char> best;
+  double best_cut = std::numeric_limits<double>::infinity();
+  for (std::vector<char>& side : starts) {
+    detail::rebalance(graph, side, max_side);
+    detail::fm_refine(graph, side, max_side, parameters.fm_passes);
+    const double cut = cut_weight(graph, side);
+    if (cut < best_cut) {
+      best_cut = cut;
+      best = side;
+    }
+  }
+  return best;
+}
+
+// ---------------------------------------------------------------- one partition tree
+struct PartitionTrialParameters {
+  BisectionParameters bisection{};
+  Index leaf_size = 8;           // parts of at most this many tensors are not bisected (>= 2)
+  Index optimal_leaf_size = 10;  // parts up to this size are contracted by the subset DP, larger ones greedily
+  Index subtree_size = 8;        // subtree reconfiguration window (0 = none; else 3..12)
+  int reconfigure_passes = 4;    // (>= 0)
+  Index anneal_sweeps = 0;       // simulated annealing sweeps over the tree (0 = none)
+  double anneal_t_start = 0.3;   // log2 F units (> 0)
+  double anneal_t_end = 0.01;    // (> 0, <= t_start)
+
+  void validate() const {
+    constexpr const char* where = "PartitionTrialParameters";
+    detail::validate_nested(bisection, where, "bisection");
+    detail::require(leaf_size >= 2, where, "leaf_size must be >= 2");
+    detail::require(optimal_leaf_size >= 1 && optimal_leaf_size <= 14, where, "optimal_leaf_size must lie in [1, 14]");
+    detail::require(subtree_size == 0 || (subtree_size >= 3 && subtree_size <= 12), where,
+                    "subtree_size must be 0 or lie in [3, 12]");
+    detail::require(reconfigure_passes >= 0, where, "reconfigure_passes must be >= 0");
+    detail::require(anneal_sweeps >= 0, where, "anneal_sweeps must be >= 0");
+    detail::require(std::isfinite(anneal_t_start) && anneal_t_start > 0, where, "anneal_t_start must be finite and > 0");
+    detail::require(std::isfinite(anneal_t_end) && anneal_t_end > 0 && anneal_t_end <= anneal_t_start, where,
+                    "anneal_t_end must lie in (0, anneal_t_start]");
+  }
+};
+
+namespace detail {
+
+// Builds the SSA path of one partition trial.
+class PartitionBuilder {
+ public:
+  PartitionBuilder(const Network& network, const PartitionTrialParameters& parameters, Rng& rng)
+      : network_(network), parameters_(parameters), rng_(rng), log2_dimensions_(log2_dimensions(network)),
+        multiplicity_(index_multiplicity(network)), is_output_(network.dimensions.size(), 0),
+        carriers_(network.dimensions.size()), local_(static_cast<std::size_t>(network.tensor_count()), -1),
+        count_in_part_(network.dimensions.size(), 0), next_id_(network.tensor_count()) {
+    for (const Index i : network.output) is_output_[static_cast<std::size_t>(i)] = 1;
+    for (Index t = 0; t < network.tensor_count(); ++t) {
+      std::vector<Index> sorted = network.tensors[static_cast<std::size_t>(t)];
+      std::sort(sorted.begin(), sorted.end());
+      sorted_.push_back(std::move(sorted));
+      for (const Index i : network.tensors[static_cast<std::size_t>(t)]) carriers_[static_cast<std::size_t>(i)].push_back(t);
+    }
+  }
+
+  SsaPath build() {
+    std::vector<Index> all(static_cast<std::size_t>(network_.tensor_count()));
+    for (Index t = 0; t < network_.tensor_count(); ++t) all[static_cast<std::size_t>(t)] = t;
+    build_part(all);
+    return std::move(path_);
+  }
+
+ private:
+  Index build_part(const std::vector<Index>& part) {
+    if (part.size() == 1) return part[0];
+    if (static_cast<Index>(part.size()) <= parameters_.leaf_size) return contract_leaf_part(part);
+    const BisectionGraph graph = part_graph(part);
+    const std::vector<char> side = balanced_bisection(graph, parameters_.bisection, rng_);
+    std::vector<Index> a, b;
+    for (std::size_t v = 0; v < part.size(); ++v) (side[v] ? b : a).push_back(part[v]);
+    if (a.empty() || b.empty()) return contract_leaf_part(part);
+    const Index left = build_part(a);
+    const Index right = build_part(b);
+    return emit(left, right);
+  }
+
+  Index emit(Index a, Index b) {
+    path_.steps.push_back({a, b});
+    return next_id_++;
+  }
+
+  // The indices of `part` that leave it: open, or carried by a tensor outside.
+  std::vector<Index> external_indices(const std::vector<Index>& part) {
+    std::vector<Index> touched;
+    for (const Index t : part)
+      for (const Index i : sorted_[static_cast<std::size_t>(t)]) {
+        if (count_in_part_[static_cast<std::size_t>(i)]++ == 0) touched.push_back(i);
+      }
+    std::vector<Index> external;
+    for (const Index i : touched) {
+      if (is_output_[static_cast<std::size_t>(i)] || count_in_part_[static_cast<std::size_t>(i)] < multiplicity_[static_cast<std::size_t>(i)])
+        external.push_back(i);
+      count_in_part_[static_cast<std::size_t>(i)] = 0;
+    }
+    std::sort(external.begin(), external.end());
+    return external;
+  }
+
+  Index contract_leaf_part(const std::vector<Index>& part) {
+    const std::vector<Index> external = external_indices(part);
+    SsaPath local;
+    if (static_cast<Index>(part.size()) <= parameters_.optimal_leaf_size) {
+      std::vector<const std::vector<Index>*> leaves;
+      for (const Index t : part) leaves.push_back(&sorted_[static_cast<std::size_t>(t)]);
+      local = optimal_subtree(leaves, external, log2_dimensions_, Objective::flops);
+    } else {
+      Network sub;
+      sub.dimensions = network_.dimensions;  // global index ids; unused ones get a dummy carrier below
+      for (const Index t : part) sub.tensors.push_back(sorted_[static_cast<std::size_t>(t)]);
+      sub.output = external;
+      local = greedy_path(compact(sub));
+    }
+    std::vector<Index> ids(part.begin(), part.end());
+    for (const PathStep& step : local.steps) ids.push_back(emit(ids[static_cast<std::size_t>(step[0])], ids[static_cast<std::size_t>(step[1])]));
+    return ids.back();
+  }
+
+  // Renumbers the indices of a sub-network to those it uses.
+  static Network compact(const Network& sub) {
+    std::vector<Index> map(sub.dimensions.size(), -1);
+    Network out;
+    for (const std::vector<Index>& tensor : sub.tensors) {
+      std::vector<Index> renamed;
+      for (const Index i : tensor) {
+        if (map[static_cast<std::size_t>(i)] < 0) {
+          map[static_cast<std::size_t>(i)] = out.index_count();
+          out.dimensions.push_back(sub.dimensions[static_cast<std::size_t>(i)]);
+        }
+        renamed.push_back(map[static_cast<std::size_t>(i)]);
+      }
+      out.tensors.push_back(std::move(renamed));
+    }
+    for (const Index i : sub.output) out.output.push_back(map[static_cast<std::size_t>(i)]);
+    return out;
+  }
+
+  BisectionGraph part_graph(const std::vector<Index>& part) {
+    for (std::size_t v = 0; v < part.size(); ++v) local_[static_cast<std::size_t>(part[v])] = static_cast<Index>(v);
+    std::vector<WeightedEdge> edges;
+    std::vector<Index> inside;
+    std::vector<char> seen(0);
+    std::vector<Index> touched;
+    for (const Index t : part)
+      for (const Index i : sorted_[static_cast<std::size_t>(t)]) {
+        if (count_in_part_[static_cast<std::size_t>(i)]++ == 0) touched.push_back(i);
+      }
+    for (const Index i : touched) {
+      count_in_part_[static_cast<std::size_t>(i)] = 0;
+      inside.clear();
+      for (const Index t : carriers_[static_cast<std::size_t>(i)])
+        if (local_[static_cast<std::size_t>(t)] >= 0) inside.push_back(local_[static_cast<std::size_t>(t)]);
+      if (inside.size() < 2) continue;
+      const double w = log2_dimensions_[static_cast<std::size_t>(i)] / static_cast<double>(inside.size() - 1);
+      for (std::size_t x = 0; x < inside.size(); ++x)
+        for (std::size_t y = x + 1; y < inside.size(); ++y) edges.push_back({inside[x], inside[y], w});
+    }
+    for (const Index t : part) local_[static_cast<std::size_t>(t)] = -1;
+    return make_bisection_graph(static_cast<Index>(part.size()), std::move(edges));
+  }
+
+  const Network& network_;
+  const PartitionTrialParameters& parameters_;
+  Rng& rng_;
+  std::vector<double> log2_dimensions_;
+  std::vector<Index> multiplicity_;
+  std::vector<char> is_output_;
+  std::vector<std::vector<Index>> carriers_;
+  std::vector<std::vector<Index>> sorted_;
+  std::vector<Index> local_;
+  std::vector<Index> count_in_part_;
+  Index next_id_;
+  SsaPath path_;
+};
+
+}  // namespace detail
+
+// One partition trial: the bisection tree, then the refinements. `stop()` ends the refinements
+// early (the tree found so far is returned).
+template <class Stop>
+SsaPath partition_trial(const Network& network, const PartitionTrialParameters& parameters, Rng& rng, Objective objective,
+                        Stop&& stop) {
+  parameters.validate();
+  if (network.tensor_count() == 1) return SsaPath{};
+  SsaPath path = detail::PartitionBuilder(network, parameters, rng).build();
+  if (parameters.subtree_size == 0 && parameters.anneal_sweeps == 0) return path;
+  ContractionTree tree(network, path);
+  if (parameters.subtree_size > 0) tree.reconfigure(parameters.subtree_size, parameters.reconfigure_passes, objective, stop);
+  if (parameters.anneal_sweeps > 0 && !stop()) {
+    tree.anneal(rng, parameters.anneal_t_start, parameters.anneal_t_end, parameters.anneal_sweeps, objective, stop);
+    if (parameters.subtree_size > 0) tree.reconfigure(parameters.subtree_size, 1, objective, stop);
+  }
+  return tree.ssa_path();
+}
+
+inline SsaPath partition_trial(const Network& network, const PartitionTrialParameters& parameters, Rng& rng,
+                               Objective objective = Objective::flops) {
+  return partition_trial(network, parameters, rng, objective, [] { return false; });
+}
+
+// ---------------------------------------------------------------- the hyper-optimized search
+// The knobs a trial draws, each from a range (log-uniform where marked).
+struct PartitionSearchParameters {
+  PartitionTrialParameters base{};  // everything not drawn
+  double imbalance_min = 0.01, imbalance_max = 0.6;         // log-uniform
+  Index leaf_size_min = 4, leaf_size_max = 12;              // uniform integer; DP up to 12
+  double balance_weight_min = 0.3, balance_weight_max = 10;  // log-uniform
+  double anneal_t_min = 0.02, anneal_t_max = 1.0;            // anneal_t_start, log-uniform
+  double kspin_fraction = 0.5;  // probability that a fresh draw bisects with K-spin replicas
+  Index generation = 8;         // trials per generation (>= 1)
+  double explore = 0.25;        // probability that a draw ignores the best trials so far
+  Index elite = 4;              // draws perturb one of the best `elite` trials
+
+  void validate() const {
+    constexpr const char* where = "PartitionSearchParameters";
+    detail::validate_nested(base, where, "base");
+    auto range = [&](double low, double high, const char* name) {
+      detail::require(std::isfinite(low) && std::isfinite(high) && low > 0 && low <= high, where, name,
+                      " must be a range 0 < min <= max");
+    };
+    range(imbalance_min, imbalance_max, "imbalance");
+    detail::require(imbalance_max <= 1, where, "imbalance_max must be <= 1");
+    detail::require(leaf_size_min >= 2 && leaf_size_min <= leaf_size_max && leaf_size_max <= 14, where,
+                    "leaf_size must be a range 2 <= min <= max <= 14");
+    range(balance_weight_min, balance_weight_max, "balance_weight");
+    range(anneal_t_min, anneal_t_max, "anneal_t");
+    detail::require(kspin_fraction >= 0 && kspin_fraction <= 1, where, "kspin_fraction must lie in [0, 1]");
+    detail::require(generation >= 1, where, "generation must be >= 1");
+    detail::require(explore >= 0 && explore <= 1, where, "explore must lie in [0, 1]");
+    detail::require(elite >= 1, where, "elite must be >= 1");
+  }
+};
+
+// A trial's knobs as a point of the unit cube: imbalance, leaf size, balance weight, anneal
+// temperature, start kind (< kspin_fraction: K-spin).
+using PartitionKnobs = std::array<double, 5>;
+
+inline PartitionTrialParameters knob_parameters(const PartitionSearchParameters& search, const PartitionKnobs& u) {
+  auto log_range = [](double low, double high, double t) { return low * std::pow(high / low, t); };
+  PartitionTrialParameters p = search.base;
+  p.bisection.imbalance = log_range(search.imbalance_min, search.imbalance_max, u[0]);
+  p.leaf_size = std::min(search.leaf_size_max,
+                         search.leaf_size_min + static_cast<Index>(u[1] * static_cast<double>(search.leaf_size_max - search.leaf_size_min + 1)));
+  p.optimal_leaf_size = std::min<Index>(p.leaf_size, 12);
+  p.bisection.balance_weight = log_range(search.balance_weight_min, search.balance_weight_max, u[2]);
+  p.anneal_t_start = log_range(search.anneal_t_min, search.anneal_t_max, u[3]);
+  p.anneal_t_end = std::min(p.anneal_t_end, p.anneal_t_start);
+  if (u[4] >= search.kspin_fraction) p.bisection.kspin_replicas = 0;
+  else if (p.bisection.kspin_replicas == 0) p.bisection.kspin_replicas = 4;
+  return p;
+}
+
+// What on_step(const SearchImprovement&) receives is the same as for random_greedy; the knobs of
+// the best trial are in the result of partition_search_knobs.
+struct PartitionSearchResult {
+  SearchResult search;
+  PartitionKnobs best_knobs{};
+  PartitionTrialParameters best_parameters{};
+};
+
+// The anytime hyper-optimized partition search.
+template <class... Callbacks>
+PartitionSearchResult partition_search(const Network& network, const PartitionSearchParameters& parameters,
+                                       const SearchBudget& budget, Callbacks&&... callbacks) {
+  validate(network);
+  parameters.validate();
+  budget.validate();
+  const auto start = std::chrono::steady_clock::now();
+  struct Done {
+    double score;
+    std::int64_t trial;
+    PartitionKnobs knobs;
+  };
+  std::vector<Done> done;
+  PartitionSearchResult result;
+  bool have = false;
+  std::int64_t trials = 0;
+  Status status = Status::time_limit;
+  // Forwards improvements of the whole search (not of one generation) to the callbacks.
+  struct Forward {
+    const ContractionCost* best = nullptr;
+    Objective objective;
+    std::int64_t offset = 0;
+    double time_offset = 0;
+    bool stopped = false;
+    std::tuple<Callbacks&...> targets;
+    bool on_step(const SearchImprovement& info) {
+      if (best != nullptr && !better(info.cost, *best, objective)) return false;
+      const SearchImprovement shifted{info.cost, info.time_s + time_offset, info.trial + offset};
+      bool asked = false;
+      std::apply([&](auto&... c) { ((asked = hooks::step(c, shifted) || asked), ...); }, targets);
+      stopped = stopped || asked;
+      return asked;
+    }
+  };
+  for (std::int64_t g = 0;; ++g) {
+    const double elapsed = detail::seconds_since(start);
+    if (elapsed >= budget.time_limit_s && g > 0) break;
+    std::int64_t count = parameters.generation;
+    if (budget.trial_limit > 0) count = std::min<std::int64_t>(count, budget.trial_limit - trials);
+    if (count <= 0) {
+      status = Status::iteration_limit;
+      break;
+    }
+    // The knobs of this generation, drawn from the finished ones only.
+    Rng draw(mix_seed(budget.seed, 0x7e57ab1e00000000ULL + static_cast<std::uint64_t>(g)));
+    std::sort(done.begin(), done.end(), [](const Done& a, const Done& b) { return a.score != b.score ? a.score < b.score : a.trial < b.trial; });
+    std::vector<PartitionKnobs> knobs(static_cast<std::size_t>(count));
+    for (PartitionKnobs& k : knobs) {
+      if (done.empty() || uniform01(draw) < parameters.explore) {
+        for (double& x : k) x = uniform01(draw);
+      } else {
+        const std::size_t pick = uniform_index(draw, std::min<std::size_t>(done.size(), static_cast<std::size_t>(parameters.elite)));
+        k = done[pick].knobs;
+        for (std::size_t d = 0; d + 1 < k.size(); ++d) k[d] = std::clamp(k[d] + 0.1 * standard_normal(draw), 0.0, 1.0 - 1e-12);
+        if (uniform01(draw) < 0.1) k[4] = uniform01(draw);
+      }
+    }
+    SearchBudget part = budget;
+    part.trial_limit = count;
+    part.time_limit_s = std::max(1e-3, budget.time_limit_s - elapsed);
+    part.seed = mix_seed(budget.seed, static_cast<std::uint64_t>(g) + 1);
+    std::vector<double> scores(static_cast<std::size_t>(count), std::numeric_limits<double>::infinity());
+    Forward forward{have ? &result.search.cost : nullptr, budget.minimize, trials, elapsed, false, std::tie(callbacks...)};
+    SearchResult generation_result = run_trials(
+        network, part,
+        [&](std::int64_t t, Rng& rng, auto&& deadline) {
+          const PartitionTrialParameters p = knob_parameters(parameters, knobs[static_cast<std::size_t>(t)]);
+          SsaPath path = partition_trial(network, p, rng, budget.minimize, deadline);
+          const ContractionCost cost = contraction_cost(network, path);
+          scores[static_cast<std::size_t>(t)] = budget.minimize == Objective::flops ? cost.flops.log2() : cost.log2_width * 1e6 + cost.flops.log2();
+          return path;
+        },
+        forward);
+    for (std::int64_t t = 0; t < count; ++t)  // the trials that finished (all of them, unless time ran out)
+      if (std::isfinite(scores[static_cast<std::size_t>(t)])) done.push_back({scores[static_cast<std::size_t>(t)], trials + t, knobs[static_cast<std::size_t>(t)]});
+    if (generation_result.best_trial >= 0 && (!have || better(generation_result.cost, result.search.cost, budget.minimize))) {
+      have = true;
+      result.search.path = std::move(generation_result.path);
+      result.search.cost = generation_result.cost;
+      result.search.best_trial = trials + generation_result.best_trial;
+      result.search.time_to_best_s = elapsed + generation_result.time_to_best_s;
+      result.best_knobs = knobs[static_cast<std::size_t>(generation_result.best_trial)];
+      result.best_parameters = knob_parameters(parameters, result.best_knobs);
+    }
+    trials += generation_result.trials;
+    if (forward.stopped) {
+      status = Status::stopped_by_callback;
+      break;
+    }
+  }
+  result.search.trials = trials;
+  result.search.time_s = detail::seconds_since(start);
+  result.search.status = status;
+  return result;
+}
+
+}  // namespace kspin::tnco

@@ -1,0 +1,334 @@
+// kspin/tnco/tree.hpp - contraction trees: binary trees whose leaves are the network's tensors
+// and whose internal nodes are pairwise contractions. Each node holds the indices its tensor
+// keeps, so a local change (re-contracting a subtree, rotating a node) is costed locally:
+// the nodes above it keep the same indices. Two refinements work on it:
+//   - subtree reconfiguration: re-contract the top of a subtree of up to `subtree_size` nodes
+//     optimally (the subset DP of optimal.hpp), node after node, while it improves;
+//   - simulated annealing over rotations ((A B) C -> (A C) B or (B C) A) with Metropolis
+//     acceptance on log2 F.
+#pragma once
+
+#include "kspin/core/random.hpp"
+#include "kspin/tnco/common.hpp"
+#include "kspin/tnco/cost.hpp"
+#include "kspin/tnco/network.hpp"
+#include "kspin/tnco/optimal.hpp"
+#include "kspin/tnco/path.hpp"
+#include "kspin/tnco/search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <vector>
+
+namespace kspin::tnco {
+
+class ContractionTree {
+ public:
+  // The tree of a complete SSA path (both validated by the caller or here).
+  ContractionTree(const Network& network, const SsaPath& path)
+      : log2_dimensions_(log2_dimensions(network)), multiplicity_(index_multiplicity(network)),
+        is_output_(network.dimensions.size(), 0), leaf_count_(network.tensor_count()) {
+    validate(network);
+    validate_ssa_path(leaf_count_, path, "ContractionTree: path");
+    for (const Index i : network.output) is_output_[static_cast<std::size_t>(i)] = 1;
+    const std::size_t nodes = static_cast<std::size_t>(2 * leaf_count_ - 1);
+    nodes_.resize(nodes);
+    for (Index t = 0; t < leaf_count_; ++t) {
+      Node& leaf = nodes_[static_cast<std::size_t>(t)];
+      std::vector<Index> sorted = network.tensors[static_cast<std::size_t>(t)];
+      std::sort(sorted.begin(), sorted.end());
+      for (const Index i : sorted) {
+        // An index only on this tensor and not open is summed at its first contraction: it
+        // counts in that step's product but is not kept. Keep it listed with count 1 so the
+        // product sees it; keeps() decides.
+        leaf.indices.push_back(i);
+        leaf.counts.push_back(1);
+      }
+      leaf.log2_size = weight(leaf.indices);
+    }
+    for (std::size_t s = 0; s < path.steps.size(); ++s) {
+      const Index id = leaf_count_ + static_cast<Index>(s);
+      set_children(id, path.steps[s][0], path.steps[s][1]);
+      recompute(id);
+    }
+    root_ = static_cast<Index>(nodes) - 1;
+    nodes_[static_cast<std::size_t>(root_)].parent = -1;
+  }
+
+  Index leaf_count() const { return leaf_count_; }
+  Index root() const { return root_; }
+  bool is_leaf(Index id) const { return id < leaf_count_; }
+  Index left(Index id) const { return node(id).left; }
+  Index right(Index id) const { return node(id).right; }
+  Index parent(Index id) const { return node(id).parent; }
+  double log2_size(Index id) const { return node(id).log2_size; }
+  // log2 of the product of the dimensions of both children's indices (0 for leaves' "step").
+  double log2_step_cost(Index id) const { return node(id).log2_step; }
+  const std::vector<Index>& indices(Index id) const { return node(id).indices; }
+
+  // log2 F of the whole tree.
+  double log2_flops() const {
+    double total = -std::numeric_limits<double>::infinity();
+    for (Index id = leaf_count_; id < static_cast<Index>(nodes_.size()); ++id) total = detail::log2_add(total, log2_step_cost(id));
+    return total;
+  }
+  double log2_width() const {
+    double width = -std::numeric_limits<double>::infinity();
+    for (Index id = leaf_count_; id < static_cast<Index>(nodes_.size()); ++id) width = std::max(width, log2_size(id));
+    return width;
+  }
+
+  // The SSA path (children before parents, each internal node once).
+  SsaPath ssa_path() const {
+    SsaPath path;
+    path.steps.reserve(static_cast<std::size_t>(leaf_count_ - 1));
+    std::vector<Index> ssa_id(nodes_.size(), -1);
+    for (Index t = 0; t < leaf_count_; ++t) ssa_id[static_cast<std::size_t>(t)] = t;
+    Index next = leaf_count_;
+    // Iterative post-order.
+    std::vector<std::pair<Index, bool>> stack{{root_, false}};
+    while (!stack.empty()) {
+      auto [id, expanded] = stack.back();
+      stack.pop_back();
+      if (is_leaf(id)) continue;
+      if (expanded) {
+        path.steps.push_back({ssa_id[static_cast<std::size_t>(left(id))], ssa_id[static_cast<std::size_t>(right(id))]});
+        ssa_id[static_cast<std::size_t>(id)] = next++;
+      } else {
+        stack.push_back({id, true});
+        stack.push_back({right(id), false});
+        stack.push_back({left(id), false});
+      }
+    }
+    return path;
+  }
+
+  // Re-contracts, for every internal node (largest step cost first), the top `subtree_size`
+  // nodes of its subtree optimally; repeats passes while log2 F improves by more than 1e-9 and
+  // at most `max_passes` times, or until `stop()` is true. Returns the passes run.
+  template <class Stop> int reconfigure(Index subtree_size, int max_passes, Objective objective, Stop&& stop) {
+    detail::require(subtree_size >= 2 && subtree_size <= 16, "ContractionTree::reconfigure",
+                    "subtree_size must lie in [2, 16]");
+    int passes = 0;
+    double before = objective_value(objective);
+    for (; passes < max_passes; ++passes) {
+      std::vector<Index> order;
+      for (Index id = leaf_count_; id < static_cast<Index>(nodes_.size()); ++id) order.push_back(id);
+      std::sort(order.begin(), order.end(), [&](Index a, Index b) { return log2_step_cost(a) > log2_step_cost(b); });
+      for (const Index id : order) {
+        if (stop()) return passes + 1;
+        reconfigure_at(id, subtree_size, objective);
+      }
+      const double after = objective_value(objective);
+      if (!(after < before - 1e-9)) {
+        ++passes;
+        break;
+      }
+      before = after;
+    }
+    return passes;
+  }
+
+  // Simulated annealing over rotations: `sweeps` x (internal nodes) proposals, the temperature
+  // falling geometrically from t_start to t_end (in log2 F units); keeps the best tree seen.
+  template <class Stop>
+  void anneal(Rng& rng, double t_start, double t_end, Index sweeps, Objective objective, Stop&& stop) {
+    detail::require(t_start > 0 && t_end > 0 && t_end <= t_start, "ContractionTree::anneal",
+                    "temperatures must satisfy 0 < t_end <= t_start");
+    const Index internal = leaf_count_ - 1;
+    if (internal < 2 || sweeps < 1) return;
+    const std::int64_t proposals = static_cast<std::int64_t>(sweeps) * internal;
+    // F as a double relative to 2^offset: changes are local sums and differences.
+    const double offset = log2_flops();
+    double flops = 0;
+    for (Index id = leaf_count_; id < static_cast<Index>(nodes_.size()); ++id) flops += std::exp2(log2_step_cost(id) - offset);
+    double best = current_score(objective, flops, offset);
+    std::vector<Node> best_nodes = nodes_;
+    const double ratio = std::log(t_end / t_start);
+    for (std::int64_t p = 0; p < proposals; ++p) {
+      if ((p & 255) == 0 && stop()) break;
+      const double temperature = t_start * std::exp(ratio * static_cast<double>(p) / static_cast<double>(proposals));
+      // A random internal node P with an internal child L = (A B); the sibling C.
+      const Index top = leaf_count_ + static_cast<Index>(uniform_index(rng, static_cast<std::uint64_t>(internal)));
+      const bool left_child = (rng() >> 63) != 0;
+      const Index l = left_child ? left(top) : right(top);
+      const Index c = left_child ? right(top) : left(top);
+      if (is_leaf(l)) continue;
+      const bool swap_first = (rng() >> 63) != 0;
+      const Index moved = swap_first ? left(l) : right(l);   // goes up, becomes P's child
+      const Index stays = swap_first ? right(l) : left(l);   // joins C under L
+      const double old_terms = std::exp2(log2_step_cost(l) - offset) + std::exp2(log2_step_cost(top) - offset);
+      const double old_width = std::max(log2_size(l), log2_size(top));
+      const Node saved_l = node(l);
+      const Node saved_top = node(top);
+      set_children(l, stays, c);
+      recompute(l);
+      set_children(top, l, moved);
+      recompute(top);
+      const double new_terms = std::exp2(log2_step_cost(l) - offset) + std::exp2(log2_step_cost(top) - offset);
+      const double new_flops = flops - old_terms + new_terms;
+      double delta;
+      if (objective == Objective::flops) {
+        delta = std::log2(std::max(new_flops, 1e-300)) - std::log2(std::max(flops, 1e-300));
+      } else {
+        delta = std::max(log2_size(l), log2_size(top)) - old_width;
+        if (delta == 0) delta = 1e-3 * (std::log2(std::max(new_flops, 1e-300)) - std::log2(std::max(flops, 1e-300)));
+      }
+      if (delta <= 0 || uniform01(rng) < std::exp(-delta / temperature)) {
+        flops = new_flops;
+        const double score = current_score(objective, flops, offset);
+        if (score < best - 1e-12) {
+          best = score;
+          best_nodes = nodes_;
+        }
+      } else {  // undo
+        nodes_[static_cast<std::size_t>(l)] = saved_l;
+        nodes_[static_cast<std::size_t>(top)] = saved_top;
+        nodes_[static_cast<std::size_t>(stays)].parent = l;
+        nodes_[static_cast<std::size_t>(moved)].parent = l;
+        nodes_[static_cast<std::size_t>(c)].parent = top;
+      }
+    }
+    nodes_ = std::move(best_nodes);
+  }
+
+ private:
+  struct Node {
+    Index left = -1, right = -1, parent = -1;
+    std::vector<Index> indices;  // kept (for leaves: all of the tensor's indices)
+    std::vector<Index> counts;   // leaves under the node that carry each index
+    double log2_size = 0;
+    double log2_step = -std::numeric_limits<double>::infinity();
+  };
+
+  const Node& node(Index id) const { return nodes_[static_cast<std::size_t>(id)]; }
+  Node& node(Index id) { return nodes_[static_cast<std::size_t>(id)]; }
+
+  double weight(const std::vector<Index>& list) const {
+    double total = 0;
+    for (const Index i : list) total += log2_dimensions_[static_cast<std::size_t>(i)];
+    return total;
+  }
+  bool kept(Index index, Index count) const {
+    return is_output_[static_cast<std::size_t>(index)] != 0 || count < multiplicity_[static_cast<std::size_t>(index)];
+  }
+
+  void set_children(Index id, Index a, Index b) {
+    node(id).left = a;
+    node(id).right = b;
+    node(a).parent = id;
+    node(b).parent = id;
+  }
+
+  // The node's kept indices, size and step cost from its children's.
+  void recompute(Index id) {
+    Node& x = node(id);
+    const Node& a = node(x.left);
+    const Node& b = node(x.right);
+    x.indices.clear();
+    x.counts.clear();
+    double step = 0;
+    std::size_t i = 0, j = 0;
+    auto take = [&](Index index, Index count) {
+      step += log2_dimensions_[static_cast<std::size_t>(index)];
+      if (kept(index, count)) {
+        x.indices.push_back(index);
+        x.counts.push_back(count);
+      }
+    };
+    while (i < a.indices.size() || j < b.indices.size()) {
+      if (j == b.indices.size() || (i < a.indices.size() && a.indices[i] < b.indices[j])) {
+        take(a.indices[i], a.counts[i]);
+        ++i;
+      } else if (i == a.indices.size() || b.indices[j] < a.indices[i]) {
+        take(b.indices[j], b.counts[j]);
+        ++j;
+      } else {
+        take(a.indices[i], a.counts[i] + b.counts[j]);
+        ++i;
+        ++j;
+      }
+    }
+    x.log2_size = weight(x.indices);
+    x.log2_step = step;
+  }
+
+  double objective_value(Objective objective) const {
+    return objective == Objective::flops ? log2_flops() : log2_width() * 1e6 + log2_flops();
+  }
+  double current_score(Objective objective, double flops, double offset) const {
+    const double log2f = std::log2(std::max(flops, 1e-300)) + offset;
+    return objective == Objective::flops ? log2f : log2_width() * 1e6 + log2f;
+  }
+
+  // The top subtree_size nodes under `id` (expanding the largest internal frontier node first),
+  // re-contracted optimally when that is cheaper.
+  void reconfigure_at(Index id, Index subtree_size, Objective objective) {
+    if (is_leaf(id)) return;
+    std::vector<Index> frontier{left(id), right(id)};
+    std::vector<Index> internal{id};
+    while (static_cast<Index>(frontier.size()) < subtree_size) {
+      Index pick = -1;
+      for (std::size_t f = 0; f < frontier.size(); ++f)
+        if (!is_leaf(frontier[f]) && (pick < 0 || log2_step_cost(frontier[f]) > log2_step_cost(frontier[static_cast<std::size_t>(pick)])))
+          pick = static_cast<Index>(f);
+      if (pick < 0) break;
+      const Index expanded = frontier[static_cast<std::size_t>(pick)];
+      frontier.erase(frontier.begin() + pick);
+      frontier.push_back(left(expanded));
+      frontier.push_back(right(expanded));
+      internal.push_back(expanded);
+    }
+    if (frontier.size() < 3) return;
+    // Current cost of the internal nodes of the subtree.
+    double old_cost = -std::numeric_limits<double>::infinity(), old_width = -std::numeric_limits<double>::infinity();
+    for (const Index n : internal) {
+      old_cost = detail::log2_add(old_cost, log2_step_cost(n));
+      old_width = std::max(old_width, log2_size(n));
+    }
+    std::vector<const std::vector<Index>*> leaves;
+    for (const Index f : frontier) leaves.push_back(&node(f).indices);
+    // The subproblem's external indices: those the subtree's root keeps.
+    const SsaPath local = detail::optimal_subtree(leaves, node(id).indices, log2_dimensions_, objective);
+    // Keep the nodes that change (the internal ones and the frontier's parent links) to undo.
+    std::vector<Node> saved;
+    saved.reserve(internal.size());
+    for (const Index n : internal) saved.push_back(node(n));
+    std::vector<Index> saved_parents;
+    for (const Index f : frontier) saved_parents.push_back(parent(f));
+    std::vector<Index> ids(frontier.begin(), frontier.end());
+    // Reuse the internal node ids; the last step must be `id` itself (the subtree's root).
+    std::vector<Index> reuse(internal.begin() + 1, internal.end());
+    for (std::size_t s = 0; s < local.steps.size(); ++s) {
+      const bool last = s + 1 == local.steps.size();
+      const Index target = last ? id : reuse[s];
+      set_children(target, ids[static_cast<std::size_t>(local.steps[s][0])], ids[static_cast<std::size_t>(local.steps[s][1])]);
+      recompute(target);
+      ids.push_back(target);
+    }
+    double new_cost = -std::numeric_limits<double>::infinity(), new_width = -std::numeric_limits<double>::infinity();
+    for (const Index n : internal) {
+      new_cost = detail::log2_add(new_cost, log2_step_cost(n));
+      new_width = std::max(new_width, log2_size(n));
+    }
+    const bool improves = objective == Objective::flops
+                              ? new_cost < old_cost - 1e-12
+                              : (new_width < old_width - 1e-12 || (new_width <= old_width + 1e-12 && new_cost < old_cost - 1e-12));
+    if (!improves) {
+      for (std::size_t k = 0; k < internal.size(); ++k) node(internal[k]) = std::move(saved[k]);
+      for (std::size_t k = 0; k < frontier.size(); ++k) node(frontier[k]).parent = saved_parents[k];
+    }
+  }
+
+  std::vector<double> log2_dimensions_;
+  std::vector<Index> multiplicity_;
+  std::vector<char> is_output_;
+  Index leaf_count_;
+  Index root_ = 0;
+  std::vector<Node> nodes_;
+};
+
+}  // namespace kspin::tnco
