@@ -62,8 +62,16 @@ TEST_CASE("the optimal path equals the brute-force minimum on random networks", 
   Rng rng(5);
   for (int trial = 0; trial < 25; ++trial) {
     const Index tensors = 3 + static_cast<Index>(uniform_index(rng, 4));  // 3..6
-    const Network network = test::random_network(rng, tensors, static_cast<Index>(uniform_index(rng, 4)), 5,
-                                                 static_cast<Index>(uniform_index(rng, 3)));
+    Network network = test::random_network(rng, tensors, static_cast<Index>(uniform_index(rng, 4)), 5,
+                                           static_cast<Index>(uniform_index(rng, 3)));
+    if (trial % 3 == 0) {  // an index only tensor 0 has, not open: summed at its first step
+      network.dimensions.push_back(3);
+      network.tensors[0].push_back(network.index_count() - 1);
+    }
+    if (trial % 4 == 1) {  // a hyperedge on three tensors
+      network.dimensions.push_back(2);
+      for (const Index t : {Index{0}, Index{1}, Index{2}}) network.tensors[static_cast<std::size_t>(t)].push_back(network.index_count() - 1);
+    }
     const SsaPath optimal = optimal_path(network);
     REQUIRE_NOTHROW(validate_ssa_path(network.tensor_count(), optimal));
     const ScaledNumber minimum = brute_force_minimum(network);

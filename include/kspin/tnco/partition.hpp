@@ -17,10 +17,12 @@
 //      tree joins the parts as the bisection nested them.
 //   3. Re-contract every subtree of up to `subtree_size` nodes optimally, and anneal over
 //      rotations.
-// The knobs (imbalance, leaf size, the annealing temperature) are drawn per trial: uniformly at
-// first, then mostly around the best trials so far, in generations of trials whose draws depend
-// only on earlier generations, so that a trial limit gives the same result for every thread
-// count.
+// A trial may instead start from a randomized greedy path (TreeBuilder::greedy) and refine that.
+// The knobs (builder, imbalance, leaf size, balance weight, start kind, greedy costmod and
+// temperature, reconfiguration window) are drawn per trial: uniformly at first, then mostly
+// around the best trials so far, in generations of trials whose draws depend only on earlier
+// generations, so that a trial limit gives the same result for every thread count. Every
+// generation after the first also polishes the best tree so far with a wider window.
 #pragma once
 
 #include "kspin/core/domains.hpp"
@@ -49,6 +51,7 @@
 #include <limits>
 #include <memory>
 #include <queue>
+#include <string_view>
 #include <tuple>
 #include <vector>
 
@@ -83,6 +86,10 @@ struct BisectionGraph {
   std::vector<Index> targets;
   std::vector<double> weights;
   std::vector<WeightedEdge> edges;  // each once, u < v
+  // pull[v] >= 0: what putting v on side 1 adds to the objective. The partition search sets it to
+  // (a weight times) v's legs that leave the part being bisected, as if they were edges to a
+  // terminal fixed on side 0, so that side 1 becomes the piece with few outside legs. Empty = 0.
+  std::vector<double> pull;
 };
 
 // The graph of a bisection from its undirected edges (parallel edges are summed).
@@ -117,13 +124,28 @@ inline BisectionGraph make_bisection_graph(Index vertex_count, std::vector<Weigh
   return graph;
 }
 
-// The weight of the edges between the sides.
+// The weight of the edges between the sides, plus the pull of the vertices on side 1.
 inline double cut_weight(const BisectionGraph& graph, const std::vector<char>& side) {
   double cut = 0;
   for (const WeightedEdge& e : graph.edges)
     if (side[static_cast<std::size_t>(e.u)] != side[static_cast<std::size_t>(e.v)]) cut += e.weight;
+  for (std::size_t v = 0; v < graph.pull.size(); ++v)
+    if (side[v]) cut += graph.pull[v];
   return cut;
 }
+
+namespace detail {
+// What moving v to the other side removes from the objective.
+inline double move_gain(const BisectionGraph& graph, const std::vector<char>& side, Index v) {
+  double g = 0;
+  const char own = side[static_cast<std::size_t>(v)];
+  for (Index p = graph.offsets[static_cast<std::size_t>(v)]; p < graph.offsets[static_cast<std::size_t>(v) + 1]; ++p)
+    g += side[static_cast<std::size_t>(graph.targets[static_cast<std::size_t>(p)])] != own ? graph.weights[static_cast<std::size_t>(p)]
+                                                                                          : -graph.weights[static_cast<std::size_t>(p)];
+  if (!graph.pull.empty()) g += own ? graph.pull[static_cast<std::size_t>(v)] : -graph.pull[static_cast<std::size_t>(v)];
+  return g;
+}
+}  // namespace detail
 
 namespace detail {
 
@@ -162,17 +184,13 @@ inline void fm_refine(const BisectionGraph& graph, std::vector<char>& side, Inde
   using Entry = std::tuple<double, Index, std::uint32_t>;  // gain, -vertex (lowest first on ties), stamp
   for (Index pass = 0; pass < passes; ++pass) {
     Index sizes[2] = {0, 0};
-    for (Index v = 0; v < n; ++v) ++sizes[side[static_cast<std::size_t>(v)]];
+    for (Index v = 0; v < n; ++v) ++sizes[static_cast<int>(side[static_cast<std::size_t>(v)])];
     std::priority_queue<Entry> heap[2];
     for (Index v = 0; v < n; ++v) {
-      double g = 0;
-      for (Index p = graph.offsets[static_cast<std::size_t>(v)]; p < graph.offsets[static_cast<std::size_t>(v) + 1]; ++p)
-        g += side[static_cast<std::size_t>(graph.targets[static_cast<std::size_t>(p)])] != side[static_cast<std::size_t>(v)]
-                 ? graph.weights[static_cast<std::size_t>(p)]
-                 : -graph.weights[static_cast<std::size_t>(p)];
+      const double g = move_gain(graph, side, v);
       gain[static_cast<std::size_t>(v)] = g;
       locked[static_cast<std::size_t>(v)] = 0;
-      heap[side[static_cast<std::size_t>(v)]].emplace(g, -v, ++stamp[static_cast<std::size_t>(v)]);
+      heap[static_cast<int>(side[static_cast<std::size_t>(v)])].emplace(g, -v, ++stamp[static_cast<std::size_t>(v)]);
     }
     std::vector<Index> moves;
     double total = 0, best_total = 0;
@@ -192,7 +210,9 @@ inline void fm_refine(const BisectionGraph& graph, std::vector<char>& side, Inde
           }
           break;
         }
-        if (h.empty() || sizes[1 - s] + 1 > max_side) continue;
+        // One tensor of slack during a pass, so that a balanced state can move at all; only
+        // states within the bound count as the pass's best.
+        if (h.empty() || sizes[1 - s] + 1 > max_side + 1) continue;
         if (from < 0 || std::get<0>(h.top()) > std::get<0>(pick)) {
           from = s;
           pick = h.top();
@@ -213,9 +233,9 @@ inline void fm_refine(const BisectionGraph& graph, std::vector<char>& side, Inde
         const double w = graph.weights[static_cast<std::size_t>(p)];
         // v joined u's side: u's edge to v is no longer cut (gain -2w), or v left it (+2w).
         gain[static_cast<std::size_t>(u)] += side[static_cast<std::size_t>(u)] == side[static_cast<std::size_t>(v)] ? -2 * w : 2 * w;
-        heap[side[static_cast<std::size_t>(u)]].emplace(gain[static_cast<std::size_t>(u)], -u, ++stamp[static_cast<std::size_t>(u)]);
+        heap[static_cast<int>(side[static_cast<std::size_t>(u)])].emplace(gain[static_cast<std::size_t>(u)], -u, ++stamp[static_cast<std::size_t>(u)]);
       }
-      if (total > best_total + 1e-12) {
+      if (total > best_total + 1e-12 && sizes[0] <= max_side && sizes[1] <= max_side) {
         best_total = total;
         best_prefix = moves.size();
       }
@@ -232,17 +252,14 @@ inline void fm_refine(const BisectionGraph& graph, std::vector<char>& side, Inde
 inline void rebalance(const BisectionGraph& graph, std::vector<char>& side, Index max_side) {
   const Index n = graph.vertex_count;
   Index sizes[2] = {0, 0};
-  for (Index v = 0; v < n; ++v) ++sizes[side[static_cast<std::size_t>(v)]];
+  for (Index v = 0; v < n; ++v) ++sizes[static_cast<int>(side[static_cast<std::size_t>(v)])];
   while (sizes[0] > max_side || sizes[1] > max_side) {
-    const char big = sizes[0] > max_side ? 0 : 1;
+    const int big = sizes[0] > max_side ? 0 : 1;
     Index best = -1;
     double best_gain = -std::numeric_limits<double>::infinity();
     for (Index v = 0; v < n; ++v) {
       if (side[static_cast<std::size_t>(v)] != big) continue;
-      double g = 0;
-      for (Index p = graph.offsets[static_cast<std::size_t>(v)]; p < graph.offsets[static_cast<std::size_t>(v) + 1]; ++p)
-        g += side[static_cast<std::size_t>(graph.targets[static_cast<std::size_t>(p)])] != big ? graph.weights[static_cast<std::size_t>(p)]
-                                                                                              : -graph.weights[static_cast<std::size_t>(p)];
+      const double g = move_gain(graph, side, v);
       if (g > best_gain) {
         best_gain = g;
         best = v;
@@ -281,9 +298,12 @@ inline std::vector<char> balanced_bisection(const BisectionGraph& graph, const B
     auto tensor = graph_replica_tensor<double>(n, negated, coupling);
     IsingQuadratic<double> cut_term(tensor.adjacency(), 0.5);  // -1/2 sum w x x: the couplings are -w
     auto temperature = std::make_shared<double>(0.0);
+    // The pull as a field: side 1 is x = +1, so pull_v (1 + x_v) / 2 is pull_v/2 x_v + const.
+    Vector<double> field = Vector<double>::Zero(n);
+    for (std::size_t v = 0; v < graph.pull.size(); ++v) field[static_cast<Index>(v)] = 0.5 * graph.pull[v];
     auto problem = make_problem(make_hamiltonian(std::move(tensor), std::move(cut_term),
                                                  detail::BalanceTerm(parameters.balance_weight * mean_degree / static_cast<double>(n)),
-                                                 EntropyAnnealingTerm(temperature)),
+                                                 LinearField<double>(std::move(field)), EntropyAnnealingTerm(temperature)),
                                 Box<double>{});
     Matrix<double> theta(n, k_count);
     for (Index k = 0; k < k_count; ++k)
@@ -332,9 +352,22 @@ inline std::vector<char> balanced_bisection(const BisectionGraph& graph, const B
 }
 
 // ---------------------------------------------------------------- one partition tree
+// Where a trial's first tree comes from.
+enum class TreeBuilder {
+  bisection,  // the recursive balanced bisection above
+  greedy,     // a randomized greedy path (greedy.hpp) with the trial's costmod and temperature
+};
+
+inline std::string_view to_string(TreeBuilder builder) { return builder == TreeBuilder::bisection ? "bisection" : "greedy"; }
+
 struct PartitionTrialParameters {
+  TreeBuilder builder = TreeBuilder::bisection;
   BisectionParameters bisection{};
+  GreedyParameters greedy{1.0, 0.1};  // for TreeBuilder::greedy
   Index leaf_size = 8;           // parts of at most this many tensors are not bisected (>= 2)
+  // Weight of a part's outside legs in its bisection (BisectionGraph::pull), in [0, 1]: 0 is the
+  // plain balanced min-cut; 1 makes side 1 the piece whose own tensor is smallest.
+  double outside_weight = 0.0;
   Index optimal_leaf_size = 10;  // parts up to this size are contracted by the subset DP, larger ones greedily
   Index subtree_size = 8;        // subtree reconfiguration window (0 = none; else 3..12)
   int reconfigure_passes = 4;    // (>= 0)
@@ -345,7 +378,9 @@ struct PartitionTrialParameters {
   void validate() const {
     constexpr const char* where = "PartitionTrialParameters";
     detail::validate_nested(bisection, where, "bisection");
+    detail::validate_nested(greedy, where, "greedy");
     detail::require(leaf_size >= 2, where, "leaf_size must be >= 2");
+    detail::require(outside_weight >= 0 && outside_weight <= 1, where, "outside_weight must lie in [0, 1]");
     detail::require(optimal_leaf_size >= 1 && optimal_leaf_size <= 14, where, "optimal_leaf_size must lie in [1, 14]");
     detail::require(subtree_size == 0 || (subtree_size >= 3 && subtree_size <= 12), where,
                     "subtree_size must be 0 or lie in [3, 12]");
@@ -477,8 +512,19 @@ class PartitionBuilder {
       for (std::size_t x = 0; x < inside.size(); ++x)
         for (std::size_t y = x + 1; y < inside.size(); ++y) edges.push_back({inside[x], inside[y], w});
     }
+    BisectionGraph graph = make_bisection_graph(static_cast<Index>(part.size()), std::move(edges));
+    if (parameters_.outside_weight > 0) {
+      // A tensor's legs that leave the part: open ones and those to tensors outside it.
+      graph.pull.assign(part.size(), 0.0);
+      for (std::size_t v = 0; v < part.size(); ++v)
+        for (const Index i : sorted_[static_cast<std::size_t>(part[v])]) {
+          bool leaves = is_output_[static_cast<std::size_t>(i)] != 0;
+          for (const Index t : carriers_[static_cast<std::size_t>(i)]) leaves = leaves || local_[static_cast<std::size_t>(t)] < 0;
+          if (leaves) graph.pull[v] += parameters_.outside_weight * log2_dimensions_[static_cast<std::size_t>(i)];
+        }
+    }
     for (const Index t : part) local_[static_cast<std::size_t>(t)] = -1;
-    return make_bisection_graph(static_cast<Index>(part.size()), std::move(edges));
+    return graph;
   }
 
   const Network& network_;
@@ -497,15 +543,12 @@ class PartitionBuilder {
 
 }  // namespace detail
 
-// One partition trial: the bisection tree, then the refinements. `stop()` ends the refinements
-// early (the tree found so far is returned).
+// Refines a complete path: subtree reconfiguration, then annealing (and one more
+// reconfiguration pass after it), as `parameters` ask; `stop()` ends it early.
 template <class Stop>
-SsaPath partition_trial(const Network& network, const PartitionTrialParameters& parameters, Rng& rng, Objective objective,
-                        Stop&& stop) {
-  parameters.validate();
-  if (network.tensor_count() == 1) return SsaPath{};
-  SsaPath path = detail::PartitionBuilder(network, parameters, rng).build();
-  if (parameters.subtree_size == 0 && parameters.anneal_sweeps == 0) return path;
+SsaPath refine_path(const Network& network, SsaPath path, const PartitionTrialParameters& parameters, Rng& rng,
+                    Objective objective, Stop&& stop) {
+  if (network.tensor_count() < 3 || (parameters.subtree_size == 0 && parameters.anneal_sweeps == 0)) return path;
   ContractionTree tree(network, path);
   if (parameters.subtree_size > 0) tree.reconfigure(parameters.subtree_size, parameters.reconfigure_passes, objective, stop);
   if (parameters.anneal_sweeps > 0 && !stop()) {
@@ -513,6 +556,18 @@ SsaPath partition_trial(const Network& network, const PartitionTrialParameters& 
     if (parameters.subtree_size > 0) tree.reconfigure(parameters.subtree_size, 1, objective, stop);
   }
   return tree.ssa_path();
+}
+
+// One partition trial: the first tree (bisection or randomized greedy), then the refinements.
+// `stop()` ends the refinements early (the tree found so far is returned).
+template <class Stop>
+SsaPath partition_trial(const Network& network, const PartitionTrialParameters& parameters, Rng& rng, Objective objective,
+                        Stop&& stop) {
+  parameters.validate();
+  if (network.tensor_count() == 1) return SsaPath{};
+  SsaPath path = parameters.builder == TreeBuilder::bisection ? detail::PartitionBuilder(network, parameters, rng).build()
+                                                              : greedy_path(network, parameters.greedy, rng());
+  return refine_path(network, std::move(path), parameters, rng, objective, stop);
 }
 
 inline SsaPath partition_trial(const Network& network, const PartitionTrialParameters& parameters, Rng& rng,
@@ -524,51 +579,70 @@ inline SsaPath partition_trial(const Network& network, const PartitionTrialParam
 // The knobs a trial draws, each from a range (log-uniform where marked).
 struct PartitionSearchParameters {
   PartitionTrialParameters base{};  // everything not drawn
-  double imbalance_min = 0.01, imbalance_max = 0.6;         // log-uniform
-  Index leaf_size_min = 4, leaf_size_max = 12;              // uniform integer; DP up to 12
+  double bisection_fraction = 0.5;  // probability that a fresh draw builds by bisection (else greedy), in [0, 1]
+  double imbalance_min = 0.01, imbalance_max = 0.6;          // log-uniform
+  Index leaf_size_min = 4, leaf_size_max = 12;               // uniform integer; DP up to 12
   double balance_weight_min = 0.3, balance_weight_max = 10;  // log-uniform
-  double anneal_t_min = 0.02, anneal_t_max = 1.0;            // anneal_t_start, log-uniform
-  double kspin_fraction = 0.5;  // probability that a fresh draw bisects with K-spin replicas
+  double kspin_fraction = 0.5;  // probability that a bisection uses K-spin replicas (else random starts)
+  double costmod_min = 0.1, costmod_max = 4.0;               // greedy builder, log-uniform
+  double temperature_min = 0.001, temperature_max = 1.0;     // greedy builder, log-uniform
+  Index subtree_size_min = 8, subtree_size_max = 10;         // reconfiguration window, uniform integer
+  // Every generation after the first starts with one polish trial: the best tree so far,
+  // reconfigured with this window (0 = no polish trials; else 3..12, larger than the drawn ones).
+  Index polish_subtree_size = 12;
   Index generation = 8;         // trials per generation (>= 1)
   double explore = 0.25;        // probability that a draw ignores the best trials so far
-  Index elite = 4;              // draws perturb one of the best `elite` trials
+  Index elite = 4;              // other draws perturb one of the best `elite` trials
 
   void validate() const {
     constexpr const char* where = "PartitionSearchParameters";
     detail::validate_nested(base, where, "base");
+    auto unit = [&](double value, const char* name) {
+      detail::require(value >= 0 && value <= 1, where, name, " must lie in [0, 1]");
+    };
     auto range = [&](double low, double high, const char* name) {
       detail::require(std::isfinite(low) && std::isfinite(high) && low > 0 && low <= high, where, name,
                       " must be a range 0 < min <= max");
     };
+    unit(bisection_fraction, "bisection_fraction");
     range(imbalance_min, imbalance_max, "imbalance");
     detail::require(imbalance_max <= 1, where, "imbalance_max must be <= 1");
     detail::require(leaf_size_min >= 2 && leaf_size_min <= leaf_size_max && leaf_size_max <= 14, where,
                     "leaf_size must be a range 2 <= min <= max <= 14");
     range(balance_weight_min, balance_weight_max, "balance_weight");
-    range(anneal_t_min, anneal_t_max, "anneal_t");
-    detail::require(kspin_fraction >= 0 && kspin_fraction <= 1, where, "kspin_fraction must lie in [0, 1]");
+    unit(kspin_fraction, "kspin_fraction");
+    range(costmod_min, costmod_max, "costmod");
+    range(temperature_min, temperature_max, "temperature");
+    detail::require(subtree_size_min >= 3 && subtree_size_min <= subtree_size_max && subtree_size_max <= 12, where,
+                    "subtree_size must be a range 3 <= min <= max <= 12");
+    detail::require(polish_subtree_size == 0 || (polish_subtree_size >= 3 && polish_subtree_size <= 12), where,
+                    "polish_subtree_size must be 0 or lie in [3, 12]");
     detail::require(generation >= 1, where, "generation must be >= 1");
-    detail::require(explore >= 0 && explore <= 1, where, "explore must lie in [0, 1]");
+    unit(explore, "explore");
     detail::require(elite >= 1, where, "elite must be >= 1");
   }
 };
 
-// A trial's knobs as a point of the unit cube: imbalance, leaf size, balance weight, anneal
-// temperature, start kind (< kspin_fraction: K-spin).
-using PartitionKnobs = std::array<double, 5>;
+// A trial's knobs as a point of the unit cube: builder, imbalance, leaf size, balance weight,
+// K-spin or random starts, costmod, temperature, reconfiguration window.
+using PartitionKnobs = std::array<double, 8>;
 
 inline PartitionTrialParameters knob_parameters(const PartitionSearchParameters& search, const PartitionKnobs& u) {
   auto log_range = [](double low, double high, double t) { return low * std::pow(high / low, t); };
+  auto int_range = [](Index low, Index high, double t) {
+    return std::min(high, low + static_cast<Index>(t * static_cast<double>(high - low + 1)));
+  };
   PartitionTrialParameters p = search.base;
-  p.bisection.imbalance = log_range(search.imbalance_min, search.imbalance_max, u[0]);
-  p.leaf_size = std::min(search.leaf_size_max,
-                         search.leaf_size_min + static_cast<Index>(u[1] * static_cast<double>(search.leaf_size_max - search.leaf_size_min + 1)));
+  p.builder = u[0] < search.bisection_fraction ? TreeBuilder::bisection : TreeBuilder::greedy;
+  p.bisection.imbalance = log_range(search.imbalance_min, search.imbalance_max, u[1]);
+  p.leaf_size = int_range(search.leaf_size_min, search.leaf_size_max, u[2]);
   p.optimal_leaf_size = std::min<Index>(p.leaf_size, 12);
-  p.bisection.balance_weight = log_range(search.balance_weight_min, search.balance_weight_max, u[2]);
-  p.anneal_t_start = log_range(search.anneal_t_min, search.anneal_t_max, u[3]);
-  p.anneal_t_end = std::min(p.anneal_t_end, p.anneal_t_start);
+  p.bisection.balance_weight = log_range(search.balance_weight_min, search.balance_weight_max, u[3]);
   if (u[4] >= search.kspin_fraction) p.bisection.kspin_replicas = 0;
   else if (p.bisection.kspin_replicas == 0) p.bisection.kspin_replicas = 4;
+  p.greedy.costmod = log_range(search.costmod_min, search.costmod_max, u[5]);
+  p.greedy.temperature = log_range(search.temperature_min, search.temperature_max, u[6]);
+  p.subtree_size = int_range(search.subtree_size_min, search.subtree_size_max, u[7]);
   return p;
 }
 
@@ -634,10 +708,20 @@ PartitionSearchResult partition_search(const Network& network, const PartitionSe
       } else {
         const std::size_t pick = uniform_index(draw, std::min<std::size_t>(done.size(), static_cast<std::size_t>(parameters.elite)));
         k = done[pick].knobs;
-        for (std::size_t d = 0; d + 1 < k.size(); ++d) k[d] = std::clamp(k[d] + 0.1 * standard_normal(draw), 0.0, 1.0 - 1e-12);
-        if (uniform01(draw) < 0.1) k[4] = uniform01(draw);
+        for (double& x : k) x = std::clamp(x + 0.1 * standard_normal(draw), 0.0, 1.0 - 1e-12);
+        // The categorical knobs (builder, start kind) change only now and then.
+        const PartitionKnobs& parent = done[pick].knobs;
+        k[0] = uniform01(draw) < 0.1 ? uniform01(draw) : parent[0];
+        k[4] = uniform01(draw) < 0.1 ? uniform01(draw) : parent[4];
       }
     }
+    // Trial 0 of a later generation polishes the best tree so far with a wider window.
+    const bool polish = have && parameters.polish_subtree_size > 0;
+    PartitionTrialParameters polish_parameters = parameters.base;
+    polish_parameters.subtree_size = parameters.polish_subtree_size;
+    polish_parameters.reconfigure_passes = 2;
+    polish_parameters.anneal_sweeps = 0;
+    if (polish) knobs[0] = result.best_knobs;
     SearchBudget part = budget;
     part.trial_limit = count;
     part.time_limit_s = std::max(1e-3, budget.time_limit_s - elapsed);
@@ -648,7 +732,9 @@ PartitionSearchResult partition_search(const Network& network, const PartitionSe
         network, part,
         [&](std::int64_t t, Rng& rng, auto&& deadline) {
           const PartitionTrialParameters p = knob_parameters(parameters, knobs[static_cast<std::size_t>(t)]);
-          SsaPath path = partition_trial(network, p, rng, budget.minimize, deadline);
+          SsaPath path = t == 0 && polish
+                             ? refine_path(network, result.search.path, polish_parameters, rng, budget.minimize, deadline)
+                             : partition_trial(network, p, rng, budget.minimize, deadline);
           const ContractionCost cost = contraction_cost(network, path);
           scores[static_cast<std::size_t>(t)] = budget.minimize == Objective::flops ? cost.flops.log2() : cost.log2_width * 1e6 + cost.flops.log2();
           return path;

@@ -126,6 +126,7 @@ SearchResult run_trials(const Network& network, const SearchBudget& budget, Tria
         best.cost = cost;
         best.best_trial = t;
         best.time_to_best_s = detail::seconds_since(start);
+        if (by_callback) continue;  // a callback asked to stop: no more calls
         bool asked = false;
         const SearchImprovement info{best.cost, best.time_to_best_s, t};
         (void)info;  // unused when there are no callbacks
