@@ -1,0 +1,315 @@
+// kspin-tnco: a cheap contraction order for a tensor network (App. E).
+//   kspin-tnco FILE [options]              search, print each improvement and the final cost
+//   kspin-tnco --tensor-train N [options]  the same on the paper's Table 10 networks
+//   kspin-tnco FILE --evaluate PATH        recount the cost of a path file
+#include <kspin/core/cli.hpp>
+#include <kspin/tnco/tnco.hpp>
+#include <kspin/tnco/formats.hpp>
+#include <kspin/tnco/qsim.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace tn = kspin::tnco;
+using kspin::Index;
+
+const char* const usage =
+    "usage: kspin-tnco FILE [options]\n"
+    "       kspin-tnco --tensor-train N | --tensor-ring N [options]\n"
+    "       kspin-tnco FILE --evaluate PATH\n"
+    "  FILE                 the network; its format from --format or the extension (.json, .qsim, .txt, .einsum)\n"
+    "  --format F           json (cotengra {inputs, output, size_dict}), einsum (equation + shapes),\n"
+    "                       adjacency (RLSolver's lists: each adjacent pair one index of dimension 2),\n"
+    "                       qsim (a circuit: the closed amplitude network of --bitstring, simplified)\n"
+    "  --bitstring B        qsim: the output bits, one 0/1 per qubit (default all 0)\n"
+    "  --tensor-train N     N cores in an open chain, bond 2, one open physical leg of 2 each\n"
+    "  --tensor-ring N      the same, closed into a ring\n"
+    "  --method M           greedy (opt_einsum's rule), random-greedy (cotengra's), optimal (exact, <= 16\n"
+    "                       tensors), kspin (the paper's Eq. 20-22), partition (hyper-optimized\n"
+    "                       bisection/greedy trees, refined), auto (default: optimal when small,\n"
+    "                       greedy for very large networks, partition otherwise)\n"
+    "  --time-limit S       wall-clock seconds (default 10); the best path so far is returned\n"
+    "  --trial-limit N      trials in all (deterministic for a seed; 0 = until the time limit)\n"
+    "  --seed N             seed of every random choice (default 1)\n"
+    "  --threads T          trials in parallel, 1..1024 (default 1)\n"
+    "  --minimize O         flops (default) or width\n"
+    "  --path OUT           write the best path (opt_einsum's linear form unless --path-format ssa)\n"
+    "  --path-format P      linear (default) or ssa, for --path and --evaluate\n"
+    "  --evaluate PATH      recount the cost of the path in PATH instead of searching\n"
+    "  --json               print one final JSON line (progress goes to stderr)\n"
+    "  --quiet              no progress lines\n"
+    "Costs: log10 F (F = sum of the products of all dimensions of each pairwise step, no factor 2),\n"
+    "opt_einsum's cost (2F for steps that sum an index), log2 of the largest intermediate (width).\n";
+
+struct Options {
+  std::string file;
+  std::string format;
+  std::string bitstring;
+  Index train = 0;
+  Index ring = 0;
+  std::string method = "auto";
+  std::string path_out;
+  std::string path_format = "linear";
+  std::string evaluate_path;
+  bool json = false;
+  bool quiet = false;
+  tn::SearchBudget budget{};
+};
+
+using kspin::cli::bad_argument;
+using kspin::cli::parse_integer;
+using kspin::cli::parse_real;
+
+Options parse(int argc, char** argv) {
+  Options o;
+  o.budget.seed = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") {
+      std::cout << usage;
+      std::exit(0);
+    }
+    if (flag == "--json") { o.json = true; continue; }
+    if (flag == "--quiet") { o.quiet = true; continue; }
+    if (flag.rfind("--", 0) != 0) {
+      if (!o.file.empty()) bad_argument("more than one network file: '" + o.file + "' and '" + flag + "'");
+      o.file = flag;
+      continue;
+    }
+    if (i + 1 >= argc) bad_argument(flag + " needs a value (or is unknown; see --help)");
+    const std::string value = argv[++i];
+    if (flag == "--format") {
+      if (value != "json" && value != "einsum" && value != "adjacency" && value != "qsim")
+        bad_argument("--format must be json, einsum, adjacency or qsim, got '" + value + "'");
+      o.format = value;
+    } else if (flag == "--bitstring") {
+      o.bitstring = value;
+    } else if (flag == "--tensor-train") {
+      o.train = static_cast<Index>(parse_integer(flag, value, 2, 10000000));
+    } else if (flag == "--tensor-ring") {
+      o.ring = static_cast<Index>(parse_integer(flag, value, 3, 10000000));
+    } else if (flag == "--method") {
+      if (value != "greedy" && value != "random-greedy" && value != "optimal" && value != "kspin" &&
+          value != "partition" && value != "auto")
+        bad_argument("--method must be greedy, random-greedy, optimal, kspin, partition or auto, got '" + value + "'");
+      o.method = value;
+    } else if (flag == "--time-limit") {
+      o.budget.time_limit_s = parse_real(flag, value, 1e-3, 1e7);
+    } else if (flag == "--trial-limit") {
+      o.budget.trial_limit = parse_integer(flag, value, 0, std::numeric_limits<long long>::max());
+    } else if (flag == "--seed") {
+      o.budget.seed = kspin::cli::parse_seed(flag, value);
+    } else if (flag == "--threads") {
+      o.budget.threads = static_cast<int>(parse_integer(flag, value, 1, 1024));
+    } else if (flag == "--minimize") {
+      if (value == "flops") o.budget.minimize = tn::Objective::flops;
+      else if (value == "width") o.budget.minimize = tn::Objective::width;
+      else bad_argument("--minimize must be flops or width, got '" + value + "'");
+    } else if (flag == "--path") {
+      o.path_out = value;
+    } else if (flag == "--path-format") {
+      if (value != "linear" && value != "ssa") bad_argument("--path-format must be linear or ssa, got '" + value + "'");
+      o.path_format = value;
+    } else if (flag == "--evaluate") {
+      o.evaluate_path = value;
+    } else {
+      bad_argument("unknown option " + flag + " (see --help)");
+    }
+  }
+  const int sources = (o.file.empty() ? 0 : 1) + (o.train > 0 ? 1 : 0) + (o.ring > 0 ? 1 : 0);
+  if (sources == 0) bad_argument("no network given: a FILE, --tensor-train N or --tensor-ring N");
+  if (sources > 1) bad_argument("give one network: a FILE, --tensor-train N or --tensor-ring N");
+  if (!o.bitstring.empty() && o.format != "qsim" && !(o.format.empty() && o.file.ends_with(".qsim")))
+    bad_argument("--bitstring is for qsim circuits");
+  return o;
+}
+
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') { out += '\\'; out += c; }
+    else if (static_cast<unsigned char>(c) < 0x20) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
+      out += buffer;
+    } else out += c;
+  }
+  return out + "\"";
+}
+
+std::string number(double value, int digits = 6) {
+  if (!std::isfinite(value)) return "null";
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << value;
+  return out.str();
+}
+
+std::string format_of(const Options& o) {
+  if (!o.format.empty()) return o.format;
+  const std::string extension = std::filesystem::path(o.file).extension().string();
+  if (extension == ".json") return "json";
+  if (extension == ".qsim") return "qsim";
+  if (extension == ".einsum" || extension == ".eq") return "einsum";
+  if (extension == ".txt") return "adjacency";
+  bad_argument("cannot tell the format of '" + o.file + "' from its extension; give --format");
+}
+
+struct Loaded {
+  tn::Network network;
+  std::string instance;
+  std::string note;  // what the qsim simplification left, for the progress stream
+};
+
+Loaded load(const Options& o) {
+  Loaded loaded;
+  if (o.train > 0) {
+    loaded.network = tn::tensor_train(o.train);
+    loaded.instance = "tensor-train-" + std::to_string(o.train);
+    return loaded;
+  }
+  if (o.ring > 0) {
+    loaded.network = tn::tensor_ring(o.ring);
+    loaded.instance = "tensor-ring-" + std::to_string(o.ring);
+    return loaded;
+  }
+  loaded.instance = std::filesystem::path(o.file).stem().string();
+  const std::string format = format_of(o);
+  if (format == "json") {
+    loaded.network = tn::read_cotengra_json_file(o.file);
+  } else if (format == "einsum") {
+    loaded.network = tn::read_einsum_file(o.file);
+  } else if (format == "adjacency") {
+    loaded.network = tn::read_rlsolver_file(o.file);
+  } else {
+    const tn::QsimCircuit circuit = tn::read_qsim_file(o.file);
+    const std::string bits = o.bitstring.empty() ? std::string(static_cast<std::size_t>(circuit.qubits), '0') : o.bitstring;
+    const tn::NetworkWithValues amplitude = tn::qsim_amplitude_network(circuit, bits);
+    const tn::SimplifiedNetwork simplified = tn::simplify(amplitude.network, amplitude.values);
+    loaded.network = simplified.network;
+    std::ostringstream note;
+    note << "qsim amplitude network: " << simplified.report.tensors_before << " tensors, "
+         << simplified.report.indices_before << " indices; simplified to " << simplified.report.tensors_after
+         << " tensors, " << simplified.report.indices_after << " indices";
+    loaded.note = note.str();
+  }
+  return loaded;
+}
+
+// Prints every new best path (the searches call on_step one call at a time).
+struct Progress {
+  std::ostream* out;
+  bool on_step(const tn::SearchImprovement& improvement) {
+    if (out)
+      *out << "log10 F " << number(improvement.cost.log10_flops(), 4) << ", width " << number(improvement.cost.log2_width, 1)
+           << ", at " << number(improvement.time_s, 3) << " s" << std::endl;
+    return false;
+  }
+};
+
+tn::SearchResult search(const tn::Network& network, const Options& o, std::string& method, Progress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  if (method == "auto") {
+    // What fits: the exact optimum of small networks; greedy alone where a tree refinement would
+    // not pay (more than 5000 tensors: trains, rings); the partition search otherwise.
+    if (network.tensor_count() <= 14) method = "optimal";
+    else if (network.tensor_count() > 5000) method = "greedy";
+    else method = "partition";
+  }
+  tn::SearchResult result;
+  if (method == "greedy") {
+    result = tn::single_result(network, tn::greedy_path(network), start);
+    progress.on_step({result.cost, result.time_s, 0});
+  } else if (method == "optimal") {
+    result = tn::single_result(network, tn::optimal_path(network, o.budget.minimize), start);
+    progress.on_step({result.cost, result.time_s, 0});
+  } else if (method == "random-greedy") {
+    result = tn::random_greedy(network, {}, o.budget, progress);
+  } else if (method == "partition") {
+    result = tn::partition_search(network, {}, o.budget, progress).search;
+  } else {
+    result = tn::kspin_order_search(network, {}, o.budget, progress);
+  }
+  return result;
+}
+
+void print_result(const Options& o, const Loaded& loaded, const tn::ContractionCost& cost, const std::string& method,
+                  const tn::SearchResult* result) {
+  const tn::Network& network = loaded.network;
+  if (o.json) {
+    std::cout << "{\"instance\": " << json_string(loaded.instance) << ", \"tensors\": " << network.tensor_count()
+              << ", \"indices\": " << network.index_count() << ", \"log10_flops\": " << number(cost.log10_flops())
+              << ", \"log10_opt_einsum_cost\": " << number(cost.log10_opt_einsum_cost())
+              << ", \"log2_width\": " << number(cost.log2_width, 3) << ", \"log10_total_write\": " << number(cost.log10_total_write());
+    if (result != nullptr) {
+      std::cout << ", \"time_s\": " << number(result->time_s) << ", \"time_to_best_s\": " << number(result->time_to_best_s)
+                << ", \"seed\": " << o.budget.seed << ", \"threads\": " << o.budget.threads << ", \"method\": \"" << method
+                << "\", \"minimize\": \"" << tn::to_string(o.budget.minimize) << "\", \"trials\": " << result->trials
+                << ", \"status\": \"" << kspin::to_string(result->status) << "\"";
+    }
+    std::cout << "}" << std::endl;
+  } else {
+    std::cout << "log10 F " << number(cost.log10_flops(), 4) << " (opt_einsum's cost: log10 "
+              << number(cost.log10_opt_einsum_cost(), 4) << "), width " << number(cost.log2_width, 1);
+    if (result != nullptr)
+      std::cout << "; " << method << ", best found at " << number(result->time_to_best_s, 3) << " s of "
+                << number(result->time_s, 3) << " s, " << result->trials << " trials, " << kspin::to_string(result->status);
+    std::cout << std::endl;
+  }
+}
+
+int run(const Options& o) {
+  const Loaded loaded = load(o);
+  const tn::Network& network = loaded.network;
+  tn::validate(network, loaded.instance);
+  if (!o.evaluate_path.empty()) {
+    const tn::SsaPath path = o.path_format == "ssa" ? tn::read_ssa_path_file(o.evaluate_path, network.tensor_count())
+                                                    : tn::linear_to_ssa(network.tensor_count(),
+                                                                        tn::read_linear_path_file(o.evaluate_path, network.tensor_count()),
+                                                                        o.evaluate_path);
+    print_result(o, loaded, tn::contraction_cost(network, path), "", nullptr);
+    return 0;
+  }
+  o.budget.validate();
+  std::ostream* progress_stream = o.quiet ? nullptr : (o.json ? &std::cerr : &std::cout);
+  if (progress_stream) {
+    if (!loaded.note.empty()) *progress_stream << loaded.note << '\n';
+    *progress_stream << loaded.instance << ": " << network.tensor_count() << " tensors, " << network.index_count()
+                     << " indices, method " << o.method << ", time limit " << o.budget.time_limit_s << " s, seed "
+                     << o.budget.seed << ", threads " << o.budget.threads << ", minimize "
+                     << tn::to_string(o.budget.minimize) << std::endl;
+  }
+  Progress progress{progress_stream};
+  std::string method = o.method;
+  const tn::SearchResult result = search(network, o, method, progress);
+  if (!o.path_out.empty()) {
+    if (o.path_format == "ssa") tn::write_path_file(o.path_out, result.path);
+    else tn::write_path_file(o.path_out, tn::ssa_to_linear(network.tensor_count(), result.path));
+  }
+  print_result(o, loaded, result.cost, method, &result);
+  return 0;
+}
+
+}  // namespace
+
+// Exit codes (kspin/core/cli.hpp): 0 success, 1 a file that cannot be opened, read or written,
+// 2 bad input (a bad option, a malformed network or path file). The usage follows only a bad
+// option.
+int main(int argc, char** argv) {
+  Options options;
+  const int parsed = kspin::cli::run_program("kspin-tnco", usage, [&] {
+    options = parse(argc, argv);
+    return 0;
+  });
+  if (parsed != 0) return parsed;
+  return kspin::cli::run_program("kspin-tnco", "", [&] { return run(options); });
+}
