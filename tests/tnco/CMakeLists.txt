@@ -1,4 +1,5 @@
 # Tests of include/kspin/tnco/ and of kspin-tnco.
 kspin_test_executable(kspin_tnco_tests PREFIX tnco BATCH 8 SOURCES
   test_network.cpp
-  test_cost.cpp)
+  test_cost.cpp
+  test_contract.cpp)
