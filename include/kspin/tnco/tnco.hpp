@@ -1,8 +1,11 @@
 // kspin/tnco/tnco.hpp - tensor-network contraction ordering (App. E): networks and their file
-// formats, exact contraction costs, and the optimizers that search for cheap paths.
+// formats, exact contraction costs, a small dense contractor, qsim circuits as amplitude
+// networks, and the optimizers that search for cheap paths.
 #pragma once
 
 #include "kspin/tnco/network.hpp"
 #include "kspin/tnco/scaled_number.hpp"
 #include "kspin/tnco/path.hpp"
 #include "kspin/tnco/cost.hpp"
+#include "kspin/tnco/contract.hpp"
+#include "kspin/tnco/formats.hpp"
