@@ -3,4 +3,5 @@ kspin_test_executable(kspin_tnco_tests PREFIX tnco BATCH 8 SOURCES
   test_network.cpp
   test_cost.cpp
   test_contract.cpp
-  test_formats.cpp)
+  test_formats.cpp
+  test_qsim.cpp)

@@ -9,3 +9,4 @@
 #include "kspin/tnco/cost.hpp"
 #include "kspin/tnco/contract.hpp"
 #include "kspin/tnco/formats.hpp"
+#include "kspin/tnco/qsim.hpp"
