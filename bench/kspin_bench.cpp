@@ -10,7 +10,7 @@
 //                                     grad log pi computed when needed (N' K evaluations)
 //   segment_estimator_literal/<K>     Eq. 5 as written, nested sum over j <= k (N' K (K+1)/2)
 //   segment_estimator_*_stored/<K>    the same two with all scores precomputed in a matrix
-#include <kspin/kspin.hpp>
+#include <kspin/core/core.hpp>
 
 #include <benchmark/benchmark.h>
 

@@ -15,7 +15,7 @@
 //                                   counter updates/s = minibatch steps/s
 //   ddpg_update_pendulum/<H>        one DDPG update with bench/configs/pendulum-ddpg.cfg's settings
 //                                   (64x64, batch 128, PER), float; H = 1: DDPG+H (items/s = updates/s)
-#include <kspin/kspin.hpp>
+#include <kspin/rl/rl.hpp>
 
 #include <benchmark/benchmark.h>
 

@@ -1,5 +1,5 @@
 # The programs. Each is installed by `cmake --install` (into <prefix>/bin).
-set(kspin_programs kspin-demo kspin-maxcut kspin-mimo kspin-rl)
+set(kspin_programs kspin-demo kspin-maxcut kspin-mimo kspin-rl kspin-tnco)
 
 add_executable(kspin-demo demo/kspin_demo.cpp)
 target_link_libraries(kspin-demo PRIVATE kspin::kspin kspin_warnings)
@@ -20,6 +20,10 @@ endif()
 
 add_executable(kspin-rl rl/kspin_rl.cpp)
 target_link_libraries(kspin-rl PRIVATE kspin::kspin kspin_warnings)
+
+# Tensor-network contraction ordering (App. E).
+add_executable(kspin-tnco tnco/kspin_tnco.cpp)
+target_link_libraries(kspin-tnco PRIVATE kspin::kspin kspin_warnings)
 
 if(KSPIN_INSTALL)
   install(TARGETS ${kspin_programs} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

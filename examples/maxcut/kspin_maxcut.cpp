@@ -2,7 +2,7 @@
 //   kspin-maxcut FILE [options]              solve, print progress and the final cut
 //   kspin-maxcut FILE --evaluate PARTITION   recount the cut of a partition file
 #include <kspin/core/cli.hpp>
-#include <kspin/kspin.hpp>
+#include <kspin/maxcut/maxcut.hpp>
 
 #include <cmath>
 #include <cstdint>

@@ -19,7 +19,7 @@
 // configuration); 1 a failure while running (a config file that does not exist or cannot be read,
 // an output directory or log that cannot be created or written).
 #include <kspin/core/cli.hpp>
-#include <kspin/kspin.hpp>
+#include <kspin/rl/rl.hpp>
 
 #include <algorithm>
 #include <chrono>

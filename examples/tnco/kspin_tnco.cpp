@@ -192,7 +192,7 @@ Loaded load(const Options& o) {
     loaded.network = tn::read_rlsolver_file(o.file);
   } else {
     const tn::QsimCircuit circuit = tn::read_qsim_file(o.file);
-    const std::string bits = o.bitstring.empty() ? std::string(static_cast<std::size_t>(circuit.qubits), '0') : o.bitstring;
+    const std::string bits = o.bitstring.empty() ? std::string(static_cast<std::size_t>(circuit.qubit_count), '0') : o.bitstring;
     const tn::NetworkWithValues amplitude = tn::qsim_amplitude_network(circuit, bits);
     const tn::SimplifiedNetwork simplified = tn::simplify(amplitude.network, amplitude.values);
     loaded.network = simplified.network;
@@ -237,7 +237,7 @@ tn::SearchResult search(const tn::Network& network, const Options& o, std::strin
   } else if (method == "partition") {
     result = tn::partition_search(network, {}, o.budget, progress).search;
   } else {
-    result = tn::kspin_order_search(network, {}, o.budget, progress);
+    bad_argument("--method kspin is not built yet");
   }
   return result;
 }

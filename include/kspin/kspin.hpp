@@ -5,3 +5,4 @@
 #include "kspin/maxcut/maxcut.hpp"
 #include "kspin/mimo/mimo.hpp"
 #include "kspin/rl/rl.hpp"
+#include "kspin/tnco/tnco.hpp"

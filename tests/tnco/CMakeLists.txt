@@ -7,3 +7,38 @@ kspin_test_executable(kspin_tnco_tests PREFIX tnco BATCH 8 SOURCES
   test_contract.cpp
   test_formats.cpp
   test_qsim.cpp)
+
+# The contraction-ordering command line on small embedded networks.
+if(KSPIN_BUILD_EXAMPLES)
+  set(TNCO_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  # A B C with dimensions 2 3 4 5, output a d: the optimum is (A B) first, F = 24 + 40.
+  kspin_cli_test("tnco-cli: the optimum of a chain from an einsum file, as JSON" 0
+    "\\{\"instance\": \"chain\", \"tensors\": 3, \"indices\": 4, \"log10_flops\": 1.806180, \"log10_opt_einsum_cost\": 2.107210, \"log2_width\": 3.322, .*\"method\": \"optimal\".*\"status\": \"completed\"\\}"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/chain.einsum --json)
+  kspin_cli_test("tnco-cli: prints each improvement then the final cost" 0
+    "log10 F [0-9.]+, width [0-9.]+, at [0-9.]+ s\n.*log10 F [0-9.]+ \\(opt_einsum's cost: log10 [0-9.]+\\), width [0-9.]+; partition"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --method partition --trial-limit 4 --threads 2)
+  kspin_cli_test("tnco-cli: --path then --evaluate recounts the same cost" 0 "log10 F 1.8573 "
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/k4.txt --method random-greedy --trial-limit 8 --seed 3
+            --path ${CMAKE_CURRENT_BINARY_DIR}/k4.path
+    THEN $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/k4.txt --evaluate ${CMAKE_CURRENT_BINARY_DIR}/k4.path
+    THEN_REGEX "^log10 F 1.8573 \\(opt_einsum's cost: log10 2.1584\\), width 4.0\n$")
+  kspin_cli_test("tnco-cli: a qsim circuit becomes a simplified amplitude network" 0
+    "qsim amplitude network: [0-9]+ tensors, [0-9]+ indices; simplified to [0-9]+ tensors.*log10 F"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/small.qsim --bitstring 101 --method greedy)
+  kspin_cli_test("tnco-cli: the tensor train's optimum, (N+1) log10 2" 0 "\"log10_flops\": 30.404030"
+    COMMAND $<TARGET_FILE:kspin-tnco> --tensor-train 100 --method greedy --json)
+  kspin_cli_test("tnco-cli: a malformed einsum file names its line" 2
+    "kspin-tnco: kspin: [^\n]*bad.einsum:[0-9]+: "
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/bad.einsum)
+  kspin_cli_test("tnco-cli: an asymmetric adjacency list is refused" 2 "asymmetric.txt:[0-9]+: "
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/asymmetric.txt)
+  kspin_cli_test("tnco-cli: a path for another network is refused" 2 "bad.path: step 1 names position 3, outside the current list of 3"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/k4.txt --evaluate ${TNCO_DATA}/bad.path)
+  kspin_cli_test("tnco-cli: rejects a bad argument" 2 "kspin-tnco: --method must be greedy, random-greedy, optimal, kspin, partition or auto, got 'best'"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/k4.txt --method best)
+  kspin_cli_test("tnco-cli: the exact optimum refuses a large network" 2 "at most 16 tensors"
+    COMMAND $<TARGET_FILE:kspin-tnco> --tensor-ring 40 --method optimal)
+  kspin_cli_test("tnco-cli: rejects a missing file" 1 "kspin-tnco: kspin: [^\n]*/nonexistent.json"
+    COMMAND $<TARGET_FILE:kspin-tnco> /nonexistent.json)
+endif()
