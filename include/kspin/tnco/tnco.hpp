@@ -11,3 +11,4 @@
 #include "kspin/tnco/optimal.hpp"
 #include "kspin/tnco/tree.hpp"
 #include "kspin/tnco/partition.hpp"
+#include "kspin/tnco/kspin_order.hpp"

@@ -1,0 +1,315 @@
+// Tests for kspin/tnco/kspin_order.hpp: the K-spin Hamiltonian of contraction ordering against
+// its literal definition on every binary assignment, its gradient against finite differences,
+// the exact value at the reference path, decoding (always a valid path, and the inverse of
+// encoding), the search's reproducibility, and the parameter checks.
+#include "support/helpers.hpp"
+#include "tnco/support.hpp"
+
+#include "kspin/core/finite_difference.hpp"
+#include "kspin/tnco/greedy.hpp"
+#include "kspin/tnco/kspin_order.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+using namespace kspin;
+using namespace kspin::tnco;
+
+namespace {
+
+KSpinOrderParameters parameters_for(KSpinWeights weights, Index replicas) {
+  KSpinOrderParameters p;
+  p.weights = weights;
+  p.replicas = replicas;
+  p.gamma = 0.7;
+  p.coupling_strength = 0.8;
+  p.step_penalty = 1.5;
+  p.coverage_penalty = 1.25;
+  p.cost_weight = 0.9;
+  p.outer_penalty = 0.6;
+  return p;
+}
+
+KSpinOrderModel model_for(const Network& network, const KSpinOrderParameters& p) {
+  const SsaPath reference = greedy_path(network);
+  return p.weights == KSpinWeights::original_graph ? kspin_order_model(network, p) : kspin_order_model(network, p, &reference);
+}
+
+// The Hamiltonian from its definition: per replica A (2 - S_j)^2 literally squared, B for every
+// tensor in no operand, C w on adjacent pairs and D on the other pairs of a step; the chain as the
+// sum over all replica paths of gamma^{K-k} prod w / s, s = max weighted degree / strength.
+double literal_energy(const KSpinOrderModel& model, const KSpinOrderParameters& p, const Matrix<double>& x) {
+  const Index m = model.spin_count();
+  Matrix<double> w = Matrix<double>::Zero(m, m);
+  for (const KSpinOrderModel::Pair& pair : model.pairs) w(pair.a, pair.b) = w(pair.b, pair.a) = pair.weight;
+  const double degree = w.rowwise().sum().maxCoeff();
+  const double s = degree > 0 ? degree / p.coupling_strength : 1.0;
+  double total = 0;
+  for (Index k = 0; k < x.cols(); ++k) {
+    for (Index j = 0; j < model.step_count(); ++j) {
+      const Index begin = model.step_offset[static_cast<std::size_t>(j)], end = model.step_offset[static_cast<std::size_t>(j) + 1];
+      double sum = 0;
+      for (Index a = begin; a < end; ++a) sum += x(a, k);
+      total += p.step_penalty * (2 - sum) * (2 - sum);
+      for (Index a = begin; a < end; ++a)
+        for (Index b = a + 1; b < end; ++b)
+          total += (w(a, b) > 0 ? p.cost_weight * w(a, b) : p.outer_penalty) * x(a, k) * x(b, k);
+    }
+    for (const std::vector<Index>& spins : model.coverage) {
+      bool covered = false;
+      for (const Index spin : spins) covered = covered || x(spin, k) == 1;
+      if (!covered) total += p.coverage_penalty;
+    }
+  }
+  const Index replicas = x.cols();
+  for (Index last = 1; last < replicas; ++last) {  // paths over replicas 0..last
+    const double coefficient = std::pow(p.gamma, static_cast<double>(replicas - 1 - last));
+    kspin::testing::for_each_path(m, last, [&](const std::vector<Index>& path) {
+      double term = coefficient * x(path[0], 0);
+      for (std::size_t r = 1; r < path.size(); ++r) term *= w(path[r - 1], path[r]) / s * x(path[r], static_cast<Index>(r));
+      total += term;
+    });
+  }
+  return total;
+}
+
+// A random network with, on top of random_network's edges and open legs, `hyperedges` indices
+// shared by three tensors each.
+Network hyper_network(Rng& rng, Index tensors, Index extra, Index open_legs, Index hyperedges) {
+  Network network = test::random_network(rng, tensors, extra, 3, open_legs);
+  for (Index h = 0; h < hyperedges && tensors >= 3; ++h) {
+    std::vector<Index> chosen;
+    while (chosen.size() < 3) {
+      const Index t = static_cast<Index>(uniform_index(rng, static_cast<std::uint64_t>(tensors)));
+      if (std::find(chosen.begin(), chosen.end(), t) == chosen.end()) chosen.push_back(t);
+    }
+    const Index id = network.index_count();
+    network.dimensions.push_back(2);
+    for (const Index t : chosen) network.tensors[static_cast<std::size_t>(t)].push_back(id);
+  }
+  return network;
+}
+
+// Two networks side by side (no shared index): a disconnected network.
+Network disjoint_union(const Network& a, const Network& b) {
+  Network out = a;
+  const Index shift = a.index_count();
+  for (const std::vector<Index>& tensor : b.tensors) {
+    std::vector<Index> moved;
+    for (const Index i : tensor) moved.push_back(i + shift);
+    out.tensors.push_back(moved);
+  }
+  out.dimensions.insert(out.dimensions.end(), b.dimensions.begin(), b.dimensions.end());
+  for (const Index i : b.output) out.output.push_back(i + shift);
+  return out;
+}
+
+bool same_steps(const SsaPath& a, const SsaPath& b) {
+  if (a.steps.size() != b.steps.size()) return false;
+  for (std::size_t t = 0; t < a.steps.size(); ++t) {
+    if (std::min(a.steps[t][0], a.steps[t][1]) != std::min(b.steps[t][0], b.steps[t][1])) return false;
+    if (std::max(a.steps[t][0], a.steps[t][1]) != std::max(b.steps[t][0], b.steps[t][1])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("kspin order: the engine's energy is the literal Hamiltonian on every binary assignment", "[tnco][kspin]") {
+  Rng rng(11);
+  for (const KSpinWeights weights : {KSpinWeights::original_graph, KSpinWeights::reference_path}) {
+    for (const Index n : {Index{3}, Index{4}}) {
+      const Network network = test::random_network(rng, n, 1, 4, 1);
+      const Index replicas = n == 3 ? 2 : 1;
+      const KSpinOrderParameters p = parameters_for(weights, replicas);
+      const KSpinOrderModel model = model_for(network, p);
+      CHECK(model.spin_count() == (weights == KSpinWeights::original_graph ? n * (n - 1) : n * (n + 1) / 2 - 1));
+      auto temperature = std::make_shared<double>(0.0);
+      const auto hamiltonian = kspin_order_hamiltonian(model, p, temperature);
+      const Index m = model.spin_count();
+      const Index bits = m * replicas;
+      REQUIRE(bits <= 16);
+      Matrix<double> x(m, replicas);
+      for (std::uint64_t code = 0; code < (std::uint64_t{1} << bits); ++code) {
+        for (Index b = 0; b < bits; ++b) x(b % m, b / m) = static_cast<double>((code >> b) & 1u);
+        const double expected = literal_energy(model, p, x);
+        const double got = energy(hamiltonian, x);
+        if (std::abs(got - expected) > 1e-9 * (1 + std::abs(expected))) {
+          FAIL_CHECK("weights " << to_string(weights) << " n " << n << " code " << code << ": engine " << got
+                                << " literal " << expected);
+          break;
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("kspin order: three replicas match the literal chain at random binary points", "[tnco][kspin]") {
+  Rng rng(12);
+  for (const KSpinWeights weights : {KSpinWeights::original_graph, KSpinWeights::reference_path}) {
+    const Network network = test::random_network(rng, 4, 2, 3);
+    const KSpinOrderParameters p = parameters_for(weights, 3);
+    const KSpinOrderModel model = model_for(network, p);
+    const auto hamiltonian = kspin_order_hamiltonian(model, p, std::make_shared<double>(0.0));
+    for (int trial = 0; trial < 20; ++trial) {
+      Matrix<double> x(model.spin_count(), 3);
+      for (Index i = 0; i < x.size(); ++i) x(i) = rng.bernoulli(0.4) ? 1.0 : 0.0;
+      CHECK(energy(hamiltonian, x) == Approx(literal_energy(model, p, x)).epsilon(1e-10).margin(1e-10));
+    }
+  }
+}
+
+TEST_CASE("kspin order: the gradient matches finite differences, in spins and in theta", "[tnco][kspin]") {
+  Rng rng(13);
+  for (const KSpinWeights weights : {KSpinWeights::original_graph, KSpinWeights::reference_path}) {
+    const Network network = hyper_network(rng, 6, 3, 2, 1);
+    const KSpinOrderParameters p = parameters_for(weights, 3);
+    const KSpinOrderModel model = model_for(network, p);
+    auto temperature = std::make_shared<double>(0.3);
+    const auto hamiltonian = kspin_order_hamiltonian(model, p, temperature);
+    Matrix<double> x(model.spin_count(), 3);
+    for (Index i = 0; i < x.size(); ++i) x(i) = uniform(rng, 0.05, 0.95);
+    const Matrix<double> analytic = gradient(hamiltonian, x);
+    const Matrix<double> numeric =
+        central_difference_gradient([&](const Matrix<double>& point) { return energy(hamiltonian, point); }, x, 1e-6);
+    CHECK((analytic - numeric).cwiseAbs().maxCoeff() <= 1e-6 * (1 + numeric.cwiseAbs().maxCoeff()));
+
+    auto problem = make_problem(hamiltonian, LogisticBinary{});
+    Matrix<double> theta(model.spin_count(), 3);
+    for (Index i = 0; i < theta.size(); ++i) theta(i) = uniform(rng, -1.5, 1.5);
+    Matrix<double> g(theta.rows(), theta.cols());
+    problem.evaluate_with_gradient(theta, g);
+    const Matrix<double> g_numeric =
+        central_difference_gradient([&](const Matrix<double>& point) { return problem.evaluate(point); }, theta, 1e-6);
+    CHECK((g - g_numeric).cwiseAbs().maxCoeff() <= 1e-6 * (1 + g_numeric.cwiseAbs().maxCoeff()));
+  }
+}
+
+TEST_CASE("kspin order: at the reference path the energy is its flops and decoding gives it back", "[tnco][kspin]") {
+  Rng rng(14);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Index n = 4 + static_cast<Index>(uniform_index(rng, 6));
+    const Network network = test::random_network(rng, n, static_cast<Index>(uniform_index(rng, 5)), 5,
+                                                 static_cast<Index>(uniform_index(rng, 3)));
+    KSpinOrderParameters p = parameters_for(KSpinWeights::reference_path, 1);
+    p.cost_scale = KSpinCostScale::relative_flops;
+    const SsaPath reference = random_greedy(network, {}, SearchBudget{10, 1 + trial % 3, 1, 7}).path;
+    const KSpinOrderModel model = kspin_order_model(network, p, &reference);
+    const Vector<double> x = kspin_encode_path(network, model, reference);
+    CHECK(x.sum() == Approx(2.0 * static_cast<double>(n - 1)));
+    const auto hamiltonian = kspin_order_hamiltonian(model, p, std::make_shared<double>(0.0));
+    const double flops = std::exp2(contraction_cost(network, reference).flops.log2());
+    CHECK(energy(hamiltonian, Matrix<double>(x)) ==
+          Approx(p.cost_weight * flops / std::exp2(model.log2_scale)).epsilon(1e-9));
+    CHECK(same_steps(kspin_decode(network, model, x), reference));
+  }
+}
+
+TEST_CASE("kspin order: original-graph decoding inverts encoding for every connected path", "[tnco][kspin]") {
+  Rng rng(15);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Index n = 3 + static_cast<Index>(uniform_index(rng, 8));
+    const Network network = hyper_network(rng, n, 2, 1, trial % 2);
+    const KSpinOrderParameters p = parameters_for(KSpinWeights::original_graph, 2);
+    const KSpinOrderModel model = kspin_order_model(network, p);
+    GreedyParameters noisy;
+    noisy.temperature = 1.0;
+    noisy.costmod = 0.5;
+    const SsaPath path = greedy_path(network, noisy, static_cast<std::uint64_t>(trial));
+    CHECK(same_steps(kspin_decode(network, model, kspin_encode_path(network, model, path)), path));
+  }
+}
+
+TEST_CASE("kspin order: every decoded assignment is a valid path (hyperedges, open legs, disconnected)", "[tnco][kspin]") {
+  Rng rng(16);
+  for (int trial = 0; trial < 60; ++trial) {
+    const Index n = 2 + static_cast<Index>(uniform_index(rng, 13));
+    Network network = hyper_network(rng, n, static_cast<Index>(uniform_index(rng, 6)),
+                                    static_cast<Index>(uniform_index(rng, 3)), static_cast<Index>(uniform_index(rng, 3)));
+    if (trial % 4 == 3) network = disjoint_union(network, test::random_network(rng, 3, 1, 3, 1));
+    for (const KSpinWeights weights : {KSpinWeights::original_graph, KSpinWeights::reference_path}) {
+      const KSpinOrderModel model = model_for(network, parameters_for(weights, 1));
+      const Index m = model.spin_count();
+      std::vector<Vector<double>> inputs = {Vector<double>::Zero(m), Vector<double>::Ones(m), Vector<double>::Constant(m, 0.5)};
+      for (int r = 0; r < 4; ++r) {
+        Vector<double> x(m);
+        for (Index i = 0; i < m; ++i) x[i] = r % 2 ? (rng.bernoulli(0.3) ? 1.0 : 0.0) : uniform01(rng);
+        inputs.push_back(x);
+      }
+      for (const Vector<double>& x : inputs) {
+        const SsaPath path = kspin_decode(network, model, x);
+        CHECK_NOTHROW(validate_ssa_path(network.tensor_count(), path));
+      }
+    }
+  }
+}
+
+TEST_CASE("kspin order: the search is valid, seeded, and the same on 1 or 2 threads", "[tnco][kspin]") {
+  Rng rng(17);
+  for (const KSpinWeights weights : {KSpinWeights::original_graph, KSpinWeights::reference_path}) {
+    const Network network = hyper_network(rng, 9, 4, 2, 1);
+    KSpinOrderParameters p;
+    p.weights = weights;
+    p.steps = 40;
+    p.rounds = 2;
+    SearchBudget budget;
+    budget.time_limit_s = std::numeric_limits<double>::infinity();
+    budget.trial_limit = 3;
+    budget.seed = 5;
+    const SearchResult one = kspin_order_search(network, p, budget);
+    const SearchResult again = kspin_order_search(network, p, budget);
+    budget.threads = 2;
+    const SearchResult two = kspin_order_search(network, p, budget);
+    CHECK_NOTHROW(validate_ssa_path(network.tensor_count(), one.path));
+    CHECK(one.trials == 3);
+    CHECK(one.status == Status::iteration_limit);
+    CHECK(one.cost.flops == contraction_cost(network, one.path).flops);
+    CHECK(same_steps(one.path, again.path));
+    CHECK(same_steps(one.path, two.path));
+    CHECK(one.best_trial == two.best_trial);
+  }
+  Network single;
+  single.tensors = {{0}};
+  single.dimensions = {3};
+  CHECK(kspin_order_search(single, {}, SearchBudget{1, 1}).path.steps.empty());
+}
+
+TEST_CASE("kspin order: bad parameters and inputs are rejected, naming the field", "[tnco][kspin]") {
+  auto rejects = [](auto change, const char* field) {
+    KSpinOrderParameters p;
+    change(p);
+    REQUIRE_INVALID(p.validate(), "KSpinOrderParameters", field);
+  };
+  rejects([](KSpinOrderParameters& p) { p.replicas = 0; }, "replicas");
+  rejects([](KSpinOrderParameters& p) { p.gamma = 0; }, "gamma");
+  rejects([](KSpinOrderParameters& p) { p.gamma = 1.5; }, "gamma");
+  rejects([](KSpinOrderParameters& p) { p.coupling_strength = 0; }, "coupling_strength");
+  rejects([](KSpinOrderParameters& p) { p.step_penalty = -1; }, "step_penalty");
+  rejects([](KSpinOrderParameters& p) { p.coverage_penalty = NAN; }, "coverage_penalty");
+  rejects([](KSpinOrderParameters& p) { p.cost_weight = -0.5; }, "cost_weight");
+  rejects([](KSpinOrderParameters& p) { p.outer_penalty = INFINITY; }, "outer_penalty");
+  rejects([](KSpinOrderParameters& p) { p.steps = 0; }, "steps");
+  rejects([](KSpinOrderParameters& p) { p.learning_rate = 0; }, "learning_rate");
+  rejects([](KSpinOrderParameters& p) { p.initial_spread = -1; }, "initial_spread");
+  rejects([](KSpinOrderParameters& p) { p.initial_temperature = -1; }, "initial_temperature");
+  rejects([](KSpinOrderParameters& p) { p.final_temperature = 1; }, "final_temperature");
+  rejects([](KSpinOrderParameters& p) { p.final_temperature = 0; }, "final_temperature");
+  rejects([](KSpinOrderParameters& p) { p.rounds = 0; }, "rounds");
+  rejects([](KSpinOrderParameters& p) { p.max_tensors = 1; }, "max_tensors");
+
+  Rng rng(18);
+  const Network network = test::random_network(rng, 5, 1, 3);
+  KSpinOrderParameters p;
+  REQUIRE_INVALID(kspin_order_model(network, p), "kspin_order_model", "reference");
+  p.max_tensors = 4;
+  REQUIRE_INVALID(kspin_order_search(network, p, SearchBudget{1, 1}), "max_tensors");
+  p.max_tensors = 100;
+  SsaPath short_path;
+  REQUIRE_INVALID(kspin_order_model(network, p, &short_path), "reference");
+  const SsaPath reference = greedy_path(network);
+  const KSpinOrderModel model = kspin_order_model(network, p, &reference);
+  REQUIRE_INVALID(kspin_decode(network, model, Vector<double>::Zero(3)), "kspin_decode", "entries");
+}
