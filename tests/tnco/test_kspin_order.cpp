@@ -249,10 +249,11 @@ TEST_CASE("kspin order: every decoded assignment is a valid path (hyperedges, op
 
 TEST_CASE("kspin order: the search is valid, seeded, and the same on 1 or 2 threads", "[tnco][kspin]") {
   Rng rng(17);
-  for (const KSpinWeights weights : {KSpinWeights::original_graph, KSpinWeights::reference_path}) {
+  for (const int variant : {0, 1, 2}) {
     const Network network = hyper_network(rng, 9, 4, 2, 1);
     KSpinOrderParameters p;
-    p.weights = weights;
+    p.weights = variant == 0 ? KSpinWeights::original_graph : KSpinWeights::reference_path;
+    p.warm_start = variant == 2;
     p.steps = 40;
     p.rounds = 2;
     SearchBudget budget;

@@ -58,7 +58,8 @@
 // x = (1 + tanh theta) / 2 (the LogisticBinary domain below: Box's tanh with the affine map to
 // [0, 1]); Adam on H(x) - T sum binary entropy(x), T falling geometrically; theta starts at
 // atanh(2 p_j - 1) + noise with p_j = 2 / |L_j| (clamped to [0.02, 0.75]), so that each step starts
-// near two operands. Each replica is rounded (x >= 1/2) and decoded step by step on the real
+// near two operands (warm_start, reference_path only: theta starts at the reference's encoding,
+// x = 0.8 on its operands and 0.2 elsewhere, plus the noise). Each replica is rounded (x >= 1/2) and decoded step by step on the real
 // contraction state, each label mapped to the live tensor holding its representative:
 //   1. the operands named by the rounded spins, ranked by relaxed value (a live tensor's value is
 //      the largest x of the labels mapped to it): the first adjacent pair in that rank order;
@@ -140,6 +141,9 @@ struct KSpinOrderParameters {
   double initial_spread = 0.1;     // theta's uniform noise half-width at the start (finite >= 0)
   double initial_temperature = 0.5;   // T of the entropy term at the start (finite >= 0)
   double final_temperature = 0.005;   // T at the end, in (0, initial] (or 0 when initial is 0)
+  // reference_path only: start theta at the encoding of the reference (x = 0.8 on its operands,
+  // 0.2 elsewhere, plus the noise) instead of p_j = 2 / |L_j|: a local search around it.
+  bool warm_start = false;
   Index rounds = 3;                // relaxations per trial (re-linearizations for reference_path; >= 1)
   Index max_tensors = 4096;        // refuse larger networks (spins grow like N^2); in [2, 100000]
 
@@ -643,6 +647,13 @@ KSpinRelaxation kspin_relax(const Network& network, const KSpinOrderModel& model
       for (Index s = begin; s < begin + count; ++s)
         theta(s, k) = centre + parameters.initial_spread * (2 * uniform01(rng) - 1);
     }
+  if (parameters.warm_start && model.weights == KSpinWeights::reference_path) {
+    const Vector<double> encoded = kspin_encode_path(network, model, model.reference);
+    const double on = std::atanh(0.6), off = std::atanh(-0.6);  // x = 0.8 and 0.2
+    for (Index k = 0; k < k_count; ++k)
+      for (Index s = 0; s < m; ++s)
+        theta(s, k) = (encoded[s] > 0.5 ? on : off) + parameters.initial_spread * (2 * uniform01(rng) - 1);
+  }
   struct Schedule {
     double* temperature;
     double initial, final;
