@@ -13,3 +13,8 @@ endif()
 add_executable(kspin_rl_bench rl_bench.cpp)
 target_link_libraries(kspin_rl_bench PRIVATE kspin::kspin kspin_warnings benchmark::benchmark)
 target_compile_definitions(kspin_rl_bench PRIVATE KSPIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Contraction ordering (issue 10): the speed table; bench/tnco_table.py makes the cost tables.
+add_executable(tnco_speed tnco_speed.cpp)
+target_link_libraries(tnco_speed PRIVATE kspin::kspin kspin_warnings)
+target_compile_definitions(tnco_speed PRIVATE KSPIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -237,7 +237,7 @@ tn::SearchResult search(const tn::Network& network, const Options& o, std::strin
   } else if (method == "partition") {
     result = tn::partition_search(network, {}, o.budget, progress).search;
   } else {
-    bad_argument("--method kspin is not built yet");
+    result = tn::kspin_order_search(network, {}, o.budget, progress);
   }
   return result;
 }

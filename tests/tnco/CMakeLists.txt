@@ -6,7 +6,8 @@ kspin_test_executable(kspin_tnco_tests PREFIX tnco BATCH 8 SOURCES
   test_partition.cpp
   test_contract.cpp
   test_formats.cpp
-  test_qsim.cpp)
+  test_qsim.cpp
+  test_kspin_order.cpp)
 
 # The contraction-ordering command line on small embedded networks.
 if(KSPIN_BUILD_EXAMPLES)
@@ -28,6 +29,9 @@ if(KSPIN_BUILD_EXAMPLES)
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/small.qsim --bitstring 101 --method greedy)
   kspin_cli_test("tnco-cli: the tensor train's optimum, (N+1) log10 2" 0 "\"log10_flops\": 30.404030"
     COMMAND $<TARGET_FILE:kspin-tnco> --tensor-train 100 --method greedy --json)
+  kspin_cli_test("tnco-cli: the paper's K-spin formulation returns a valid path" 0
+    "\"method\": \"kspin\".*\"trials\": 2, \"status\": \"iteration_limit\""
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --method kspin --trial-limit 2 --json)
   kspin_cli_test("tnco-cli: a malformed einsum file names its line" 2
     "kspin-tnco: kspin: [^\n]*bad.einsum:[0-9]+: "
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/bad.einsum)
