@@ -65,6 +65,7 @@ struct Options {
 };
 
 using kspin::cli::bad_argument;
+using kspin::cli::json_string;
 using kspin::cli::parse_integer;
 using kspin::cli::parse_real;
 
@@ -148,19 +149,6 @@ Options parse(int argc, char** argv) {
   }
   if (o.file.empty()) bad_argument("no graph file given");
   return o;
-}
-
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') { out += '\\'; out += c; }
-    else if (static_cast<unsigned char>(c) < 0x20) {
-      char buffer[8];
-      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
-      out += buffer;
-    } else out += c;
-  }
-  return out + "\"";
 }
 
 std::string number(double value) {

@@ -36,6 +36,25 @@ TEST_CASE("Box: x = tanh(theta) - gradient pulled back through (1 - x^2) - round
   CHECK(round_spins(Box<double>{}, relaxed) == rounded);
 }
 
+TEST_CASE("LogisticBinary: x = (1 + tanh(theta)) / 2 - gradient through 2 x (1 - x) - rounding at 1/2", "[domains]") {
+  Rng rng(12);
+  const Vector<double> field = random_vector<double>(5, rng);
+  auto problem = make_problem(make_hamiltonian(NoCoupling<double>(5), LinearField<double>(field)), LogisticBinary<double>{});
+  const Matrix<double> theta = random_matrix<double>(5, 3, rng, -2.0, 2.0);
+  problem.evaluate(theta);
+  CHECK((problem.spins().array() > 0).all());
+  CHECK((problem.spins().array() < 1).all());
+  CHECK(problem.spins()(0, 0) == Approx(0.5 * (1 + std::tanh(theta(0, 0)))));
+  check_problem_gradient(problem, theta);
+  Matrix<double> relaxed(3, 1), rounded(3, 1);
+  relaxed << 0.2, 0.5, 0.9;
+  rounded << 0, 1, 1;
+  CHECK(round_spins(LogisticBinary<double>{}, relaxed) == rounded);
+  Matrix<double> with_nan = relaxed;
+  with_nan(1, 0) = std::nan("");
+  REQUIRE_INVALID(round_spins(LogisticBinary<double>{}, with_nan), "LogisticBinary::round", "NaN");
+}
+
 TEST_CASE("Simplex: softmax per block - pulled-back gradient - argmax rounding", "[domains]") {
   Rng rng(2);
   // A policy over 3 states with 2, 3 and 1 next states; Eq. 2 energy of its transitions.

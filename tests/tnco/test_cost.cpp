@@ -32,19 +32,7 @@ TEST_CASE("linear and SSA paths convert both ways", "[tnco][path]") {
   Rng rng(3);
   for (int trial = 0; trial < 20; ++trial) {  // random complete paths round-trip
     const Index n = 2 + static_cast<Index>(uniform_index(rng, 40));
-    std::vector<Index> alive(static_cast<std::size_t>(n));
-    for (Index i = 0; i < n; ++i) alive[static_cast<std::size_t>(i)] = i;
-    SsaPath random;
-    for (Index t = 0; t + 1 < n; ++t) {
-      const std::size_t a = uniform_index(rng, alive.size());
-      const Index first = alive[a];
-      alive.erase(alive.begin() + static_cast<std::ptrdiff_t>(a));
-      const std::size_t b = uniform_index(rng, alive.size());
-      const Index second = alive[b];
-      alive.erase(alive.begin() + static_cast<std::ptrdiff_t>(b));
-      random.steps.push_back({first, second});
-      alive.push_back(n + t);
-    }
+    const SsaPath random = test::random_ssa_path(rng, n);
     CHECK(linear_to_ssa(n, ssa_to_linear(n, random)).steps == random.steps);
   }
 }

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <cstdint>
 #include <exception>
@@ -66,6 +67,25 @@ inline double parse_real(std::string_view flag, std::string_view text, double lo
     bad_argument(message.str());
   }
   return value;
+}
+
+// `text` as a JSON string literal (quotes, backslashes and control characters escaped), for the
+// programs' final JSON lines.
+inline std::string json_string(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\u%04x", static_cast<unsigned>(c));
+      out += buffer;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
 }
 
 // Walks argv from `first`: flags, their values and positional arguments.

@@ -126,6 +126,31 @@ template <RealSpinScalar S = double> struct Binary {
   }
 };
 
+// ---------------------------------------------------------------- relaxed Binary (0, 1) via tanh
+// Relaxed binary spins x = (1 + tanh theta) / 2 in (0, 1): Box's tanh mapped affinely onto [0, 1].
+// dH/dtheta = dH/dx * 2 x (1 - x). Rounds to Binary by x >= 1/2 (theta >= 0).
+template <RealSpinScalar S = double> struct LogisticBinary {
+  using Scalar = S;
+  using RoundingTarget = Binary<S>;
+  void to_spins(ConstMatrixRef<S> parameters, MatrixRef<S> spins) const {
+    detail::require_same_shape<S>(parameters, spins, "LogisticBinary::to_spins", "parameters", "spins");
+    spins = (S(0.5) * (S(1) + parameters.array().tanh())).matrix();
+  }
+  void pull_back(ConstMatrixRef<S> parameters, ConstMatrixRef<S> spins, ConstMatrixRef<S> spin_gradient,
+                 MatrixRef<S> parameter_gradient) const {
+    constexpr const char* where = "LogisticBinary::pull_back";
+    detail::require_same_shape<S>(parameters, spins, where, "parameters", "spins");
+    detail::require_same_shape<S>(parameters, spin_gradient, where, "parameters", "spin_gradient");
+    detail::require_same_shape<S>(parameters, parameter_gradient, where, "parameters", "parameter_gradient");
+    parameter_gradient = (spin_gradient.array() * S(2) * spins.array() * (S(1) - spins.array())).matrix();
+  }
+  void round(ConstMatrixRef<S> spins, MatrixRef<S> out) const {
+    detail::require_same_shape<S>(spins, out, "LogisticBinary::round", "spins", "out");
+    detail::require_finite(spins, "LogisticBinary::round", "spins");
+    out = spins.unaryExpr([](S x) { return x >= S(0.5) ? S(1) : S(0); });
+  }
+};
+
 // ---------------------------------------------------------------- Box [-1, 1] via tanh
 // Relaxed Ising spins x = tanh(theta) in (-1, 1) (Table 6: x in [-1, +1]^N).
 // dH/dtheta = dH/dx * (1 - x^2). Rounds to Ising by sign, with x = 0 rounding to +1.

@@ -44,4 +44,36 @@ class EntropyAnnealingTerm {
   std::shared_ptr<const double> temperature_;
 };
 
+// The same for spins in [0, 1] (LogisticBinary): T sum_i [x ln x + (1 - x) ln(1 - x)], minus T times
+// the binary entropy; d/dx_i = T ln(x_i / (1 - x_i)). T is read through a pointer, as above. The
+// TNCO K-spin formulation (App. E, Eq. 20-22) uses it.
+class BinaryEntropyAnnealingTerm {
+ public:
+  using Scalar = double;
+  explicit BinaryEntropyAnnealingTerm(std::shared_ptr<const double> temperature) : temperature_(std::move(temperature)) {}
+  double energy(ConstVectorRef<double> x) const {
+    const double t = *temperature_;
+    if (t == 0) return 0;
+    double total = 0;
+    for (Index i = 0; i < x.size(); ++i) {
+      const double p = std::clamp(x[i], 0.0, 1.0);
+      total += xlogx(p) + xlogx(1 - p);
+    }
+    return t * total;
+  }
+  void add_gradient(ConstVectorRef<double> x, double weight, VectorRef<double> g) const {
+    const double t = *temperature_;
+    if (t == 0) return;
+    constexpr double edge = 1e-15;
+    for (Index i = 0; i < x.size(); ++i) {
+      const double p = std::clamp(x[i], edge, 1 - edge);
+      g[i] += weight * t * std::log(p / (1 - p));
+    }
+  }
+
+ private:
+  static double xlogx(double p) { return p > 0 ? p * std::log(p) : 0.0; }
+  std::shared_ptr<const double> temperature_;
+};
+
 }  // namespace kspin

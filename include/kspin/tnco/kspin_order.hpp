@@ -390,61 +390,9 @@ class KSpinCoverageTerm {
   double b_;
 };
 
-// T sum_i [x ln x + (1 - x) ln(1 - x)] (minus T times the binary entropy); T read through a pointer.
-class BinaryEntropyTerm {
- public:
-  using Scalar = double;
-  explicit BinaryEntropyTerm(std::shared_ptr<const double> temperature) : temperature_(std::move(temperature)) {}
-  double energy(ConstVectorRef<double> x) const {
-    const double t = *temperature_;
-    if (t == 0) return 0;
-    double total = 0;
-    for (Index i = 0; i < x.size(); ++i) {
-      const double p = std::clamp(x[i], 0.0, 1.0);
-      total += xlogx(p) + xlogx(1 - p);
-    }
-    return t * total;
-  }
-  void add_gradient(ConstVectorRef<double> x, double weight, VectorRef<double> g) const {
-    const double t = *temperature_;
-    if (t == 0) return;
-    constexpr double edge = 1e-15;
-    for (Index i = 0; i < x.size(); ++i) {
-      const double p = std::clamp(x[i], edge, 1 - edge);
-      g[i] += weight * t * std::log(p / (1 - p));
-    }
-  }
-
- private:
-  static double xlogx(double p) { return p > 0 ? p * std::log(p) : 0.0; }
-  std::shared_ptr<const double> temperature_;
-};
 
 }  // namespace detail
 
-// Relaxed binary spins x = (1 + tanh theta) / 2 in (0, 1): Box's tanh mapped affinely onto [0, 1].
-// dH/dtheta = dH/dx * 2 x (1 - x). Rounds to Binary by x >= 1/2 (theta >= 0).
-struct LogisticBinary {
-  using Scalar = double;
-  using RoundingTarget = Binary<double>;
-  void to_spins(ConstMatrixRef<double> parameters, MatrixRef<double> spins) const {
-    detail::require_same_shape<double>(parameters, spins, "LogisticBinary::to_spins", "parameters", "spins");
-    spins = (0.5 * (1.0 + parameters.array().tanh())).matrix();
-  }
-  void pull_back(ConstMatrixRef<double> parameters, ConstMatrixRef<double> spins, ConstMatrixRef<double> spin_gradient,
-                 MatrixRef<double> parameter_gradient) const {
-    constexpr const char* where = "LogisticBinary::pull_back";
-    detail::require_same_shape<double>(parameters, spins, where, "parameters", "spins");
-    detail::require_same_shape<double>(parameters, spin_gradient, where, "parameters", "spin_gradient");
-    detail::require_same_shape<double>(parameters, parameter_gradient, where, "parameters", "parameter_gradient");
-    parameter_gradient = (spin_gradient.array() * 2.0 * spins.array() * (1.0 - spins.array())).matrix();
-  }
-  void round(ConstMatrixRef<double> spins, MatrixRef<double> out) const {
-    detail::require_same_shape<double>(spins, out, "LogisticBinary::round", "spins", "out");
-    detail::require_finite(spins, "LogisticBinary::round", "spins");
-    out = spins.unaryExpr([](double x) { return x >= 0.5 ? 1.0 : 0.0; });
-  }
-};
 
 // The K-replica Hamiltonian of `model` on the engine: GraphReplicaTensor on the adjacent-pair
 // graph (Eq. 21-22), IsingQuadratic with C w - D on the adjacent pairs, the step term, the
@@ -474,7 +422,7 @@ inline auto kspin_order_hamiltonian(const KSpinOrderModel& model, const KSpinOrd
   return make_hamiltonian(std::move(tensor), std::move(pairs),
                           detail::KSpinStepTerm(offsets, parameters.step_penalty, parameters.outer_penalty),
                           detail::KSpinCoverageTerm(coverage, m, parameters.coverage_penalty),
-                          detail::BinaryEntropyTerm(std::move(temperature)));
+                          BinaryEntropyAnnealingTerm(std::move(temperature)));
 }
 
 // The binary spins of a complete path in the model's layout: at step j each operand sets the spin
@@ -637,7 +585,7 @@ template <class ShouldStop>
 KSpinRelaxation kspin_relax(const Network& network, const KSpinOrderModel& model, const KSpinOrderParameters& parameters,
                             Rng& rng, ShouldStop&& should_stop) {
   auto temperature = std::make_shared<double>(parameters.initial_temperature);
-  auto problem = make_problem(kspin_order_hamiltonian(model, parameters, temperature), LogisticBinary{});
+  auto problem = make_problem(kspin_order_hamiltonian(model, parameters, temperature), LogisticBinary<double>{});
   const Index m = model.spin_count(), k_count = parameters.replicas;
   Matrix<double> theta(m, k_count);
   for (Index k = 0; k < k_count; ++k)
