@@ -1,14 +1,17 @@
 // tnco_speed: the speed table of issue 10 (markdown on stdout): greedy on the Sycamore networks
 // in milliseconds, the time of one trial of each optimizer, and the share of a bisection trial
 // that the K-spin engine takes (a bisection trial with K-spin replicas against the same trial
-// with random starts: the relaxation is what the replicas add).
-//   tnco_speed [--data DIR] [--repeats N]
+// with random starts: the relaxation is what the replicas add). With --kspin, the table of the
+// paper's K-spin formulation (Eq. 20-22, kspin_order.hpp) instead: its log10 F against the exact
+// optimum, greedy and random-greedy on random networks and on Sycamore m12.
+//   tnco_speed [--data DIR] [--repeats N] [--kspin]
 // DIR defaults to ../shared/data/sycamore next to the source tree.
 #include <kspin/core/cli.hpp>
 #include <kspin/tnco/tnco.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -19,6 +22,7 @@
 namespace {
 
 namespace tn = kspin::tnco;
+using kspin::Index;
 
 // The median wall time in seconds of `repeats` calls.
 double median_seconds(int repeats, const std::function<void(int)>& call) {
@@ -32,17 +36,51 @@ double median_seconds(int repeats, const std::function<void(int)>& call) {
   return times[times.size() / 2];
 }
 
+// log10 F of a path.
+double log10_flops(const tn::Network& network, const tn::SsaPath& path) { return tn::contraction_cost(network, path).log10_flops(); }
+
+// The K-spin formulation with its defaults, 4 trials (2 on Sycamore), seed 1, one thread.
+int kspin_formulation_table(const std::filesystem::path& data) {
+  std::printf("| network | tensors | optimum | greedy | random-greedy (64 trials) | K-spin (Eq. 20-22) | K-spin time s |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  auto row = [](const std::string& name, const tn::Network& network, std::int64_t kspin_trials) {
+    const double optimum = network.tensor_count() <= 12 ? log10_flops(network, tn::optimal_path(network)) : NAN;
+    tn::SearchBudget budget;
+    budget.time_limit_s = 1e9;
+    budget.seed = 1;
+    budget.trial_limit = 64;
+    const double random_greedy = tn::random_greedy(network, {}, budget).cost.log10_flops();
+    budget.trial_limit = kspin_trials;
+    const tn::SearchResult kspin = tn::kspin_order_search(network, {}, budget);
+    const std::string optimum_text = std::isnan(optimum) ? std::string("-") : std::to_string(optimum).substr(0, 6);
+    std::printf("| %s | %ld | %s | %.3f | %.3f | %.3f | %.2f |\n", name.c_str(), static_cast<long>(network.tensor_count()),
+                optimum_text.c_str(), log10_flops(network, tn::greedy_path(network)), random_greedy,
+                kspin.cost.log10_flops(), kspin.time_s);
+    std::fflush(stdout);
+  };
+  kspin::Rng rng(2026);
+  for (const Index tensors : {6, 8, 10, 12})
+    for (int copy = 0; copy < 3; ++copy)
+      row("random " + std::to_string(tensors) + "." + std::to_string(copy), tn::random_network(rng, tensors, tensors / 2, 4, 1), 4);
+  for (const Index tensors : {20, 35, 50}) row("random " + std::to_string(tensors), tn::random_network(rng, tensors, tensors / 2, 4, 1), 4);
+  row("Sycamore n53_m12", tn::read_rlsolver_file(data / "rlsolver" / "n53_m12.txt"), 2);
+  return 0;
+}
+
 int run(int argc, char** argv) {
   std::filesystem::path data = std::filesystem::path(KSPIN_SOURCE_DIR) / ".." / "shared" / "data" / "sycamore";
   int repeats = 9;
+  bool kspin_table = false;
   kspin::cli::ArgumentCursor args(argc, argv);
   while (!args.done()) {
     const std::string flag = args.next();
-    if (flag == "--data") data = args.value_of(flag);
+    if (flag == "--kspin") kspin_table = true;
+    else if (flag == "--data") data = args.value_of(flag);
     else if (flag == "--repeats") repeats = static_cast<int>(kspin::cli::parse_integer(flag, args.value_of(flag), 1, 10000));
     else kspin::cli::bad_argument("unknown option " + flag + " (tnco_speed [--data DIR] [--repeats N])");
   }
   if (!std::filesystem::is_directory(data)) kspin::cli::bad_argument("no Sycamore folder at " + data.string() + "; give --data DIR");
+  if (kspin_table) return kspin_formulation_table(data);
   std::printf("| network | tensors | greedy ms | random-greedy trial ms | bisection trial, K-spin starts, ms |"
               " bisection trial, random starts, ms | engine share of a K-spin bisection trial | greedy + reconfiguration trial ms |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");

@@ -22,7 +22,9 @@
 // temperature, reconfiguration window) are drawn per trial: uniformly at first, then mostly
 // around the best trials so far, in generations of trials whose draws depend only on earlier
 // generations, so that a trial limit gives the same result for every thread count. Every
-// generation after the first also polishes the best tree so far with a wider window.
+// generation after the first also polishes the best tree so far with a wider window and
+// perturbs it (a short random walk of rotations) before refining it again, an iterated local
+// search around the best tree.
 #pragma once
 
 #include "kspin/core/domains.hpp"
@@ -590,6 +592,12 @@ struct PartitionSearchParameters {
   // Every generation after the first starts with one polish trial: the best tree so far,
   // reconfigured with this window (0 = no polish trials; else 3..12, larger than the drawn ones).
   Index polish_subtree_size = 12;
+  // The share of a later generation's other trials that perturb the best tree so far (a random
+  // walk of `perturb_sweeps` sweeps of rotations at temperature perturb_temperature, in log2 F
+  // units) and reconfigure it again: an iterated local search around the best tree.
+  double perturb_fraction = 0.0;
+  Index perturb_sweeps = 1;
+  double perturb_temperature = 1.0;
   Index generation = 8;         // trials per generation (>= 1)
   double explore = 0.25;        // probability that a draw ignores the best trials so far
   Index elite = 4;              // other draws perturb one of the best `elite` trials
@@ -619,6 +627,10 @@ struct PartitionSearchParameters {
                     "polish_subtree_size must be 0 or lie in [3, 12]");
     detail::require(generation >= 1, where, "generation must be >= 1");
     unit(explore, "explore");
+    unit(perturb_fraction, "perturb_fraction");
+    detail::require(perturb_sweeps >= 1, where, "perturb_sweeps must be >= 1");
+    detail::require(std::isfinite(perturb_temperature) && perturb_temperature > 0, where,
+                    "perturb_temperature must be finite and > 0");
     detail::require(elite >= 1, where, "elite must be >= 1");
   }
 };
@@ -722,6 +734,9 @@ PartitionSearchResult partition_search(const Network& network, const PartitionSe
     polish_parameters.reconfigure_passes = 2;
     polish_parameters.anneal_sweeps = 0;
     if (polish) knobs[0] = result.best_knobs;
+    // Trials 1..perturbed of a later generation perturb the best tree (with their drawn window).
+    const std::int64_t perturbed =
+        have && network.tensor_count() >= 3 ? static_cast<std::int64_t>(std::floor(parameters.perturb_fraction * static_cast<double>(count - 1))) : 0;
     SearchBudget part = budget;
     part.trial_limit = count;
     part.time_limit_s = std::max(1e-3, budget.time_limit_s - elapsed);
@@ -732,9 +747,19 @@ PartitionSearchResult partition_search(const Network& network, const PartitionSe
         network, part,
         [&](std::int64_t t, Rng& rng, auto&& deadline) {
           const PartitionTrialParameters p = knob_parameters(parameters, knobs[static_cast<std::size_t>(t)]);
-          SsaPath path = t == 0 && polish
-                             ? refine_path(network, result.search.path, polish_parameters, rng, budget.minimize, deadline)
-                             : partition_trial(network, p, rng, budget.minimize, deadline);
+          SsaPath path;
+          if (t == 0 && polish) {
+            path = refine_path(network, result.search.path, polish_parameters, rng, budget.minimize, deadline);
+          } else if (t >= 1 && t <= perturbed) {
+            ContractionTree tree(network, result.search.path);
+            tree.anneal(rng, parameters.perturb_temperature, parameters.perturb_temperature, parameters.perturb_sweeps,
+                        budget.minimize, deadline, false);
+            PartitionTrialParameters refine = p;
+            refine.anneal_sweeps = 0;
+            path = refine_path(network, tree.ssa_path(), refine, rng, budget.minimize, deadline);
+          } else {
+            path = partition_trial(network, p, rng, budget.minimize, deadline);
+          }
           const ContractionCost cost = contraction_cost(network, path);
           scores[static_cast<std::size_t>(t)] = budget.minimize == Objective::flops ? cost.flops.log2() : cost.log2_width * 1e6 + cost.flops.log2();
           return path;

@@ -133,9 +133,11 @@ class ContractionTree {
   }
 
   // Simulated annealing over rotations: `sweeps` x (internal nodes) proposals, the temperature
-  // falling geometrically from t_start to t_end (in log2 F units); keeps the best tree seen.
+  // falling geometrically from t_start to t_end (in log2 F units); keeps the best tree seen, or
+  // with keep_best = false ends where the walk ends (a perturbation, to be refined after).
   template <class Stop>
-  void anneal(Rng& rng, double t_start, double t_end, Index sweeps, Objective objective, Stop&& stop) {
+  void anneal(Rng& rng, double t_start, double t_end, Index sweeps, Objective objective, Stop&& stop,
+              bool keep_best = true) {
     detail::require(t_start > 0 && t_end > 0 && t_end <= t_start, "ContractionTree::anneal",
                     "temperatures must satisfy 0 < t_end <= t_start");
     const Index internal = leaf_count_ - 1;
@@ -180,7 +182,7 @@ class ContractionTree {
       if (delta <= 0 || uniform01(rng) < std::exp(-delta / temperature)) {
         flops = new_flops;
         const double score = current_score(objective, flops, offset);
-        if (score < best - 1e-12) {
+        if (keep_best && score < best - 1e-12) {
           best = score;
           best_nodes = nodes_;
         }
@@ -192,7 +194,7 @@ class ContractionTree {
         nodes_[static_cast<std::size_t>(c)].parent = top;
       }
     }
-    nodes_ = std::move(best_nodes);
+    if (keep_best) nodes_ = std::move(best_nodes);
   }
 
  private:
