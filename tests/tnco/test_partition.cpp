@@ -84,6 +84,15 @@ TEST_CASE("subtree reconfiguration never loses and reaches the optimum with a fu
   tree.reconfigure(6, 2, Objective::flops, never);
   CHECK(tree.log2_flops() <= before + 1e-12);
   CHECK(contraction_cost(large, tree.ssa_path()).flops.log2() == Approx(tree.log2_flops()).epsilon(1e-12));
+  // The large-neighbourhood search keeps only improvements, and its tree stays valid.
+  ContractionTree searched(large, greedy_path(large));
+  const double start = searched.log2_flops();
+  searched.neighbourhood_search(rng, 30, 12, GreedyParameters{1.0, 0.1}, 6, Objective::flops, never);
+  CHECK(searched.log2_flops() <= start + 1e-12);
+  REQUIRE_NOTHROW(validate_ssa_path(large.tensor_count(), searched.ssa_path()));
+  CHECK(contraction_cost(large, searched.ssa_path()).flops.log2() == Approx(searched.log2_flops()).epsilon(1e-12));
+  REQUIRE_INVALID(searched.neighbourhood_search(rng, 1, 2, GreedyParameters{}, 6, Objective::flops, never),
+                  "frontier_size must be >= 3");
   // Annealing returns the best tree it saw: never worse than its start.
   const double reconfigured = tree.log2_flops();
   tree.anneal(rng, 0.5, 0.01, 20, Objective::flops, never);

@@ -3,8 +3,9 @@
 // smallest score
 //     score(a, b) = size(a b) / costmod - costmod * (size(a) + size(b))
 // where a b is the result (cotengra's form). costmod = 1 and no noise is opt_einsum's "memory
-// removed" rule; ties go to the pair of lowest SSA ids (opt_einsum breaks them in its own order,
-// so the two can differ where many pairs tie, as on networks whose dimensions are all 2). With a
+// removed" rule, with its tie order (the pair whose larger SSA id is smallest first); where many
+// pairs tie, as on networks whose dimensions are all 2, the order of the candidates still can
+// make the two differ. With a
 // temperature T > 0 the pair minimizes sign(score) ln(1 + |score|) - T * g with g a fresh Gumbel
 // variate per candidate: a Boltzmann choice among the good pairs, as cotengra does (its key is
 // sign(score) ln|score|; the ln(1 + .) here keeps the key monotone in the score). Sizes are
@@ -99,7 +100,8 @@ inline SsaPath greedy_path(const Network& network, const GreedyParameters& param
       const double u = uniform01(rng);
       key -= parameters.temperature * -std::log(-std::log(u > 0 ? u : 0x1p-60));
     }
-    heap.emplace(key, std::min(a, b), std::max(a, b));
+    // Ties go to the pair whose larger SSA id is smallest, then the smaller id: opt_einsum's order.
+    heap.emplace(key, std::max(a, b), std::min(a, b));
   };
   // Every neighbour of `a` (once), paired with a; `only_larger` avoids pushing a pair twice at the start.
   auto push_neighbours = [&](Index a, bool only_larger) {
@@ -116,7 +118,7 @@ inline SsaPath greedy_path(const Network& network, const GreedyParameters& param
   path.steps.reserve(static_cast<std::size_t>(n > 0 ? n - 1 : 0));
   std::vector<Index> union_indices;
   while (!heap.empty()) {
-    const auto [key, a, b] = heap.top();
+    const auto [key, b, a] = heap.top();  // a < b
     heap.pop();
     if (!state.alive(a) || !state.alive(b)) continue;
     union_indices.clear();

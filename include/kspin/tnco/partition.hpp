@@ -22,9 +22,9 @@
 // temperature, reconfiguration window) are drawn per trial: uniformly at first, then mostly
 // around the best trials so far, in generations of trials whose draws depend only on earlier
 // generations, so that a trial limit gives the same result for every thread count. Every
-// generation after the first also polishes the best tree so far with a wider window and
-// perturbs it (a short random walk of rotations) before refining it again, an iterated local
-// search around the best tree.
+// generation after the first also polishes the best tree so far with a wider window; in the
+// second half of the budget most trials search large neighbourhoods of the best tree instead
+// (re-contract a random region along a randomized greedy path, refine it, keep it when cheaper).
 #pragma once
 
 #include "kspin/core/domains.hpp"
@@ -592,12 +592,18 @@ struct PartitionSearchParameters {
   // Every generation after the first starts with one polish trial: the best tree so far,
   // reconfigured with this window (0 = no polish trials; else 3..12, larger than the drawn ones).
   Index polish_subtree_size = 12;
-  // The share of a later generation's other trials that perturb the best tree so far (a random
-  // walk of `perturb_sweeps` sweeps of rotations at temperature perturb_temperature, in log2 F
-  // units) and reconfigure it again: an iterated local search around the best tree.
-  double perturb_fraction = 0.0;
-  Index perturb_sweeps = 1;
-  double perturb_temperature = 1.0;
+  // The share of a later generation's other trials that improve the best tree so far by a
+  // large-neighbourhood search (ContractionTree::neighbourhood_search: `neighbourhood_steps`
+  // re-contractions of `neighbourhood_size` nodes along randomized greedy paths with costmod
+  // `neighbourhood_costmod` and the trial's drawn temperature, each kept only when it lowers
+  // the cost, then refined with the trial's window).
+  double perturb_fraction = 0.75;
+  // When the neighbourhood trials start: after this share of the trial limit (with one) or of
+  // the time limit, in [0, 1]; fresh trials alone before it, to find a good basin first.
+  double exploit_after = 0.5;
+  Index neighbourhood_steps = 400;
+  Index neighbourhood_size = 24;
+  double neighbourhood_costmod = 1.0;
   Index generation = 8;         // trials per generation (>= 1)
   double explore = 0.25;        // probability that a draw ignores the best trials so far
   Index elite = 4;              // other draws perturb one of the best `elite` trials
@@ -628,9 +634,11 @@ struct PartitionSearchParameters {
     detail::require(generation >= 1, where, "generation must be >= 1");
     unit(explore, "explore");
     unit(perturb_fraction, "perturb_fraction");
-    detail::require(perturb_sweeps >= 1, where, "perturb_sweeps must be >= 1");
-    detail::require(std::isfinite(perturb_temperature) && perturb_temperature > 0, where,
-                    "perturb_temperature must be finite and > 0");
+    unit(exploit_after, "exploit_after");
+    detail::require(neighbourhood_steps >= 1, where, "neighbourhood_steps must be >= 1");
+    detail::require(neighbourhood_size >= 3, where, "neighbourhood_size must be >= 3");
+    detail::require(std::isfinite(neighbourhood_costmod) && neighbourhood_costmod > 0, where,
+                    "neighbourhood_costmod must be finite and > 0");
     detail::require(elite >= 1, where, "elite must be >= 1");
   }
 };
@@ -735,8 +743,13 @@ PartitionSearchResult partition_search(const Network& network, const PartitionSe
     polish_parameters.anneal_sweeps = 0;
     if (polish) knobs[0] = result.best_knobs;
     // Trials 1..perturbed of a later generation perturb the best tree (with their drawn window).
+    const bool exploiting = budget.trial_limit > 0
+                                ? static_cast<double>(trials) >= parameters.exploit_after * static_cast<double>(budget.trial_limit)
+                                : elapsed >= parameters.exploit_after * budget.time_limit_s;
     const std::int64_t perturbed =
-        have && network.tensor_count() >= 3 ? static_cast<std::int64_t>(std::floor(parameters.perturb_fraction * static_cast<double>(count - 1))) : 0;
+        have && exploiting && network.tensor_count() >= 3
+            ? static_cast<std::int64_t>(std::floor(parameters.perturb_fraction * static_cast<double>(count - 1)))
+            : 0;
     SearchBudget part = budget;
     part.trial_limit = count;
     part.time_limit_s = std::max(1e-3, budget.time_limit_s - elapsed);
@@ -752,11 +765,10 @@ PartitionSearchResult partition_search(const Network& network, const PartitionSe
             path = refine_path(network, result.search.path, polish_parameters, rng, budget.minimize, deadline);
           } else if (t >= 1 && t <= perturbed) {
             ContractionTree tree(network, result.search.path);
-            tree.anneal(rng, parameters.perturb_temperature, parameters.perturb_temperature, parameters.perturb_sweeps,
-                        budget.minimize, deadline, false);
-            PartitionTrialParameters refine = p;
-            refine.anneal_sweeps = 0;
-            path = refine_path(network, tree.ssa_path(), refine, rng, budget.minimize, deadline);
+            const GreedyParameters local{parameters.neighbourhood_costmod, p.greedy.temperature};
+            tree.neighbourhood_search(rng, parameters.neighbourhood_steps, parameters.neighbourhood_size, local,
+                                      std::max<Index>(3, p.subtree_size), budget.minimize, deadline);
+            path = tree.ssa_path();
           } else {
             path = partition_trial(network, p, rng, budget.minimize, deadline);
           }

@@ -11,6 +11,7 @@
 #include "kspin/core/random.hpp"
 #include "kspin/tnco/common.hpp"
 #include "kspin/tnco/cost.hpp"
+#include "kspin/tnco/greedy.hpp"
 #include "kspin/tnco/network.hpp"
 #include "kspin/tnco/optimal.hpp"
 #include "kspin/tnco/path.hpp"
@@ -29,8 +30,9 @@ class ContractionTree {
  public:
   // The tree of a complete SSA path (both validated by the caller or here).
   ContractionTree(const Network& network, const SsaPath& path)
-      : log2_dimensions_(log2_dimensions(network)), multiplicity_(index_multiplicity(network)),
-        is_output_(network.dimensions.size(), 0), leaf_count_(network.tensor_count()) {
+      : log2_dimensions_(log2_dimensions(network)), dimensions_(network.dimensions),
+        multiplicity_(index_multiplicity(network)), is_output_(network.dimensions.size(), 0),
+        leaf_count_(network.tensor_count()) {
     validate(network);
     validate_ssa_path(leaf_count_, path, "ContractionTree: path");
     for (const Index i : network.output) is_output_[static_cast<std::size_t>(i)] = 1;
@@ -197,6 +199,71 @@ class ContractionTree {
     if (keep_best) nodes_ = std::move(best_nodes);
   }
 
+  // Large-neighbourhood search: `steps` times, take the top `frontier_size` nodes of the subtree
+  // of a random internal node (expanding a random internal frontier node at a time),
+  // re-contract them along a randomized greedy path (`greedy`), reconfigure the new nodes with
+  // `window`, and keep the change only when log2 F (or the width, then F) improves. Returns
+  // the number of improving steps.
+  template <class Stop>
+  Index neighbourhood_search(Rng& rng, Index steps, Index frontier_size, const GreedyParameters& greedy, Index window,
+                             Objective objective, Stop&& stop) {
+    detail::require(frontier_size >= 3, "ContractionTree::neighbourhood_search", "frontier_size must be >= 3");
+    detail::require(window >= 3 && window <= 12, "ContractionTree::neighbourhood_search", "window must lie in [3, 12]");
+    const Index internal_count = leaf_count_ - 1;
+    if (internal_count < 2) return 0;
+    Index improvements = 0;
+    for (Index step = 0; step < steps && !stop(); ++step) {
+      const Index id = leaf_count_ + static_cast<Index>(uniform_index(rng, static_cast<std::uint64_t>(internal_count)));
+      std::vector<Index> frontier{left(id), right(id)};
+      std::vector<Index> internal{id};
+      while (static_cast<Index>(frontier.size()) < frontier_size) {
+        std::vector<std::size_t> expandable;
+        for (std::size_t f = 0; f < frontier.size(); ++f)
+          if (!is_leaf(frontier[f])) expandable.push_back(f);
+        if (expandable.empty()) break;
+        const std::size_t pick = expandable[uniform_index(rng, expandable.size())];
+        const Index expanded = frontier[pick];
+        frontier.erase(frontier.begin() + static_cast<std::ptrdiff_t>(pick));
+        frontier.push_back(left(expanded));
+        frontier.push_back(right(expanded));
+        internal.push_back(expanded);
+      }
+      if (frontier.size() < 3) continue;
+      // The frontier as a network of its own: its tensors' indices, the root's as outputs.
+      Network local_network;
+      std::vector<Index> renamed(dimensions_.size(), -1);
+      auto local_index = [&](Index i) {
+        if (renamed[static_cast<std::size_t>(i)] < 0) {
+          renamed[static_cast<std::size_t>(i)] = local_network.index_count();
+          local_network.dimensions.push_back(dimensions_[static_cast<std::size_t>(i)]);
+        }
+        return renamed[static_cast<std::size_t>(i)];
+      };
+      for (const Index f : frontier) {
+        std::vector<Index> tensor;
+        for (const Index i : node(f).indices) tensor.push_back(local_index(i));
+        local_network.tensors.push_back(std::move(tensor));
+      }
+      for (const Index i : node(id).indices) local_network.output.push_back(local_index(i));
+      const SsaPath local = greedy_path(local_network, greedy, rng());
+      const double before = objective_value(objective);
+      const std::vector<Node> saved = nodes_;
+      std::vector<Index> ids(frontier.begin(), frontier.end());
+      std::vector<Index> reuse(internal.begin() + 1, internal.end());
+      for (std::size_t s = 0; s < local.steps.size(); ++s) {
+        const Index target = s + 1 == local.steps.size() ? id : reuse[s];
+        set_children(target, ids[static_cast<std::size_t>(local.steps[s][0])], ids[static_cast<std::size_t>(local.steps[s][1])]);
+        recompute(target);
+        ids.push_back(target);
+      }
+      std::sort(internal.begin(), internal.end(), [&](Index a, Index b) { return log2_step_cost(a) > log2_step_cost(b); });
+      for (const Index n : internal) reconfigure_at(n, window, objective);
+      if (objective_value(objective) < before - 1e-9) ++improvements;
+      else nodes_ = saved;
+    }
+    return improvements;
+  }
+
  private:
   struct Node {
     Index left = -1, right = -1, parent = -1;
@@ -326,6 +393,7 @@ class ContractionTree {
   }
 
   std::vector<double> log2_dimensions_;
+  std::vector<std::int64_t> dimensions_;
   std::vector<Index> multiplicity_;
   std::vector<char> is_output_;
   Index leaf_count_;
