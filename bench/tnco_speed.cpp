@@ -4,8 +4,9 @@
 // with random starts: the relaxation is what the replicas add). With --kspin, the table of the
 // paper's K-spin formulation (Eq. 20-22, kspin_order.hpp) instead: its log10 F against the exact
 // optimum, greedy and random-greedy on random networks and on Sycamore m12.
-//   tnco_speed [--data DIR] [--repeats N] [--kspin]
-// DIR defaults to ../shared/data/sycamore next to the source tree.
+//   tnco_speed [--data DIR] [--repeats N] [--kspin] [--synthetic]
+// DIR defaults to ../shared/data/sycamore next to the source tree; --synthetic times random
+// networks of 100 and 200 tensors instead (no data needed: CI's smoke run).
 #include <kspin/core/cli.hpp>
 #include <kspin/tnco/tnco.hpp>
 
@@ -17,6 +18,7 @@
 #include <functional>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -71,21 +73,31 @@ int run(int argc, char** argv) {
   std::filesystem::path data = std::filesystem::path(KSPIN_SOURCE_DIR) / ".." / "shared" / "data" / "sycamore";
   int repeats = 9;
   bool kspin_table = false;
+  bool synthetic = false;
   kspin::cli::ArgumentCursor args(argc, argv);
   while (!args.done()) {
     const std::string flag = args.next();
     if (flag == "--kspin") kspin_table = true;
+    else if (flag == "--synthetic") synthetic = true;
     else if (flag == "--data") data = args.value_of(flag);
     else if (flag == "--repeats") repeats = static_cast<int>(kspin::cli::parse_integer(flag, args.value_of(flag), 1, 10000));
-    else kspin::cli::bad_argument("unknown option " + flag + " (tnco_speed [--data DIR] [--repeats N])");
+    else kspin::cli::bad_argument("unknown option " + flag + " (tnco_speed [--data DIR] [--repeats N] [--kspin] [--synthetic])");
   }
-  if (!std::filesystem::is_directory(data)) kspin::cli::bad_argument("no Sycamore folder at " + data.string() + "; give --data DIR");
+  if (!synthetic && !std::filesystem::is_directory(data))
+    kspin::cli::bad_argument("no Sycamore folder at " + data.string() + "; give --data DIR or --synthetic");
   if (kspin_table) return kspin_formulation_table(data);
+  std::vector<std::pair<std::string, tn::Network>> networks;
+  if (synthetic) {
+    kspin::Rng rng(7);
+    for (const Index tensors : {100, 200}) networks.emplace_back("random " + std::to_string(tensors), tn::random_network(rng, tensors, tensors, 2));
+  } else {
+    for (const char* name : {"n53_m12", "n53_m14", "n53_m16", "n53_m18", "n53_m20"})
+      networks.emplace_back(name, tn::read_rlsolver_file(data / "rlsolver" / (std::string(name) + ".txt")));
+  }
   std::printf("| network | tensors | greedy ms | random-greedy trial ms | bisection trial, K-spin starts, ms |"
               " bisection trial, random starts, ms | engine share of a K-spin bisection trial | greedy + reconfiguration trial ms |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
-  for (const char* name : {"n53_m12", "n53_m14", "n53_m16", "n53_m18", "n53_m20"}) {
-    const tn::Network network = tn::read_rlsolver_file(data / "rlsolver" / (std::string(name) + ".txt"));
+  for (const auto& [name, network] : networks) {
     const double greedy = median_seconds(repeats * 5, [&](int) { (void)tn::greedy_path(network); });
     const tn::RandomGreedyParameters draws;
     const double random_greedy = median_seconds(repeats * 5, [&](int r) {
@@ -111,7 +123,7 @@ int run(int argc, char** argv) {
       kspin::Rng rng(static_cast<std::uint64_t>(r));
       (void)tn::partition_trial(network, refined, rng);
     });
-    std::printf("| %s | %ld | %.2f | %.2f | %.1f | %.1f | %.0f%% | %.0f |\n", name, static_cast<long>(network.tensor_count()),
+    std::printf("| %s | %ld | %.2f | %.2f | %.1f | %.1f | %.0f%% | %.0f |\n", name.c_str(), static_cast<long>(network.tensor_count()),
                 1e3 * greedy, 1e3 * random_greedy, 1e3 * with_kspin, 1e3 * without,
                 100.0 * std::max(0.0, with_kspin - without) / with_kspin, 1e3 * greedy_refined);
   }
