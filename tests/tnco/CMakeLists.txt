@@ -7,7 +7,8 @@ kspin_test_executable(kspin_tnco_tests PREFIX tnco BATCH 8 SOURCES
   test_contract.cpp
   test_formats.cpp
   test_qsim.cpp
-  test_kspin_order.cpp)
+  test_kspin_order.cpp
+  test_optimizer_paths.cpp)
 
 # The contraction-ordering command line on small embedded networks.
 if(KSPIN_BUILD_EXAMPLES)

@@ -9,9 +9,22 @@
 
 #include <algorithm>
 #include <complex>
+#include <limits>
 #include <vector>
 
 namespace kspin::tnco::test {
+
+// The largest |x - y| over two tensors, relative to the largest |y|; infinity when their indices
+// or sizes differ.
+inline double relative_difference(const DenseTensor& x, const DenseTensor& y) {
+  if (x.indices != y.indices || x.values.size() != y.values.size()) return std::numeric_limits<double>::infinity();
+  double error = 0, scale = 0;
+  for (std::size_t k = 0; k < x.values.size(); ++k) {
+    error = std::max(error, std::abs(x.values[k] - y.values[k]));
+    scale = std::max(scale, std::abs(y.values[k]));
+  }
+  return error / std::max(scale, 1e-300);
+}
 
 // The library's random network generator (kspin/tnco/formats.hpp), under the name the tests use.
 using ::kspin::tnco::random_network;

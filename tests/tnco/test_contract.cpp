@@ -12,20 +12,6 @@
 using namespace kspin;
 using namespace kspin::tnco;
 
-namespace {
-// The largest |x - y| over two tensors of the same indices, relative to the largest |y|.
-double contract_test_relative_error(const DenseTensor& x, const DenseTensor& y) {
-  REQUIRE(x.indices == y.indices);
-  REQUIRE(x.values.size() == y.values.size());
-  double error = 0, scale = 0;
-  for (std::size_t k = 0; k < x.values.size(); ++k) {
-    error = std::max(error, std::abs(x.values[k] - y.values[k]));
-    scale = std::max(scale, std::abs(y.values[k]));
-  }
-  return error / std::max(scale, 1e-300);
-}
-}  // namespace
-
 TEST_CASE("contract_pair multiplies matrices and takes Hadamard products", "[tnco][contract]") {
   const std::vector<std::int64_t> dims = {2, 3, 2};
   // A(i0 i1) = [[1 2 3] [4 5 6]], B(i1 i2) = [[1 0] [0 1] [1 1]]: A B = [[4 5] [10 11]].
@@ -76,7 +62,7 @@ TEST_CASE("contract_along agrees with the brute-force sum on random networks", "
     for (int p = 0; p < 4; ++p) {
       const SsaPath path = test::random_ssa_path(rng, tensors);
       const DenseTensor got = contract_along(network, values, path);
-      CHECK(contract_test_relative_error(got, expected) < 1e-10);
+      CHECK(test::relative_difference(got, expected) < 1e-10);
     }
   }
 }
