@@ -293,11 +293,5 @@ int run(const Options& o) {
 // 2 bad input (a bad option, a malformed network or path file). The usage follows only a bad
 // option.
 int main(int argc, char** argv) {
-  Options options;
-  const int parsed = kspin::cli::run_program("kspin-tnco", usage, [&] {
-    options = parse(argc, argv);
-    return 0;
-  });
-  if (parsed != 0) return parsed;
-  return kspin::cli::run_program("kspin-tnco", "", [&] { return run(options); });
+  return kspin::cli::parse_and_run("kspin-tnco", usage, [&] { return parse(argc, argv); }, run);
 }

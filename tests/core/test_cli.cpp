@@ -55,6 +55,13 @@ TEST_CASE("cli: run_program maps bad input to 2 and run-time failures to 1", "[c
   CHECK(cli::run_program("prog", "", []() -> int { throw std::bad_alloc(); }) == 1);
 }
 
+TEST_CASE("cli: parse_and_run parses, then runs, and maps failures of either to exit codes", "[core][cli]") {
+  CHECK(kspin::cli::parse_and_run("p", "", [] { return 7; }, [](int options) { return options == 7 ? 0 : 3; }) == 0);
+  CHECK(kspin::cli::parse_and_run("p", "", []() -> int { kspin::cli::bad_argument("bad flag"); }, [](int) { return 0; }) == 2);
+  CHECK(kspin::cli::parse_and_run("p", "", [] { return 1; }, [](int) -> int { throw std::runtime_error("disk"); }) == 1);
+  CHECK(kspin::cli::json_string("a\"b\\c\n") == "\"a\\\"b\\\\c\\u000a\"");
+}
+
 TEST_CASE("error: fail is bad input, fail_io is a run-time failure", "[core][error]") {
   REQUIRE_INVALID(detail::fail("where", "x must be > ", 0), "kspin: where: x must be > 0");
   REQUIRE_RUNTIME_ERROR(detail::fail_io("data.txt", "cannot open the file"), "kspin: data.txt: cannot open the file");

@@ -21,6 +21,7 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <type_traits>
 
 namespace kspin::cli {
 
@@ -121,6 +122,20 @@ inline int run_program(std::string_view program, std::string_view usage, const s
     std::cerr << program << ": " << error.what() << '\n';
     return 1;
   }
+}
+
+// A program's main in two phases: `parse()` returns the options (a bad argument prints its
+// message and `usage`, exit 2), then `run(options)` returns the exit code (its failures print
+// the message only: exit 2 for bad input such as a malformed file, 1 otherwise).
+template <class Parse, class Run>
+int parse_and_run(std::string_view program, std::string_view usage, Parse&& parse, Run&& run) {
+  std::invoke_result_t<Parse&> options{};
+  const int parsed = run_program(program, usage, [&] {
+    options = parse();
+    return 0;
+  });
+  if (parsed != 0) return parsed;
+  return run_program(program, "", [&] { return run(options); });
 }
 
 }  // namespace kspin::cli
