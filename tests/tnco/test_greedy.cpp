@@ -86,6 +86,24 @@ TEST_CASE("the optimal path equals the brute-force minimum on random networks", 
   }
 }
 
+TEST_CASE("the optimal path equals the brute-force minimum with equal and with huge dimensions", "[tnco][optimal]") {
+  // All dimensions 2 (the DP's table of powers) and all 2^62 (too large for its plain doubles:
+  // it stays in log2 units).
+  Rng rng(6);
+  for (int trial = 0; trial < 12; ++trial) {
+    const Index tensors = 3 + static_cast<Index>(uniform_index(rng, 4));  // 3..6
+    // At least 16 indices: 16 x 62 bits is over the DP's 900.
+    Network network = test::random_network(rng, tensors, 16 + static_cast<Index>(uniform_index(rng, 4)), 2,
+                                           static_cast<Index>(uniform_index(rng, 3)));
+    if (trial % 2 == 1)
+      for (std::int64_t& dimension : network.dimensions) dimension = std::int64_t{1} << 62;
+    const SsaPath optimal = optimal_path(network);
+    REQUIRE_NOTHROW(validate_ssa_path(network.tensor_count(), optimal));
+    const ScaledNumber minimum = brute_force_minimum(network);
+    CHECK(contraction_cost(network, optimal).flops.log2() == Approx(minimum.log2()).epsilon(1e-12));
+  }
+}
+
 TEST_CASE("greedy follows opt_einsum's rule on a worked example", "[tnco][greedy]") {
   // A(a b) B(b c) C(c d), dims 2, 3, 4, 5, output a d. Scores size(result) - size(A) - size(B):
   // (A B): 8 - 6 - 12 = -10; (B C): 15 - 12 - 20 = -17, the smaller, so (B C) goes first.

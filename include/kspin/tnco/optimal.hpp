@@ -21,12 +21,27 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <vector>
 
 namespace kspin::tnco {
 
 namespace detail {
+
+// The number of set bits. Without a popcount instruction in the target (no -mpopcnt, as in a
+// plain -O3 build for x86-64) std::popcount is a call into libgcc, a fifth of the DP's time;
+// the same bit trick inline is faster there.
+inline int bit_count(std::uint64_t x) {
+#if defined(__POPCNT__) || !(defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__)))
+  return std::popcount(x);
+#else
+  x = x - ((x >> 1) & 0x5555555555555555ULL);
+  x = (x & 0x3333333333333333ULL) + ((x >> 2) & 0x3333333333333333ULL);
+  x = (x + (x >> 4)) & 0x0f0f0f0f0f0f0f0fULL;
+  return static_cast<int>((x * 0x0101010101010101ULL) >> 56);
+#endif
+}
 
 // log2(2^a + 2^b), with -inf for an empty sum.
 inline double log2_add(double a, double b) {
@@ -84,7 +99,7 @@ inline SsaPath optimal_subtree(const std::vector<const std::vector<Index>*>& lea
     for (std::size_t w = 0; w < words; ++w) {
       std::uint64_t word = x[w] | (y != nullptr ? y[w] : 0);
       if (uniform) {
-        total += std::popcount(word) * (bits > 0 ? weight[0] : 0.0);
+        total += bit_count(word) * (bits > 0 ? weight[0] : 0.0);
       } else {
         while (word != 0) {
           total += weight[w * 64 + static_cast<std::size_t>(std::countr_zero(word))];
@@ -108,40 +123,71 @@ inline SsaPath optimal_subtree(const std::vector<const std::vector<Index>*>& lea
   constexpr double none = -std::numeric_limits<double>::infinity();
   std::vector<double> cost(subsets, std::numeric_limits<double>::infinity()), width(subsets, none);
   std::vector<std::uint32_t> split(subsets, 0);
-  for (int l = 0; l < m; ++l) cost[std::size_t{1} << l] = none;  // a leaf costs nothing
-  for (std::size_t s = 1; s < subsets; ++s) {
-    const std::size_t low = s & (~s + 1);
-    if (s == low) continue;
-    double best_cost = std::numeric_limits<double>::infinity(), best_width = std::numeric_limits<double>::infinity();
-    std::size_t best_split = 0;
-    // Every split once: A holds the lowest tensor of S, B = S - A is non-empty.
-    for (std::size_t a = (s - 1) & s; a != 0; a = (a - 1) & s) {
-      if ((a & low) == 0) continue;
-      const std::size_t b = s ^ a;
-      const double pair = set_weight(&keep_bits[a * words], &keep_bits[b * words]);
-      if (objective == Objective::flops) {
-        if (pair >= best_cost) continue;
-        const double total = log2_add(log2_add(cost[a], cost[b]), pair);
-        const double node_width = std::max({width[a], width[b], keep_log2[s]});
-        if (total < best_cost || (total == best_cost && node_width < best_width)) {
-          best_cost = total;
-          best_width = node_width;
-          best_split = a;
-        }
-      } else {
-        const double node_width = std::max({width[a], width[b], keep_log2[s]});
-        if (node_width > best_width) continue;
-        const double total = log2_add(log2_add(cost[a], cost[b]), pair);
-        if (node_width < best_width || total < best_cost) {
-          best_cost = total;
-          best_width = node_width;
-          best_split = a;
+  // The DP over subsets; `product(a, b)` is the step's product in the units the costs are kept
+  // in and `add` their sum.
+  auto solve = [&](auto&& product, auto&& add) {
+    for (std::size_t s = 1; s < subsets; ++s) {
+      const std::size_t low = s & (~s + 1);
+      if (s == low) continue;
+      double best_cost = std::numeric_limits<double>::infinity(), best_width = std::numeric_limits<double>::infinity();
+      std::size_t best_split = 0;
+      // Every split once: A holds the lowest tensor of S, B = S - A is non-empty.
+      for (std::size_t rest = s ^ low, sub = rest; sub != 0;) {
+        sub = (sub - 1) & rest;  // the proper subsets of S - {lowest}, largest first
+        const std::size_t a = sub | low;
+        const std::size_t b = s ^ a;
+        const double pair = product(a, b);
+        if (objective == Objective::flops) {
+          if (pair >= best_cost) continue;
+          const double total = add(add(cost[a], cost[b]), pair);
+          const double node_width = std::max({width[a], width[b], keep_log2[s]});
+          if (total < best_cost || (total == best_cost && node_width < best_width)) {
+            best_cost = total;
+            best_width = node_width;
+            best_split = a;
+          }
+        } else {
+          const double node_width = std::max({width[a], width[b], keep_log2[s]});
+          if (node_width > best_width) continue;
+          const double total = add(add(cost[a], cost[b]), pair);
+          if (node_width < best_width || total < best_cost) {
+            best_cost = total;
+            best_width = node_width;
+            best_split = a;
+          }
         }
       }
+      cost[s] = best_cost;
+      width[s] = best_width;
+      split[s] = static_cast<std::uint32_t>(best_split);
     }
-    cost[s] = best_cost;
-    width[s] = best_width;
-    split[s] = static_cast<std::uint32_t>(best_split);
+  };
+  double total_weight = 0;
+  for (const double w : weight) total_weight += w;
+  // For F, the DP runs on plain doubles relative to 2^total_weight (every step's product is at
+  // most that, and at least 2^-total_weight of it), which spares the log-sum of every split;
+  // with very large dimensions, and for the width, it stays in log2 units (log2_add).
+  if (objective == Objective::flops && total_weight <= 900) {
+    for (int l = 0; l < m; ++l) cost[std::size_t{1} << l] = 0;  // a leaf costs nothing
+    if (uniform) {
+      // A table of 2^(k w - total) for the k indices of a step.
+      std::vector<double> power;
+      for (std::size_t k = 0; k <= bits; ++k) power.push_back(std::exp2(static_cast<double>(k) * (bits > 0 ? weight[0] : 0.0) - total_weight));
+      solve(
+          [&](std::size_t a, std::size_t b) {
+            int count = 0;
+            for (std::size_t w = 0; w < words; ++w) count += bit_count(keep_bits[a * words + w] | keep_bits[b * words + w]);
+            return power[static_cast<std::size_t>(count)];
+          },
+          std::plus<double>{});
+    } else {
+      solve([&](std::size_t a, std::size_t b) { return std::exp2(set_weight(&keep_bits[a * words], &keep_bits[b * words]) - total_weight); },
+            std::plus<double>{});
+    }
+  } else {
+    for (int l = 0; l < m; ++l) cost[std::size_t{1} << l] = none;  // a leaf costs nothing
+    solve([&](std::size_t a, std::size_t b) { return set_weight(&keep_bits[a * words], &keep_bits[b * words]); },
+          [](double x, double y) { return log2_add(x, y); });
   }
   // Post-order: children before parents, SSA ids in creation order.
   Index next_id = m;
