@@ -1,11 +1,14 @@
 // kspin/tnco/tree.hpp - contraction trees: binary trees whose leaves are the network's tensors
 // and whose internal nodes are pairwise contractions. Each node holds the indices its tensor
 // keeps, so a local change (re-contracting a subtree, rotating a node) is costed locally:
-// the nodes above it keep the same indices. Two refinements work on it:
+// the nodes above it keep the same indices. Three refinements work on it:
 //   - subtree reconfiguration: re-contract the top of a subtree of up to `subtree_size` nodes
 //     optimally (the subset DP of optimal.hpp), node after node, while it improves;
 //   - simulated annealing over rotations ((A B) C -> (A C) B or (B C) A) with Metropolis
-//     acceptance on log2 F.
+//     acceptance on log2 F;
+//   - large-neighbourhood search: re-contract a region of `frontier_size` nodes along a
+//     randomized greedy path and reconfigure it, keeping improvements (or, annealed, worse
+//     regions by Metropolis acceptance); its regions may be drawn where F is (`focus`).
 #pragma once
 
 #include "kspin/core/random.hpp"
@@ -22,9 +25,40 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
+#include <utility>
 #include <vector>
 
 namespace kspin::tnco {
+
+// What ContractionTree::neighbourhood_search does at each of its steps.
+struct NeighbourhoodParameters {
+  Index steps = 400;                  // regions re-contracted (>= 0)
+  Index frontier_size = 24;           // the region: the top frontier_size nodes of a subtree (>= 3)
+  GreedyParameters greedy{1.0, 0.1};  // the randomized greedy path that re-contracts it
+  Index window = 8;                   // then subtree reconfiguration of its new nodes, in [3, 12]
+  // The probability that a step roots its region above a node drawn in proportion to its step's
+  // cost (at most frontier_size / 2 levels up, the path down to that node inside the region),
+  // where F is; else at a uniformly random internal node. In [0, 1].
+  double focus = 0.0;
+  // Metropolis acceptance of a worse region with probability exp(-delta / T) on log2 F (the
+  // objective's value; equal-cost regions always), T falling geometrically from t_start at the
+  // first step to t_end at the last; t_start = 0 keeps only improvements. t_start >= 0 finite;
+  // with t_start > 0, 0 < t_end <= t_start.
+  double t_start = 0.0;
+  double t_end = 0.0;
+
+  void validate() const {
+    constexpr const char* where = "NeighbourhoodParameters";
+    detail::validate_nested(greedy, where, "greedy");
+    detail::require(steps >= 0, where, "steps must be >= 0");
+    detail::require(frontier_size >= 3, where, "frontier_size must be >= 3");
+    detail::require(window >= 3 && window <= 12, where, "window must lie in [3, 12]");
+    detail::require(focus >= 0 && focus <= 1, where, "focus must lie in [0, 1]");
+    detail::require(std::isfinite(t_start) && t_start >= 0, where, "t_start must be finite and >= 0");
+    detail::require(t_start == 0 || (std::isfinite(t_end) && t_end > 0 && t_end <= t_start), where,
+                    "t_end must lie in (0, t_start] when t_start > 0");
+  }
+};
 
 class ContractionTree {
  public:
@@ -199,24 +233,56 @@ class ContractionTree {
     if (keep_best) nodes_ = std::move(best_nodes);
   }
 
-  // Large-neighbourhood search: `steps` times, take the top `frontier_size` nodes of the subtree
-  // of a random internal node (expanding a random internal frontier node at a time),
-  // re-contract them along a randomized greedy path (`greedy`), reconfigure the new nodes with
-  // `window`, and keep the change only when log2 F (or the width, then F) improves. Returns
-  // the number of improving steps.
-  template <class Stop>
-  Index neighbourhood_search(Rng& rng, Index steps, Index frontier_size, const GreedyParameters& greedy, Index window,
-                             Objective objective, Stop&& stop) {
-    detail::require(frontier_size >= 3, "ContractionTree::neighbourhood_search", "frontier_size must be >= 3");
-    detail::require(window >= 3 && window <= 12, "ContractionTree::neighbourhood_search", "window must lie in [3, 12]");
+  // Large-neighbourhood search (NeighbourhoodParameters, above the class): `steps` times, take
+  // the top `frontier_size` nodes of the subtree of an internal node (expanding a random
+  // internal frontier node at a time), re-contract them along a randomized greedy path,
+  // reconfigure the new nodes with `window`, and keep the change when log2 F (or the width, then
+  // F) improves, or by Metropolis acceptance while the temperature is above 0. Ends at the best
+  // tree seen. Returns the number of steps that improved on the best tree so far.
+  template <class Stop> Index neighbourhood_search(Rng& rng, const NeighbourhoodParameters& parameters, Objective objective, Stop&& stop) {
+    detail::validate_nested(parameters, "ContractionTree::neighbourhood_search", "parameters");
     const Index internal_count = leaf_count_ - 1;
     if (internal_count < 2) return 0;
+    const bool metropolis = parameters.t_start > 0;
+    const double ratio = metropolis ? std::log(parameters.t_end / parameters.t_start) : 0.0;
+    double current = objective_value(objective);
+    double best = current;
+    std::vector<Node> best_nodes;  // the best tree seen when the walk has left it
+    bool away = false;             // nodes_ is not the best tree seen
     Index improvements = 0;
-    for (Index step = 0; step < steps && !stop(); ++step) {
-      const Index id = leaf_count_ + static_cast<Index>(uniform_index(rng, static_cast<std::uint64_t>(internal_count)));
+    std::vector<double> cumulative;
+    for (Index step = 0; step < parameters.steps && !stop(); ++step) {
+      Index id;
+      std::vector<Index> path_down;  // focused: the nodes from the region's root down to the drawn one
+      if (parameters.focus > 0 && uniform01(rng) < parameters.focus) {
+        // A node drawn in proportion to its step's cost, and an ancestor of it at most
+        // frontier_size / 2 levels up as the region's root.
+        cumulative.clear();
+        const double top = log2_flops();
+        double sum = 0;
+        for (Index n = leaf_count_; n < static_cast<Index>(nodes_.size()); ++n) cumulative.push_back(sum += std::exp2(log2_step_cost(n) - top));
+        const double u = uniform01(rng) * sum;
+        const auto found = std::upper_bound(cumulative.begin(), cumulative.end(), u);
+        Index drawn = leaf_count_ + static_cast<Index>(std::min<std::ptrdiff_t>(found - cumulative.begin(), internal_count - 1));
+        const Index height = static_cast<Index>(uniform_index(rng, static_cast<std::uint64_t>(parameters.frontier_size / 2 + 1)));
+        path_down.push_back(drawn);
+        for (Index h = 0; h < height && parent(drawn) >= 0; ++h) path_down.push_back(drawn = parent(drawn));
+        std::reverse(path_down.begin(), path_down.end());
+        id = drawn;
+      } else {
+        id = leaf_count_ + static_cast<Index>(uniform_index(rng, static_cast<std::uint64_t>(internal_count)));
+      }
       std::vector<Index> frontier{left(id), right(id)};
       std::vector<Index> internal{id};
-      while (static_cast<Index>(frontier.size()) < frontier_size) {
+      // A focused region first takes the path down to the drawn node, then grows at random.
+      for (std::size_t k = 1; k < path_down.size() && static_cast<Index>(frontier.size()) < parameters.frontier_size; ++k) {
+        const auto at = std::find(frontier.begin(), frontier.end(), path_down[k]);
+        frontier.erase(at);
+        frontier.push_back(left(path_down[k]));
+        frontier.push_back(right(path_down[k]));
+        internal.push_back(path_down[k]);
+      }
+      while (static_cast<Index>(frontier.size()) < parameters.frontier_size) {
         std::vector<std::size_t> expandable;
         for (std::size_t f = 0; f < frontier.size(); ++f)
           if (!is_leaf(frontier[f])) expandable.push_back(f);
@@ -245,9 +311,8 @@ class ContractionTree {
         local_network.tensors.push_back(std::move(tensor));
       }
       for (const Index i : node(id).indices) local_network.output.push_back(local_index(i));
-      const SsaPath local = greedy_path(local_network, greedy, rng());
-      const double before = objective_value(objective);
-      const std::vector<Node> saved = nodes_;
+      const SsaPath local = greedy_path(local_network, parameters.greedy, rng());
+      journal_.start(nodes_.size());
       std::vector<Index> ids(frontier.begin(), frontier.end());
       std::vector<Index> reuse(internal.begin() + 1, internal.end());
       for (std::size_t s = 0; s < local.steps.size(); ++s) {
@@ -257,11 +322,45 @@ class ContractionTree {
         ids.push_back(target);
       }
       std::sort(internal.begin(), internal.end(), [&](Index a, Index b) { return log2_step_cost(a) > log2_step_cost(b); });
-      for (const Index n : internal) reconfigure_at(n, window, objective);
-      if (objective_value(objective) < before - 1e-9) ++improvements;
-      else nodes_ = saved;
+      for (const Index n : internal) reconfigure_at(n, parameters.window, objective);
+      const double after = objective_value(objective);
+      bool accept = after < current - 1e-9;
+      if (!accept && metropolis) {
+        const double temperature =
+            parameters.t_start * std::exp(ratio * static_cast<double>(step) / static_cast<double>(std::max<Index>(1, parameters.steps - 1)));
+        // Equal-cost changes are taken too: they move along the plateaus that unit dimensions make.
+        accept = after <= current + 1e-9 || uniform01(rng) < std::exp(-(after - current) / temperature);
+      }
+      if (!accept) {
+        journal_.undo(nodes_);
+        continue;
+      }
+      if (after < best - 1e-9) {
+        ++improvements;
+        best = after;
+        away = false;
+      } else if (!away) {
+        best_nodes = nodes_;  // the tree before this step was the best one
+        journal_.undo(best_nodes);
+        away = true;
+      }
+      journal_.stop();
+      current = after;
     }
+    if (away) nodes_ = std::move(best_nodes);
     return improvements;
+  }
+
+  // The same with the region drawn uniformly and only improvements kept.
+  template <class Stop>
+  Index neighbourhood_search(Rng& rng, Index steps, Index frontier_size, const GreedyParameters& greedy, Index window,
+                             Objective objective, Stop&& stop) {
+    NeighbourhoodParameters parameters;
+    parameters.steps = steps;
+    parameters.frontier_size = frontier_size;
+    parameters.greedy = greedy;
+    parameters.window = window;
+    return neighbourhood_search(rng, parameters, objective, stop);
   }
 
  private:
@@ -285,7 +384,39 @@ class ContractionTree {
     return is_output_[static_cast<std::size_t>(index)] != 0 || count < multiplicity_[static_cast<std::size_t>(index)];
   }
 
+  // What a neighbourhood step changed, to undo it: each node as it was before the step first
+  // wrote it (set_children and recompute write every node a step changes).
+  class Journal {
+   public:
+    void start(std::size_t nodes) {
+      active_ = true;
+      seen_.resize(nodes, 0);
+    }
+    void remember(Index id, const Node& before) {
+      if (!active_ || seen_[static_cast<std::size_t>(id)]) return;
+      seen_[static_cast<std::size_t>(id)] = 1;
+      entries_.emplace_back(id, before);
+    }
+    void undo(std::vector<Node>& nodes) {
+      for (auto& [id, before] : entries_) nodes[static_cast<std::size_t>(id)] = before;
+      stop();
+    }
+    void stop() {
+      for (const auto& entry : entries_) seen_[static_cast<std::size_t>(entry.first)] = 0;
+      entries_.clear();
+      active_ = false;
+    }
+
+   private:
+    bool active_ = false;
+    std::vector<char> seen_;
+    std::vector<std::pair<Index, Node>> entries_;
+  };
+
   void set_children(Index id, Index a, Index b) {
+    journal_.remember(id, node(id));
+    journal_.remember(a, node(a));
+    journal_.remember(b, node(b));
     node(id).left = a;
     node(id).right = b;
     node(a).parent = id;
@@ -294,6 +425,7 @@ class ContractionTree {
 
   // The node's kept indices, size and step cost from its children's.
   void recompute(Index id) {
+    journal_.remember(id, node(id));
     Node& x = node(id);
     const Node& a = node(x.left);
     const Node& b = node(x.right);
@@ -399,6 +531,7 @@ class ContractionTree {
   Index leaf_count_;
   Index root_ = 0;
   std::vector<Node> nodes_;
+  Journal journal_;
 };
 
 }  // namespace kspin::tnco
