@@ -167,15 +167,25 @@ TEST_CASE("the partition search is seeded, the same on 1 or 2 threads, and beats
   budget.trial_limit = 12;
   budget.time_limit_s = 1e9;
   budget.seed = 5;
-  const PartitionSearchResult one = partition_search(network, parameters, budget);
-  budget.threads = 2;
-  const PartitionSearchResult two = partition_search(network, parameters, budget);
-  CHECK(one.search.path.steps == two.search.path.steps);
-  CHECK(one.search.best_trial == two.search.best_trial);
-  CHECK(one.search.trials == 12);
-  CHECK(one.search.status == Status::iteration_limit);
-  CHECK(one.search.cost.flops <= contraction_cost(network, greedy_path(network)).flops);
-  CHECK(contraction_cost(network, one.search.path).flops == one.search.cost.flops);
+  // Also with the neighbourhood trials focused and annealed (from the first generation on).
+  PartitionSearchParameters annealed = parameters;
+  annealed.exploit_after = 0;
+  annealed.neighbourhood_steps = 30;
+  annealed.neighbourhood_focus = 0.5;
+  annealed.neighbourhood_t_start_min = 0.05;
+  annealed.neighbourhood_t_start_max = 0.5;
+  for (const PartitionSearchParameters& searched : {parameters, annealed}) {
+    budget.threads = 1;
+    const PartitionSearchResult one = partition_search(network, searched, budget);
+    budget.threads = 2;
+    const PartitionSearchResult two = partition_search(network, searched, budget);
+    CHECK(one.search.path.steps == two.search.path.steps);
+    CHECK(one.search.best_trial == two.search.best_trial);
+    CHECK(one.search.trials == 12);
+    CHECK(one.search.status == Status::iteration_limit);
+    CHECK(one.search.cost.flops <= contraction_cost(network, greedy_path(network)).flops);
+    CHECK(contraction_cost(network, one.search.path).flops == one.search.cost.flops);
+  }
 
   struct Count {
     int improvements = 0;
@@ -199,4 +209,20 @@ TEST_CASE("partition parameters are validated with the field's name", "[tnco][pa
   search = {};
   search.costmod_min = 0;
   REQUIRE_INVALID(search.validate(), "PartitionSearchParameters: costmod must be a range 0 < min <= max");
+  search = {};
+  search.neighbourhood_focus = 1.2;
+  REQUIRE_INVALID(search.validate(), "PartitionSearchParameters: neighbourhood_focus must lie in [0, 1]");
+  search = {};
+  search.neighbourhood_t_start_min = 0;
+  search.neighbourhood_t_start_max = 0;
+  REQUIRE_NOTHROW(search.validate());  // 0 and 0: improvements only
+  search.neighbourhood_t_start_max = 0.1;
+  REQUIRE_INVALID(search.validate(), "PartitionSearchParameters: neighbourhood_t_start must be a range 0 < min <= max");
+  search.neighbourhood_t_start_min = 0.2;
+  REQUIRE_INVALID(search.validate(), "neighbourhood_t_start must be a range 0 < min <= max");
+  search = {};
+  search.neighbourhood_cooling = 0;
+  REQUIRE_INVALID(search.validate(), "PartitionSearchParameters: neighbourhood_cooling must lie in (0, 1]");
+  search.neighbourhood_cooling = 1.5;
+  REQUIRE_INVALID(search.validate(), "neighbourhood_cooling must lie in (0, 1]");
 }

@@ -24,7 +24,8 @@
 // generations, so that a trial limit gives the same result for every thread count. Every
 // generation after the first also polishes the best tree so far with a wider window; in the
 // second half of the budget most trials search large neighbourhoods of the best tree instead
-// (re-contract a random region along a randomized greedy path, refine it, keep it when cheaper).
+// (re-contract a random region along a randomized greedy path, refine it, keep it when cheaper;
+// optionally with regions drawn where F is and Metropolis acceptance, both off by default).
 #pragma once
 
 #include "kspin/core/domains.hpp"
@@ -595,8 +596,8 @@ struct PartitionSearchParameters {
   // The share of a later generation's other trials that improve the best tree so far by a
   // large-neighbourhood search (ContractionTree::neighbourhood_search: `neighbourhood_steps`
   // re-contractions of `neighbourhood_size` nodes along randomized greedy paths with costmod
-  // `neighbourhood_costmod` and the trial's drawn temperature, each kept only when it lowers
-  // the cost, then refined with the trial's window).
+  // `neighbourhood_costmod` and the trial's drawn temperature, refined with the trial's window,
+  // each kept only when it lowers the cost unless annealed, below).
   double perturb_fraction = 0.75;
   // When the neighbourhood trials start: after this share of the trial limit (with one) or of
   // the time limit, in [0, 1]; fresh trials alone before it, to find a good basin first.
@@ -604,6 +605,14 @@ struct PartitionSearchParameters {
   Index neighbourhood_steps = 400;
   Index neighbourhood_size = 24;
   double neighbourhood_costmod = 1.0;
+  // NeighbourhoodParameters::focus of those trials: the share of their steps whose region is
+  // rooted above a node drawn in proportion to its step's cost (else uniformly), in [0, 1].
+  double neighbourhood_focus = 0.0;
+  // Their Metropolis start temperature (log2 F units), drawn log-uniformly per trial from
+  // [min, max]; 0 and 0 = keep only improvements (else 0 < min <= max). It falls geometrically to
+  // neighbourhood_cooling times itself at the last step, in (0, 1].
+  double neighbourhood_t_start_min = 0.0, neighbourhood_t_start_max = 0.0;
+  double neighbourhood_cooling = 0.1;
   Index generation = 8;         // trials per generation (>= 1)
   double explore = 0.25;        // probability that a draw ignores the best trials so far
   Index elite = 4;              // other draws perturb one of the best `elite` trials
@@ -639,13 +648,35 @@ struct PartitionSearchParameters {
     detail::require(neighbourhood_size >= 3, where, "neighbourhood_size must be >= 3");
     detail::require(std::isfinite(neighbourhood_costmod) && neighbourhood_costmod > 0, where,
                     "neighbourhood_costmod must be finite and > 0");
+    unit(neighbourhood_focus, "neighbourhood_focus");
+    if (neighbourhood_t_start_min != 0 || neighbourhood_t_start_max != 0)
+      range(neighbourhood_t_start_min, neighbourhood_t_start_max, "neighbourhood_t_start");
+    detail::require(std::isfinite(neighbourhood_cooling) && neighbourhood_cooling > 0 && neighbourhood_cooling <= 1, where,
+                    "neighbourhood_cooling must lie in (0, 1]");
     detail::require(elite >= 1, where, "elite must be >= 1");
   }
 };
 
 // A trial's knobs as a point of the unit cube: builder, imbalance, leaf size, balance weight,
-// K-spin or random starts, costmod, temperature, reconfiguration window.
-using PartitionKnobs = std::array<double, 8>;
+// K-spin or random starts, costmod, temperature, reconfiguration window, and the neighbourhood
+// search's start temperature.
+using PartitionKnobs = std::array<double, 9>;
+
+// The neighbourhood search of a trial with knobs `u` (its drawn greedy temperature and window).
+inline NeighbourhoodParameters knob_neighbourhood(const PartitionSearchParameters& search, const PartitionKnobs& u,
+                                                  const PartitionTrialParameters& trial) {
+  NeighbourhoodParameters n;
+  n.steps = search.neighbourhood_steps;
+  n.frontier_size = search.neighbourhood_size;
+  n.greedy = GreedyParameters{search.neighbourhood_costmod, trial.greedy.temperature};
+  n.window = std::max<Index>(3, trial.subtree_size);
+  n.focus = search.neighbourhood_focus;
+  if (search.neighbourhood_t_start_max > 0) {
+    n.t_start = search.neighbourhood_t_start_min * std::pow(search.neighbourhood_t_start_max / search.neighbourhood_t_start_min, u[8]);
+    n.t_end = n.t_start * search.neighbourhood_cooling;
+  }
+  return n;
+}
 
 inline PartitionTrialParameters knob_parameters(const PartitionSearchParameters& search, const PartitionKnobs& u) {
   auto log_range = [](double low, double high, double t) { return low * std::pow(high / low, t); };
@@ -765,9 +796,8 @@ PartitionSearchResult partition_search(const Network& network, const PartitionSe
             path = refine_path(network, result.search.path, polish_parameters, rng, budget.minimize, deadline);
           } else if (t >= 1 && t <= perturbed) {
             ContractionTree tree(network, result.search.path);
-            const GreedyParameters local{parameters.neighbourhood_costmod, p.greedy.temperature};
-            tree.neighbourhood_search(rng, parameters.neighbourhood_steps, parameters.neighbourhood_size, local,
-                                      std::max<Index>(3, p.subtree_size), budget.minimize, deadline);
+            tree.neighbourhood_search(rng, knob_neighbourhood(parameters, knobs[static_cast<std::size_t>(t)], p), budget.minimize,
+                                      deadline);
             path = tree.ssa_path();
           } else {
             path = partition_trial(network, p, rng, budget.minimize, deadline);
