@@ -95,8 +95,9 @@ int run(int argc, char** argv) {
       networks.emplace_back(name, tn::read_rlsolver_file(data / "rlsolver" / (std::string(name) + ".txt")));
   }
   std::printf("| network | tensors | greedy ms | random-greedy trial ms | bisection trial, K-spin starts, ms |"
-              " bisection trial, random starts, ms | engine share of a K-spin bisection trial | greedy + reconfiguration trial ms |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+              " bisection trial, random starts, ms | engine share of a K-spin bisection trial | greedy + reconfiguration trial ms |"
+              " greedy + local anneal + reconfiguration trial ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [name, network] : networks) {
     const double greedy = median_seconds(repeats * 5, [&](int) { (void)tn::greedy_path(network); });
     const tn::RandomGreedyParameters draws;
@@ -123,9 +124,15 @@ int run(int argc, char** argv) {
       kspin::Rng rng(static_cast<std::uint64_t>(r));
       (void)tn::partition_trial(network, refined, rng);
     });
-    std::printf("| %s | %ld | %.2f | %.2f | %.1f | %.1f | %.0f%% | %.0f |\n", name.c_str(), static_cast<long>(network.tensor_count()),
+    tn::PartitionTrialParameters annealed = refined;
+    annealed.local_anneal = tn::LocalAnnealParameters{};  // TreeSA's schedule, as the search's annealed trials
+    const double greedy_annealed = median_seconds(std::max(1, repeats / 3), [&](int r) {
+      kspin::Rng rng(static_cast<std::uint64_t>(r));
+      (void)tn::partition_trial(network, annealed, rng);
+    });
+    std::printf("| %s | %ld | %.2f | %.2f | %.1f | %.1f | %.0f%% | %.0f | %.0f |\n", name.c_str(), static_cast<long>(network.tensor_count()),
                 1e3 * greedy, 1e3 * random_greedy, 1e3 * with_kspin, 1e3 * without,
-                100.0 * std::max(0.0, with_kspin - without) / with_kspin, 1e3 * greedy_refined);
+                100.0 * std::max(0.0, with_kspin - without) / with_kspin, 1e3 * greedy_refined, 1e3 * greedy_annealed);
   }
   return 0;
 }

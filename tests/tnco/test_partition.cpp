@@ -151,6 +151,7 @@ TEST_CASE("partition trials return valid paths on networks with hyperedges and o
       parameters.bisection.kspin_replicas = trial % 2 == 0 ? 4 : 0;
       parameters.outside_weight = trial % 3 == 0 ? 0.5 : 0.0;
       parameters.anneal_sweeps = trial % 2;
+      if (trial % 4 >= 2) parameters.local_anneal = LocalAnnealParameters{.levels = 20, .sweeps = 5};
       const SsaPath path = partition_trial(network, parameters, rng);
       REQUIRE_NOTHROW(validate_ssa_path(network.tensor_count(), path));
       CHECK(std::isfinite(contraction_cost(network, path).log10_flops()));
@@ -174,7 +175,17 @@ TEST_CASE("the partition search is seeded, the same on 1 or 2 threads, and beats
   annealed.neighbourhood_focus = 0.5;
   annealed.neighbourhood_t_start_min = 0.05;
   annealed.neighbourhood_t_start_max = 0.5;
-  for (const PartitionSearchParameters& searched : {parameters, annealed}) {
+  // And with every fresh trial annealed locally (a short schedule), or none.
+  PartitionSearchParameters local = parameters;
+  local.local_anneal_fraction = 1;
+  local.local_anneal = LocalAnnealParameters{.levels = 30, .sweeps = 5};
+  local.exploit_after = 0;
+  local.reanneal_fraction = 1;
+  local.reanneal_levels = 10;
+  PartitionSearchParameters no_local = parameters;
+  no_local.local_anneal_fraction = 0;
+  no_local.reanneal_fraction = 0;
+  for (const PartitionSearchParameters& searched : {parameters, annealed, local, no_local}) {
     budget.threads = 1;
     const PartitionSearchResult one = partition_search(network, searched, budget);
     budget.threads = 2;
@@ -209,6 +220,27 @@ TEST_CASE("partition parameters are validated with the field's name", "[tnco][pa
   search = {};
   search.costmod_min = 0;
   REQUIRE_INVALID(search.validate(), "PartitionSearchParameters: costmod must be a range 0 < min <= max");
+  search = {};
+  search.local_anneal_fraction = -0.5;
+  REQUIRE_INVALID(search.validate(), "PartitionSearchParameters: local_anneal_fraction must lie in [0, 1]");
+  search = {};
+  search.local_anneal.sweeps = 0;
+  REQUIRE_INVALID(search.validate(), "PartitionSearchParameters: local_anneal.sweeps must be >= 1");
+  search = {};
+  search.reanneal_beta_start = 16;
+  REQUIRE_INVALID(search.validate(), "PartitionSearchParameters: reanneal_beta_start must lie in (0, local_anneal.beta_end]");
+  search = {};
+  search.reanneal_fraction = 2;
+  REQUIRE_INVALID(search.validate(), "PartitionSearchParameters: reanneal_fraction must lie in [0, 1]");
+  search = {};
+  search.reanneal_levels = 0;
+  REQUIRE_INVALID(search.validate(), "PartitionSearchParameters: reanneal_levels must be >= 1");
+  search = {};
+  search.local_anneal.beta_end = -1;
+  REQUIRE_INVALID(search.validate(), "PartitionSearchParameters: local_anneal: LocalAnnealParameters: beta_start and beta_end");
+  trial = {};
+  trial.local_anneal.levels = 0;
+  REQUIRE_INVALID(trial.validate(), "PartitionTrialParameters: local_anneal: LocalAnnealParameters: levels must be >= 1");
   search = {};
   search.neighbourhood_focus = 1.2;
   REQUIRE_INVALID(search.validate(), "PartitionSearchParameters: neighbourhood_focus must lie in [0, 1]");

@@ -1,15 +1,21 @@
 // Tests for kspin/tnco/tree.hpp's large-neighbourhood search in its focused and Metropolis
-// forms: the tree stays valid and recounts to the cost it reports, it ends no worse than it
-// started, the same seed gives the same tree, and bad parameters are refused by name. (The
-// other tree tests are in test_partition.cpp.)
+// forms and its local (TreeSA) annealing: the tree stays valid and recounts to the cost it
+// reports, the neighbourhood search ends no worse than it started, the annealing (then
+// reconfiguration) finds the tensor train's optimum from a random tree and never widens a tree
+// past its size limit, the
+// same seed gives the same tree, and bad parameters are refused by name. (The other tree
+// tests are in test_partition.cpp.)
 #include "support/helpers.hpp"
 #include "tnco/support.hpp"
 
 #include "kspin/tnco/cost.hpp"
+#include "kspin/tnco/formats.hpp"
 #include "kspin/tnco/greedy.hpp"
 #include "kspin/tnco/tree.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <limits>
 
 using namespace kspin;
 using namespace kspin::tnco;
@@ -111,4 +117,101 @@ TEST_CASE("neighbourhood parameters are validated with the field's name", "[tnco
   parameters.focus = -0.1;
   REQUIRE_INVALID(tree.neighbourhood_search(rng, parameters, Objective::flops, no_stop),
                   "ContractionTree::neighbourhood_search: parameters: NeighbourhoodParameters: focus must lie in [0, 1]");
+}
+
+namespace {
+LocalAnnealParameters short_schedule() {
+  LocalAnnealParameters parameters;
+  parameters.levels = 60;
+  parameters.sweeps = 10;
+  return parameters;
+}
+}  // namespace
+
+TEST_CASE("local annealing ends near the tensor train's optimum from random trees", "[tnco][tree]") {
+  // The train's optimum is N+1 bits to O(2^(-N/2)) (bench/README, Table 10); a random tree of
+  // 24 cores is far above it.
+  const Index cores = 24;
+  const Network train = tensor_train(cores);
+  Rng paths(41);
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    ContractionTree tree(train, test::random_ssa_path(paths, cores));
+    const double start = tree.log2_flops();
+    Rng rng(seed);
+    const std::int64_t accepted = tree.local_anneal(rng, LocalAnnealParameters{}, no_stop);  // TreeSA's schedule
+    CHECK(accepted > 0);
+    CHECK(start > static_cast<double>(cores + 1) + 5);
+    // The walk ends near the optimum (its energy is local: within a fifth of a bit here) ...
+    CHECK(tree.log2_flops() < static_cast<double>(cores + 1) + 0.2);
+    CHECK(contraction_cost(train, tree.ssa_path()).flops.log2() == Approx(tree.log2_flops()).epsilon(1e-12));
+    // ... and the reconfiguration that follows it in a partition trial reaches it: F is at
+    // least the last step's 2^25, and absorbing cores one by one from both ends costs
+    // 2^25 + 2^16 (log2 25.0028), so the optimum lies between.
+    tree.reconfigure(10, 4, Objective::flops, no_stop);
+    CHECK(tree.log2_flops() >= static_cast<double>(cores + 1));
+    CHECK(tree.log2_flops() <= static_cast<double>(cores + 1) + std::log2(1 + std::exp2(-9.0)) + 1e-9);
+  }
+}
+
+TEST_CASE("local annealing keeps a valid tree, with hyperedges and open legs, and respects its size limit", "[tnco][tree]") {
+  Rng networks(42);
+  for (int trial = 0; trial < 4; ++trial) {
+    Network network = test::random_network(networks, 30, 20, trial % 2 == 0 ? 2 : 3, trial);
+    test::add_shared_index(network, {0, 5, 9, 17}, 2);  // a hyperedge
+    ContractionTree tree(network, greedy_path(network, GreedyParameters{1.0, 1.0}, 3));
+    const double width = tree.log2_width();
+    LocalAnnealParameters limited = short_schedule();
+    limited.max_log2_size = width;
+    Rng rng(200 + static_cast<std::uint64_t>(trial));
+    tree.local_anneal(rng, limited, no_stop);
+    const SsaPath path = tree.ssa_path();
+    REQUIRE_NOTHROW(validate_ssa_path(network.tensor_count(), path));
+    const ContractionCost cost = contraction_cost(network, path);
+    CHECK(cost.flops.log2() == Approx(tree.log2_flops()).epsilon(1e-12));
+    CHECK(cost.log2_width <= width + 1e-9);
+  }
+}
+
+TEST_CASE("local annealing is deterministic for a seed, stops when asked, and validates its parameters", "[tnco][tree]") {
+  Rng networks(43);
+  const Network network = test::random_network(networks, 40, 30, 2, 1);
+  auto run = [&](std::uint64_t seed) {
+    ContractionTree tree(network, greedy_path(network));
+    Rng rng(seed);
+    tree.local_anneal(rng, short_schedule(), no_stop);
+    return tree.ssa_path().steps;
+  };
+  CHECK(run(5) == run(5));
+  CHECK(run(5) != run(6));
+  // A stop asked at once leaves the tree as it was.
+  ContractionTree tree(network, greedy_path(network));
+  const auto before = tree.ssa_path().steps;
+  Rng rng(1);
+  CHECK(tree.local_anneal(rng, short_schedule(), [] { return true; }) == 0);
+  CHECK(tree.ssa_path().steps == before);
+  // sweeps = 0 is no annealing.
+  LocalAnnealParameters none = short_schedule();
+  none.sweeps = 0;
+  CHECK(tree.local_anneal(rng, none, no_stop) == 0);
+
+  LocalAnnealParameters parameters;
+  REQUIRE_NOTHROW(parameters.validate());
+  parameters.levels = 0;
+  REQUIRE_INVALID(parameters.validate(), "LocalAnnealParameters: levels must be >= 1");
+  parameters = {};
+  parameters.sweeps = -1;
+  REQUIRE_INVALID(parameters.validate(), "LocalAnnealParameters: sweeps must be >= 0");
+  parameters = {};
+  parameters.beta_start = 20;
+  REQUIRE_INVALID(parameters.validate(), "LocalAnnealParameters: beta_start and beta_end must satisfy 0 < beta_start <= beta_end");
+  parameters = {};
+  parameters.beta_end = std::numeric_limits<double>::quiet_NaN();
+  REQUIRE_INVALID(parameters.validate(), "beta_start and beta_end must satisfy");
+  parameters = {};
+  parameters.max_log2_size = std::numeric_limits<double>::quiet_NaN();
+  REQUIRE_INVALID(parameters.validate(), "LocalAnnealParameters: max_log2_size must be > 0");
+  parameters = {};
+  parameters.beta_start = 0;
+  REQUIRE_INVALID(tree.local_anneal(rng, parameters, no_stop),
+                  "ContractionTree::local_anneal: parameters: LocalAnnealParameters: beta_start and beta_end");
 }

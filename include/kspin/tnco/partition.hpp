@@ -15,15 +15,17 @@
 //      when kspin_replicas = 0 (the ablation).
 //   2. Contract each final part optimally (subset DP) when it is small, greedily otherwise; the
 //      tree joins the parts as the bisection nested them.
-//   3. Re-contract every subtree of up to `subtree_size` nodes optimally, and anneal over
-//      rotations.
+//   3. Optionally anneal the tree locally over rotations (TreeSA's schedule, tree.hpp), then
+//      re-contract every subtree of up to `subtree_size` nodes optimally.
 // A trial may instead start from a randomized greedy path (TreeBuilder::greedy) and refine that.
 // The knobs (builder, imbalance, leaf size, balance weight, start kind, greedy costmod and
-// temperature, reconfiguration window) are drawn per trial: uniformly at first, then mostly
+// temperature, reconfiguration window, local annealing or not) are drawn per trial: uniformly
+// at first, then mostly
 // around the best trials so far, in generations of trials whose draws depend only on earlier
 // generations, so that a trial limit gives the same result for every thread count. Every
 // generation after the first also polishes the best tree so far with a wider window; in the
-// second half of the budget most trials search large neighbourhoods of the best tree instead
+// second half of the budget most trials start from the best tree instead: half of them anneal
+// it locally again from a warm temperature, the others search its large neighbourhoods
 // (re-contract a random region along a randomized greedy path, refine it, keep it when cheaper;
 // optionally with regions drawn where F is and Metropolis acceptance, both off by default).
 #pragma once
@@ -374,6 +376,9 @@ struct PartitionTrialParameters {
   Index optimal_leaf_size = 10;  // parts up to this size are contracted by the subset DP, larger ones greedily
   Index subtree_size = 8;        // subtree reconfiguration window (0 = none; else 3..12)
   int reconfigure_passes = 4;    // (>= 0)
+  // Local annealing (ContractionTree::local_anneal, TreeSA's) of the first tree, before the
+  // reconfiguration; sweeps = 0 (the default here) = none.
+  LocalAnnealParameters local_anneal{.sweeps = 0};
   Index anneal_sweeps = 0;       // simulated annealing sweeps over the tree (0 = none)
   double anneal_t_start = 0.3;   // log2 F units (> 0)
   double anneal_t_end = 0.01;    // (> 0, <= t_start)
@@ -388,6 +393,7 @@ struct PartitionTrialParameters {
     detail::require(subtree_size == 0 || (subtree_size >= 3 && subtree_size <= 12), where,
                     "subtree_size must be 0 or lie in [3, 12]");
     detail::require(reconfigure_passes >= 0, where, "reconfigure_passes must be >= 0");
+    detail::validate_nested(local_anneal, where, "local_anneal");
     detail::require(anneal_sweeps >= 0, where, "anneal_sweeps must be >= 0");
     detail::require(std::isfinite(anneal_t_start) && anneal_t_start > 0, where, "anneal_t_start must be finite and > 0");
     detail::require(std::isfinite(anneal_t_end) && anneal_t_end > 0 && anneal_t_end <= anneal_t_start, where,
@@ -546,13 +552,20 @@ class PartitionBuilder {
 
 }  // namespace detail
 
-// Refines a complete path: subtree reconfiguration, then annealing (and one more
-// reconfiguration pass after it), as `parameters` ask; `stop()` ends it early.
+// Refines a complete path: local annealing, subtree reconfiguration, then annealing (and one
+// more reconfiguration pass after it), as `parameters` ask; `stop()` ends it early. With the
+// width objective the local annealing never widens the tree.
 template <class Stop>
 SsaPath refine_path(const Network& network, SsaPath path, const PartitionTrialParameters& parameters, Rng& rng,
                     Objective objective, Stop&& stop) {
-  if (network.tensor_count() < 3 || (parameters.subtree_size == 0 && parameters.anneal_sweeps == 0)) return path;
+  if (network.tensor_count() < 3 || (parameters.subtree_size == 0 && parameters.anneal_sweeps == 0 && parameters.local_anneal.sweeps == 0))
+    return path;
   ContractionTree tree(network, path);
+  if (parameters.local_anneal.sweeps > 0) {
+    LocalAnnealParameters local = parameters.local_anneal;
+    if (objective == Objective::width) local.max_log2_size = std::min(local.max_log2_size, tree.log2_width());
+    tree.local_anneal(rng, local, stop);
+  }
   if (parameters.subtree_size > 0) tree.reconfigure(parameters.subtree_size, parameters.reconfigure_passes, objective, stop);
   if (parameters.anneal_sweeps > 0 && !stop()) {
     tree.anneal(rng, parameters.anneal_t_start, parameters.anneal_t_end, parameters.anneal_sweeps, objective, stop);
@@ -581,12 +594,17 @@ inline SsaPath partition_trial(const Network& network, const PartitionTrialParam
 // ---------------------------------------------------------------- the hyper-optimized search
 // The knobs a trial draws, each from a range (log-uniform where marked).
 struct PartitionSearchParameters {
-  PartitionTrialParameters base{};  // everything not drawn
+  PartitionTrialParameters base{};  // everything not drawn (its local_anneal is replaced by the draw)
   double bisection_fraction = 0.5;  // probability that a fresh draw builds by bisection (else greedy), in [0, 1]
   double imbalance_min = 0.01, imbalance_max = 0.6;          // log-uniform
   Index leaf_size_min = 4, leaf_size_max = 12;               // uniform integer; DP up to 12
   double balance_weight_min = 0.3, balance_weight_max = 10;  // log-uniform
   double kspin_fraction = 0.5;  // probability that a bisection uses K-spin replicas (else random starts)
+  // The probability that a fresh trial anneals its first tree locally (TreeSA's annealing, with
+  // the schedule `local_anneal`) before refining it, in [0, 1]. Annealed trials cost about
+  // 2 s each on Sycamore m20 (20x a plain greedy trial) and gave every best m20 tree measured.
+  double local_anneal_fraction = 0.5;
+  LocalAnnealParameters local_anneal{};  // sweeps >= 1
   double costmod_min = 0.1, costmod_max = 4.0;               // greedy builder, log-uniform
   double temperature_min = 0.001, temperature_max = 1.0;     // greedy builder, log-uniform
   Index subtree_size_min = 8, subtree_size_max = 10;         // reconfiguration window, uniform integer
@@ -599,6 +617,13 @@ struct PartitionSearchParameters {
   // `neighbourhood_costmod` and the trial's drawn temperature, refined with the trial's window,
   // each kept only when it lowers the cost unless annealed, below).
   double perturb_fraction = 0.75;
+  // The share of those trials that instead re-anneal the best tree locally, warm: the schedule
+  // `local_anneal` from beta reanneal_beta_start (> 0, <= local_anneal.beta_end) with
+  // `reanneal_levels` levels (>= 1), then refined with the trial's window. In [0, 1]. (0.5: set
+  // after development runs on m20 at 64 trials, 18.027 against 18.054 on one seed, equal on two.)
+  double reanneal_fraction = 0.5;
+  double reanneal_beta_start = 1.0;
+  Index reanneal_levels = 200;
   // When the neighbourhood trials start: after this share of the trial limit (with one) or of
   // the time limit, in [0, 1]; fresh trials alone before it, to find a good basin first.
   double exploit_after = 0.5;
@@ -634,6 +659,9 @@ struct PartitionSearchParameters {
                     "leaf_size must be a range 2 <= min <= max <= 14");
     range(balance_weight_min, balance_weight_max, "balance_weight");
     unit(kspin_fraction, "kspin_fraction");
+    unit(local_anneal_fraction, "local_anneal_fraction");
+    detail::validate_nested(local_anneal, where, "local_anneal");
+    detail::require(local_anneal.sweeps >= 1, where, "local_anneal.sweeps must be >= 1 (local_anneal_fraction = 0 turns it off)");
     range(costmod_min, costmod_max, "costmod");
     range(temperature_min, temperature_max, "temperature");
     detail::require(subtree_size_min >= 3 && subtree_size_min <= subtree_size_max && subtree_size_max <= 12, where,
@@ -643,6 +671,10 @@ struct PartitionSearchParameters {
     detail::require(generation >= 1, where, "generation must be >= 1");
     unit(explore, "explore");
     unit(perturb_fraction, "perturb_fraction");
+    unit(reanneal_fraction, "reanneal_fraction");
+    detail::require(std::isfinite(reanneal_beta_start) && reanneal_beta_start > 0 && reanneal_beta_start <= local_anneal.beta_end, where,
+                    "reanneal_beta_start must lie in (0, local_anneal.beta_end]");
+    detail::require(reanneal_levels >= 1, where, "reanneal_levels must be >= 1");
     unit(exploit_after, "exploit_after");
     detail::require(neighbourhood_steps >= 1, where, "neighbourhood_steps must be >= 1");
     detail::require(neighbourhood_size >= 3, where, "neighbourhood_size must be >= 3");
@@ -658,9 +690,9 @@ struct PartitionSearchParameters {
 };
 
 // A trial's knobs as a point of the unit cube: builder, imbalance, leaf size, balance weight,
-// K-spin or random starts, costmod, temperature, reconfiguration window, and the neighbourhood
-// search's start temperature.
-using PartitionKnobs = std::array<double, 9>;
+// K-spin or random starts, costmod, temperature, reconfiguration window, the neighbourhood
+// search's start temperature, and local annealing or not.
+using PartitionKnobs = std::array<double, 10>;
 
 // The neighbourhood search of a trial with knobs `u` (its drawn greedy temperature and window).
 inline NeighbourhoodParameters knob_neighbourhood(const PartitionSearchParameters& search, const PartitionKnobs& u,
@@ -694,6 +726,8 @@ inline PartitionTrialParameters knob_parameters(const PartitionSearchParameters&
   p.greedy.costmod = log_range(search.costmod_min, search.costmod_max, u[5]);
   p.greedy.temperature = log_range(search.temperature_min, search.temperature_max, u[6]);
   p.subtree_size = int_range(search.subtree_size_min, search.subtree_size_max, u[7]);
+  p.local_anneal = search.local_anneal;
+  if (u[9] >= search.local_anneal_fraction) p.local_anneal.sweeps = 0;
   return p;
 }
 
@@ -764,6 +798,7 @@ PartitionSearchResult partition_search(const Network& network, const PartitionSe
         const PartitionKnobs& parent = done[pick].knobs;
         k[0] = uniform01(draw) < 0.1 ? uniform01(draw) : parent[0];
         k[4] = uniform01(draw) < 0.1 ? uniform01(draw) : parent[4];
+        k[9] = uniform01(draw) < 0.1 ? uniform01(draw) : parent[9];
       }
     }
     // Trial 0 of a later generation polishes the best tree so far with a wider window.
@@ -794,6 +829,12 @@ PartitionSearchResult partition_search(const Network& network, const PartitionSe
           SsaPath path;
           if (t == 0 && polish) {
             path = refine_path(network, result.search.path, polish_parameters, rng, budget.minimize, deadline);
+          } else if (t >= 1 && t <= perturbed && uniform01(rng) < parameters.reanneal_fraction) {
+            PartitionTrialParameters warm = p;
+            warm.local_anneal = parameters.local_anneal;
+            warm.local_anneal.beta_start = parameters.reanneal_beta_start;
+            warm.local_anneal.levels = parameters.reanneal_levels;
+            path = refine_path(network, result.search.path, warm, rng, budget.minimize, deadline);
           } else if (t >= 1 && t <= perturbed) {
             ContractionTree tree(network, result.search.path);
             tree.neighbourhood_search(rng, knob_neighbourhood(parameters, knobs[static_cast<std::size_t>(t)], p), budget.minimize,

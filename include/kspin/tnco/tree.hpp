@@ -1,11 +1,13 @@
 // kspin/tnco/tree.hpp - contraction trees: binary trees whose leaves are the network's tensors
 // and whose internal nodes are pairwise contractions. Each node holds the indices its tensor
 // keeps, so a local change (re-contracting a subtree, rotating a node) is costed locally:
-// the nodes above it keep the same indices. Three refinements work on it:
+// the nodes above it keep the same indices. Four refinements work on it:
 //   - subtree reconfiguration: re-contract the top of a subtree of up to `subtree_size` nodes
 //     optimally (the subset DP of optimal.hpp), node after node, while it improves;
 //   - simulated annealing over rotations ((A B) C -> (A C) B or (B C) A) with Metropolis
 //     acceptance on log2 F;
+//   - local annealing over rotations, TreeSA's (Metropolis on the change of the two steps a
+//     rotation touches, not of the whole F), sweep after sweep as the temperature falls;
 //   - large-neighbourhood search: re-contract a region of `frontier_size` nodes along a
 //     randomized greedy path and reconfigure it, keeping improvements (or, annealed, worse
 //     regions by Metropolis acceptance); its regions may be drawn where F is (`focus`).
@@ -57,6 +59,29 @@ struct NeighbourhoodParameters {
     detail::require(std::isfinite(t_start) && t_start >= 0, where, "t_start must be finite and >= 0");
     detail::require(t_start == 0 || (std::isfinite(t_end) && t_end > 0 && t_end <= t_start), where,
                     "t_end must lie in (0, t_start] when t_start > 0");
+  }
+};
+
+// What ContractionTree::local_anneal does: `levels` inverse temperatures rising linearly from
+// beta_start to beta_end (per log2 unit of a step's cost), `sweeps` sweeps over the tree at
+// each. The defaults are TreeSA's (Kalachev, Panteleev and Yung 2021, as in Liu et al.'s
+// OMEinsumContractionOrders: betas 0.01:0.05:15, 50 sweeps each); about 2 s on Sycamore m20.
+struct LocalAnnealParameters {
+  Index levels = 300;        // (>= 1)
+  Index sweeps = 50;         // at each level (>= 0; 0 = no annealing)
+  double beta_start = 0.01;  // 0 < beta_start <= beta_end, finite
+  double beta_end = 15.0;
+  // Proposals that make an intermediate larger than 2^max_log2_size are refused (> 0, may be
+  // infinite): the width objective sets it to the tree's width, so annealing never widens it.
+  double max_log2_size = std::numeric_limits<double>::infinity();
+
+  void validate() const {
+    constexpr const char* where = "LocalAnnealParameters";
+    detail::require(levels >= 1, where, "levels must be >= 1");
+    detail::require(sweeps >= 0, where, "sweeps must be >= 0");
+    detail::require(std::isfinite(beta_start) && std::isfinite(beta_end) && beta_start > 0 && beta_start <= beta_end, where,
+                    "beta_start and beta_end must satisfy 0 < beta_start <= beta_end (finite)");
+    detail::require(!std::isnan(max_log2_size) && max_log2_size > 0, where, "max_log2_size must be > 0");
   }
 };
 
@@ -231,6 +256,65 @@ class ContractionTree {
       }
     }
     if (keep_best) nodes_ = std::move(best_nodes);
+  }
+
+  // Local annealing over rotations, as TreeSA (LocalAnnealParameters, above the class): each
+  // sweep visits every internal node P = (X, Y) depth-first and proposes one rotation at it,
+  // (a b) Y -> (a Y) b or (b Y) a on an internal child X = (a b), accepted with probability
+  // min(1, exp(-beta dE)) on the *local* change dE: log2 of the sum of the two step costs the
+  // rotation changes (P's and X's). Unlike the whole F's change, which is nil for a step far
+  // below the largest, this rewards every cheaper step, so the tree keeps improving below its
+  // bottleneck. A proposal that makes an intermediate larger than 2^max_log2_size is refused.
+  // Ends where the walk ends (at beta_end, close to a descent); refine after. Returns the
+  // accepted proposals.
+  template <class Stop> std::int64_t local_anneal(Rng& rng, const LocalAnnealParameters& parameters, Stop&& stop) {
+    detail::validate_nested(parameters, "ContractionTree::local_anneal", "parameters");
+    std::int64_t accepted = 0;
+    if (leaf_count_ < 3 || parameters.sweeps == 0) return accepted;
+    std::vector<Index> order, stack;
+    std::vector<Index> kept_scratch, count_scratch;
+    for (Index level = 0; level < parameters.levels; ++level) {
+      const double beta = parameters.levels == 1
+                              ? parameters.beta_end
+                              : parameters.beta_start + (parameters.beta_end - parameters.beta_start) * static_cast<double>(level) /
+                                                            static_cast<double>(parameters.levels - 1);
+      for (Index sweep = 0; sweep < parameters.sweeps; ++sweep) {
+        if (stop()) return accepted;
+        // Depth-first from the root; a rotation at a node keeps its and its ancestors' leaf sets.
+        order.clear();
+        stack.assign(1, root_);
+        while (!stack.empty()) {
+          const Index id = stack.back();
+          stack.pop_back();
+          if (is_leaf(id)) continue;
+          order.push_back(id);
+          stack.push_back(right(id));
+          stack.push_back(left(id));
+        }
+        for (const Index top : order) {
+          const bool left_internal = !is_leaf(left(top)), right_internal = !is_leaf(right(top));
+          if (!left_internal && !right_internal) continue;
+          const bool use_left = left_internal && (!right_internal || (rng() >> 63) != 0);
+          const Index x = use_left ? left(top) : right(top);
+          const Index y = use_left ? right(top) : left(top);
+          const bool first_moves = (rng() >> 63) != 0;
+          const Index moved = first_moves ? left(x) : right(x);  // goes up to P
+          const Index stays = first_moves ? right(x) : left(x);  // joins y in the new X
+          const double new_x_step = merge_into(node(stays), node(y), kept_scratch, count_scratch);
+          if (weight(kept_scratch) > parameters.max_log2_size) continue;
+          const double new_top_step = union_weight(kept_scratch, node(moved).indices);
+          const double delta = detail::log2_add(new_top_step, new_x_step) - detail::log2_add(log2_step_cost(top), log2_step_cost(x));
+          if (delta <= 0 || uniform01(rng) < std::exp(-beta * delta)) {
+            set_children(x, stays, y);
+            recompute(x);
+            set_children(top, x, moved);
+            recompute(top);
+            ++accepted;
+          }
+        }
+      }
+    }
+    return accepted;
   }
 
   // Large-neighbourhood search (NeighbourhoodParameters, above the class): `steps` times, take
@@ -455,6 +539,49 @@ class ContractionTree {
     }
     x.log2_size = weight(x.indices);
     x.log2_step = step;
+  }
+
+  // The kept indices and counts of a node whose children are a and b (into the scratch
+  // vectors); returns that step's log2 cost.
+  double merge_into(const Node& a, const Node& b, std::vector<Index>& kept_indices, std::vector<Index>& kept_counts) const {
+    kept_indices.clear();
+    kept_counts.clear();
+    double step = 0;
+    std::size_t i = 0, j = 0;
+    auto take = [&](Index index, Index count) {
+      step += log2_dimensions_[static_cast<std::size_t>(index)];
+      if (kept(index, count)) {
+        kept_indices.push_back(index);
+        kept_counts.push_back(count);
+      }
+    };
+    while (i < a.indices.size() || j < b.indices.size()) {
+      if (j == b.indices.size() || (i < a.indices.size() && a.indices[i] < b.indices[j])) {
+        take(a.indices[i], a.counts[i]);
+        ++i;
+      } else if (i == a.indices.size() || b.indices[j] < a.indices[i]) {
+        take(b.indices[j], b.counts[j]);
+        ++j;
+      } else {
+        take(a.indices[i], a.counts[i] + b.counts[j]);
+        ++i;
+        ++j;
+      }
+    }
+    return step;
+  }
+  // log2 of the product of the dimensions of the union of two sorted index lists.
+  double union_weight(const std::vector<Index>& a, const std::vector<Index>& b) const {
+    double total = 0;
+    std::size_t i = 0, j = 0;
+    while (i < a.size() || j < b.size()) {
+      Index index;
+      if (j == b.size() || (i < a.size() && a[i] < b[j])) index = a[i++];
+      else if (i == a.size() || b[j] < a[i]) index = b[j++];
+      else { index = a[i++]; ++j; }
+      total += log2_dimensions_[static_cast<std::size_t>(index)];
+    }
+    return total;
   }
 
   double objective_value(Objective objective) const {
