@@ -16,6 +16,7 @@
 #include <catch2/catch.hpp>
 
 #include <limits>
+#include <tuple>
 
 using namespace kspin;
 using namespace kspin::tnco;
@@ -169,6 +170,36 @@ TEST_CASE("local annealing keeps a valid tree, with hyperedges and open legs, an
     const ContractionCost cost = contraction_cost(network, path);
     CHECK(cost.flops.log2() == Approx(tree.log2_flops()).epsilon(1e-12));
     CHECK(cost.log2_width <= width + 1e-9);
+  }
+}
+
+TEST_CASE("local annealing on bit sets walks as the general path does, to the bit", "[tnco][tree]") {
+  Rng networks(44);
+  for (int trial = 0; trial < 6; ++trial) {
+    // Dimensions all 2 (the bit-count shortcut), 2..3 and 2..4 (weights summed), open legs on
+    // some; 70 indices and more span two words.
+    const Network network = test::random_network(networks, 40 + 10 * trial, 35, 2 + trial % 3, trial % 2 == 0 ? 0 : 3);
+    const SsaPath start = greedy_path(network, GreedyParameters{1.0, 1.0}, static_cast<std::uint64_t>(trial));
+    auto run = [&](bool bit_sets, double max_log2_size) {
+      ContractionTree tree(network, start);
+      LocalAnnealParameters parameters = short_schedule();
+      parameters.bit_sets = bit_sets;
+      parameters.max_log2_size = max_log2_size;
+      Rng rng(300 + static_cast<std::uint64_t>(trial));
+      const std::int64_t accepted = tree.local_anneal(rng, parameters, no_stop);
+      return std::make_tuple(tree.ssa_path().steps, accepted, tree.log2_flops(), tree.log2_width());
+    };
+    const double width = ContractionTree(network, start).log2_width();
+    for (const double limit : {std::numeric_limits<double>::infinity(), width}) {
+      const auto fast = run(true, limit);
+      const auto general = run(false, limit);
+      CHECK(std::get<0>(fast) == std::get<0>(general));
+      CHECK(std::get<1>(fast) == std::get<1>(general));
+      CHECK(std::get<1>(fast) > 0);
+      CHECK(std::get<2>(fast) == std::get<2>(general));
+      CHECK(std::get<3>(fast) == std::get<3>(general));
+      CHECK(std::get<3>(fast) <= limit);
+    }
   }
 }
 

@@ -602,7 +602,7 @@ struct PartitionSearchParameters {
   double kspin_fraction = 0.5;  // probability that a bisection uses K-spin replicas (else random starts)
   // The probability that a fresh trial anneals its first tree locally (TreeSA's annealing, with
   // the schedule `local_anneal`) before refining it, in [0, 1]. Annealed trials cost about
-  // 2 s each on Sycamore m20 (20x a plain greedy trial) and gave every best m20 tree measured.
+  // 0.4 s each on Sycamore m20 (7x a plain greedy trial) and gave every best m20 tree measured.
   double local_anneal_fraction = 0.5;
   LocalAnnealParameters local_anneal{};  // sweeps >= 1
   double costmod_min = 0.1, costmod_max = 4.0;               // greedy builder, log-uniform

@@ -23,6 +23,7 @@
 #include "kspin/tnco/search.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -65,7 +66,8 @@ struct NeighbourhoodParameters {
 // What ContractionTree::local_anneal does: `levels` inverse temperatures rising linearly from
 // beta_start to beta_end (per log2 unit of a step's cost), `sweeps` sweeps over the tree at
 // each. The defaults are TreeSA's (Kalachev, Panteleev and Yung 2021, as in Liu et al.'s
-// OMEinsumContractionOrders: betas 0.01:0.05:15, 50 sweeps each); about 2 s on Sycamore m20.
+// OMEinsumContractionOrders: betas 0.01:0.05:15, 50 sweeps each); about 0.4 s on Sycamore
+// m20 (on bit sets, one core of the bench machine).
 struct LocalAnnealParameters {
   Index levels = 300;        // (>= 1)
   Index sweeps = 50;         // at each level (>= 0; 0 = no annealing)
@@ -74,6 +76,10 @@ struct LocalAnnealParameters {
   // Proposals that make an intermediate larger than 2^max_log2_size are refused (> 0, may be
   // infinite): the width objective sets it to the tree's width, so annealing never widens it.
   double max_log2_size = std::numeric_limits<double>::infinity();
+  // Run on bit sets of the kept indices where the network allows it (no index on three or more
+  // tensors unless open); false forces the general merge of sorted index lists. Both walk the
+  // same walk from the same seed, to the bit; the bit sets are faster (bench/README.md).
+  bool bit_sets = true;
 
   void validate() const {
     constexpr const char* where = "LocalAnnealParameters";
@@ -95,6 +101,8 @@ class ContractionTree {
     validate(network);
     validate_ssa_path(leaf_count_, path, "ContractionTree: path");
     for (const Index i : network.output) is_output_[static_cast<std::size_t>(i)] = 1;
+    for (std::size_t i = 0; i < multiplicity_.size(); ++i)
+      if (multiplicity_[i] >= 3 && is_output_[i] == 0) has_closed_hyperedge_ = true;
     const std::size_t nodes = static_cast<std::size_t>(2 * leaf_count_ - 1);
     nodes_.resize(nodes);
     for (Index t = 0; t < leaf_count_; ++t) {
@@ -271,6 +279,7 @@ class ContractionTree {
     detail::validate_nested(parameters, "ContractionTree::local_anneal", "parameters");
     std::int64_t accepted = 0;
     if (leaf_count_ < 3 || parameters.sweeps == 0) return accepted;
+    if (parameters.bit_sets && !has_closed_hyperedge_) return local_anneal_bit_sets(rng, parameters, stop);
     std::vector<Index> order, stack;
     std::vector<Index> kept_scratch, count_scratch;
     for (Index level = 0; level < parameters.levels; ++level) {
@@ -448,6 +457,126 @@ class ContractionTree {
   }
 
  private:
+  // local_anneal on bit sets: with no closed index on three or more tensors, a pair's kept
+  // indices are those on one side only of the closed pairs, plus the open ones of either side.
+  template <class Stop> std::int64_t local_anneal_bit_sets(Rng& rng, const LocalAnnealParameters& parameters, Stop&& stop) {
+    const std::size_t words = (log2_dimensions_.size() + 63) / 64;
+    const std::size_t nodes = nodes_.size();
+    std::vector<std::uint64_t> sets(nodes * words, 0), pair_mask(words, 0), open_mask(words, 0), scratch(words);
+    for (std::size_t i = 0; i < log2_dimensions_.size(); ++i) {
+      if (is_output_[i] != 0) open_mask[i / 64] |= std::uint64_t{1} << (i % 64);
+      else if (multiplicity_[i] == 2) pair_mask[i / 64] |= std::uint64_t{1} << (i % 64);
+    }
+    // Equal power-of-two dimensions (Sycamore's 2): a weight is a bit count times one integer
+    // log2 dimension, the same double as the general path's sum; else the bits' weights are
+    // summed in index order, as the general path sums them.
+    const double unit = log2_dimensions_.empty() ? 0.0 : log2_dimensions_.front();
+    bool uniform = unit == std::floor(unit);
+    for (const double w : log2_dimensions_) uniform = uniform && w == unit;
+    auto set_of = [&](Index id) { return sets.data() + static_cast<std::size_t>(id) * words; };
+    auto weight_of = [&](auto&& word_at) {
+      double total = 0;
+      if (uniform) {
+        int bits = 0;
+        for (std::size_t w = 0; w < words; ++w) bits += detail::bit_count(word_at(w));
+        return unit * bits;
+      }
+      for (std::size_t w = 0; w < words; ++w)
+        for (std::uint64_t x = word_at(w); x != 0; x &= x - 1)
+          total += log2_dimensions_[w * 64 + static_cast<std::size_t>(std::countr_zero(x))];
+      return total;
+    };
+    for (std::size_t id = 0; id < nodes; ++id)
+      for (const Index i : nodes_[id].indices) set_of(static_cast<Index>(id))[static_cast<std::size_t>(i) / 64] |= std::uint64_t{1} << (static_cast<std::size_t>(i) % 64);
+    std::vector<Index> left(nodes), right(nodes), parent(nodes);
+    std::vector<double> step(nodes);
+    for (std::size_t id = 0; id < nodes; ++id) {
+      left[id] = nodes_[id].left;
+      right[id] = nodes_[id].right;
+      parent[id] = nodes_[id].parent;
+      step[id] = nodes_[id].log2_step;
+    }
+    auto leaf = [&](Index id) { return id < leaf_count_; };
+    std::int64_t accepted = 0;
+    std::vector<Index> order, stack;
+    bool stopped = false;
+    for (Index level = 0; level < parameters.levels && !stopped; ++level) {
+      const double beta = parameters.levels == 1
+                              ? parameters.beta_end
+                              : parameters.beta_start + (parameters.beta_end - parameters.beta_start) * static_cast<double>(level) /
+                                                            static_cast<double>(parameters.levels - 1);
+      for (Index sweep = 0; sweep < parameters.sweeps; ++sweep) {
+        if (stop()) {
+          stopped = true;
+          break;
+        }
+        order.clear();
+        stack.assign(1, root_);
+        while (!stack.empty()) {
+          const Index id = stack.back();
+          stack.pop_back();
+          if (leaf(id)) continue;
+          order.push_back(id);
+          stack.push_back(right[static_cast<std::size_t>(id)]);
+          stack.push_back(left[static_cast<std::size_t>(id)]);
+        }
+        for (const Index top : order) {
+          const std::size_t t = static_cast<std::size_t>(top);
+          const bool left_internal = !leaf(left[t]), right_internal = !leaf(right[t]);
+          if (!left_internal && !right_internal) continue;
+          const bool use_left = left_internal && (!right_internal || (rng() >> 63) != 0);
+          const Index x = use_left ? left[t] : right[t];
+          const Index y = use_left ? right[t] : left[t];
+          const std::size_t xs = static_cast<std::size_t>(x);
+          const bool first_moves = (rng() >> 63) != 0;
+          const Index moved = first_moves ? left[xs] : right[xs];
+          const Index stays = first_moves ? right[xs] : left[xs];
+          const std::uint64_t* a = set_of(stays);
+          const std::uint64_t* b = set_of(y);
+          const std::uint64_t* m = set_of(moved);
+          for (std::size_t w = 0; w < words; ++w) scratch[w] = ((a[w] ^ b[w]) & pair_mask[w]) | ((a[w] | b[w]) & open_mask[w]);
+          const double new_x_step = weight_of([&](std::size_t w) { return a[w] | b[w]; });
+          if (parameters.max_log2_size < std::numeric_limits<double>::infinity() &&
+              weight_of([&](std::size_t w) { return scratch[w]; }) > parameters.max_log2_size)
+            continue;
+          const double new_top_step = weight_of([&](std::size_t w) { return scratch[w] | m[w]; });
+          const double delta = detail::log2_add(new_top_step, new_x_step) - detail::log2_add(step[t], step[xs]);
+          if (delta <= 0 || uniform01(rng) < std::exp(-beta * delta)) {
+            std::copy(scratch.begin(), scratch.end(), set_of(x));
+            left[xs] = stays;
+            right[xs] = y;
+            parent[static_cast<std::size_t>(stays)] = x;
+            parent[static_cast<std::size_t>(y)] = x;
+            left[t] = x;
+            right[t] = moved;
+            parent[static_cast<std::size_t>(moved)] = top;
+            step[xs] = new_x_step;
+            step[t] = new_top_step;
+            ++accepted;
+          }
+        }
+      }
+    }
+    // Back into the nodes: the new structure, each internal node recomputed after its children.
+    for (std::size_t id = 0; id < nodes; ++id) {
+      nodes_[id].left = left[id];
+      nodes_[id].right = right[id];
+      nodes_[id].parent = parent[id];
+    }
+    order.clear();
+    stack.assign(1, root_);
+    while (!stack.empty()) {
+      const Index id = stack.back();
+      stack.pop_back();
+      if (leaf(id)) continue;
+      order.push_back(id);
+      stack.push_back(left[static_cast<std::size_t>(id)]);
+      stack.push_back(right[static_cast<std::size_t>(id)]);
+    }
+    for (auto it = order.rbegin(); it != order.rend(); ++it) recompute(*it);
+    return accepted;
+  }
+
   struct Node {
     Index left = -1, right = -1, parent = -1;
     std::vector<Index> indices;  // kept (for leaves: all of the tensor's indices)
@@ -455,6 +584,8 @@ class ContractionTree {
     double log2_size = 0;
     double log2_step = -std::numeric_limits<double>::infinity();
   };
+
+  bool has_closed_hyperedge_ = false;  // a closed index on three or more tensors
 
   const Node& node(Index id) const { return nodes_[static_cast<std::size_t>(id)]; }
   Node& node(Index id) { return nodes_[static_cast<std::size_t>(id)]; }
