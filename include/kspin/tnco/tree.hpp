@@ -81,6 +81,12 @@ struct LocalAnnealParameters {
   // same walk from the same seed, to the bit; the bit sets are faster (bench/README.md).
   bool bit_sets = true;
 
+  // The inverse temperature of level `level` (0 .. levels - 1).
+  double beta(Index level) const {
+    return levels == 1 ? beta_end
+                       : beta_start + (beta_end - beta_start) * static_cast<double>(level) / static_cast<double>(levels - 1);
+  }
+
   void validate() const {
     constexpr const char* where = "LocalAnnealParameters";
     detail::require(levels >= 1, where, "levels must be >= 1");
@@ -283,23 +289,10 @@ class ContractionTree {
     std::vector<Index> order, stack;
     std::vector<Index> kept_scratch, count_scratch;
     for (Index level = 0; level < parameters.levels; ++level) {
-      const double beta = parameters.levels == 1
-                              ? parameters.beta_end
-                              : parameters.beta_start + (parameters.beta_end - parameters.beta_start) * static_cast<double>(level) /
-                                                            static_cast<double>(parameters.levels - 1);
+      const double beta = parameters.beta(level);
       for (Index sweep = 0; sweep < parameters.sweeps; ++sweep) {
         if (stop()) return accepted;
-        // Depth-first from the root; a rotation at a node keeps its and its ancestors' leaf sets.
-        order.clear();
-        stack.assign(1, root_);
-        while (!stack.empty()) {
-          const Index id = stack.back();
-          stack.pop_back();
-          if (is_leaf(id)) continue;
-          order.push_back(id);
-          stack.push_back(right(id));
-          stack.push_back(left(id));
-        }
+        internal_depth_first([&](Index id) { return left(id); }, [&](Index id) { return right(id); }, order, stack);
         for (const Index top : order) {
           const bool left_internal = !is_leaf(left(top)), right_internal = !is_leaf(right(top));
           if (!left_internal && !right_internal) continue;
@@ -497,29 +490,19 @@ class ContractionTree {
       step[id] = nodes_[id].log2_step;
     }
     auto leaf = [&](Index id) { return id < leaf_count_; };
+    auto left_of = [&](Index id) { return left[static_cast<std::size_t>(id)]; };
+    auto right_of = [&](Index id) { return right[static_cast<std::size_t>(id)]; };
     std::int64_t accepted = 0;
     std::vector<Index> order, stack;
     bool stopped = false;
     for (Index level = 0; level < parameters.levels && !stopped; ++level) {
-      const double beta = parameters.levels == 1
-                              ? parameters.beta_end
-                              : parameters.beta_start + (parameters.beta_end - parameters.beta_start) * static_cast<double>(level) /
-                                                            static_cast<double>(parameters.levels - 1);
+      const double beta = parameters.beta(level);
       for (Index sweep = 0; sweep < parameters.sweeps; ++sweep) {
         if (stop()) {
           stopped = true;
           break;
         }
-        order.clear();
-        stack.assign(1, root_);
-        while (!stack.empty()) {
-          const Index id = stack.back();
-          stack.pop_back();
-          if (leaf(id)) continue;
-          order.push_back(id);
-          stack.push_back(right[static_cast<std::size_t>(id)]);
-          stack.push_back(left[static_cast<std::size_t>(id)]);
-        }
+        internal_depth_first(left_of, right_of, order, stack);
         for (const Index top : order) {
           const std::size_t t = static_cast<std::size_t>(top);
           const bool left_internal = !leaf(left[t]), right_internal = !leaf(right[t]);
@@ -563,18 +546,25 @@ class ContractionTree {
       nodes_[id].right = right[id];
       nodes_[id].parent = parent[id];
     }
+    internal_depth_first(left_of, right_of, order, stack);
+    for (auto it = order.rbegin(); it != order.rend(); ++it) recompute(*it);  // children first
+    return accepted;
+  }
+
+  // The internal nodes in depth-first order from the root, each before its children (left
+  // subtree first); a rotation at a node keeps its and its ancestors' leaf sets.
+  template <class Left, class Right>
+  void internal_depth_first(Left&& left_of, Right&& right_of, std::vector<Index>& order, std::vector<Index>& stack) const {
     order.clear();
     stack.assign(1, root_);
     while (!stack.empty()) {
       const Index id = stack.back();
       stack.pop_back();
-      if (leaf(id)) continue;
+      if (is_leaf(id)) continue;
       order.push_back(id);
-      stack.push_back(left[static_cast<std::size_t>(id)]);
-      stack.push_back(right[static_cast<std::size_t>(id)]);
+      stack.push_back(right_of(id));
+      stack.push_back(left_of(id));
     }
-    for (auto it = order.rbegin(); it != order.rend(); ++it) recompute(*it);
-    return accepted;
   }
 
   struct Node {
@@ -642,34 +632,8 @@ class ContractionTree {
   void recompute(Index id) {
     journal_.remember(id, node(id));
     Node& x = node(id);
-    const Node& a = node(x.left);
-    const Node& b = node(x.right);
-    x.indices.clear();
-    x.counts.clear();
-    double step = 0;
-    std::size_t i = 0, j = 0;
-    auto take = [&](Index index, Index count) {
-      step += log2_dimensions_[static_cast<std::size_t>(index)];
-      if (kept(index, count)) {
-        x.indices.push_back(index);
-        x.counts.push_back(count);
-      }
-    };
-    while (i < a.indices.size() || j < b.indices.size()) {
-      if (j == b.indices.size() || (i < a.indices.size() && a.indices[i] < b.indices[j])) {
-        take(a.indices[i], a.counts[i]);
-        ++i;
-      } else if (i == a.indices.size() || b.indices[j] < a.indices[i]) {
-        take(b.indices[j], b.counts[j]);
-        ++j;
-      } else {
-        take(a.indices[i], a.counts[i] + b.counts[j]);
-        ++i;
-        ++j;
-      }
-    }
+    x.log2_step = merge_into(node(x.left), node(x.right), x.indices, x.counts);
     x.log2_size = weight(x.indices);
-    x.log2_step = step;
   }
 
   // The kept indices and counts of a node whose children are a and b (into the scratch
