@@ -203,6 +203,21 @@ TEST_CASE("local annealing on bit sets walks as the general path does, to the bi
   }
 }
 
+TEST_CASE("local annealing leaves the bit sets for the index lists where they would take too much memory", "[tnco][tree]") {
+  // m20-sized: 761 nodes x 12 words. A 12000-core train: 23999 nodes x 375 words, 72 MB.
+  Rng networks(45);
+  const Network small = test::random_network(networks, 381, 373, 2);
+  CHECK(ContractionTree(small, greedy_path(small)).bit_set_bytes() == 761 * 12 * 8);
+  const Network train = tensor_train(12000);
+  ContractionTree tree(train, greedy_path(train));
+  CHECK(tree.bit_set_bytes() == std::size_t{23999} * 375 * 8);
+  CHECK(tree.bit_set_bytes() > ContractionTree::max_bit_set_bytes);
+  // The anneal still runs (on the lists) and recounts to its cost.
+  Rng rng(3);
+  CHECK(tree.local_anneal(rng, LocalAnnealParameters{.levels = 2, .sweeps = 1}, no_stop) > 0);
+  CHECK(contraction_cost(train, tree.ssa_path()).flops.log2() == Approx(tree.log2_flops()).epsilon(1e-12));
+}
+
 TEST_CASE("local annealing is deterministic for a seed, stops when asked, and validates its parameters", "[tnco][tree]") {
   Rng networks(43);
   const Network network = test::random_network(networks, 40, 30, 2, 1);

@@ -77,8 +77,10 @@ struct LocalAnnealParameters {
   // infinite): the width objective sets it to the tree's width, so annealing never widens it.
   double max_log2_size = std::numeric_limits<double>::infinity();
   // Run on bit sets of the kept indices where the network allows it (no index on three or more
-  // tensors unless open); false forces the general merge of sorted index lists. Both walk the
-  // same walk from the same seed, to the bit; the bit sets are faster (bench/README.md).
+  // tensors unless open) and they take at most ContractionTree::max_bit_set_bytes (one set of
+  // all indices per node: 73 KB on Sycamore m20, 200 MB on a 20000-core train); false forces the
+  // general merge of sorted index lists. Both take the same walk from the same seed, to the
+  // bit; the bit sets are faster (bench/README.md).
   bool bit_sets = true;
 
   // The inverse temperature of level `level` (0 .. levels - 1).
@@ -132,6 +134,11 @@ class ContractionTree {
     root_ = static_cast<Index>(nodes) - 1;
     nodes_[static_cast<std::size_t>(root_)].parent = -1;
   }
+
+  // local_anneal uses its bit sets only up to this much memory (else the sorted index lists).
+  static constexpr std::size_t max_bit_set_bytes = std::size_t{64} << 20;
+  // The memory local_anneal's bit sets would take: one set of every index per node.
+  std::size_t bit_set_bytes() const { return nodes_.size() * ((log2_dimensions_.size() + 63) / 64) * sizeof(std::uint64_t); }
 
   Index leaf_count() const { return leaf_count_; }
   Index root() const { return root_; }
@@ -285,7 +292,8 @@ class ContractionTree {
     detail::validate_nested(parameters, "ContractionTree::local_anneal", "parameters");
     std::int64_t accepted = 0;
     if (leaf_count_ < 3 || parameters.sweeps == 0) return accepted;
-    if (parameters.bit_sets && !has_closed_hyperedge_) return local_anneal_bit_sets(rng, parameters, stop);
+    if (parameters.bit_sets && !has_closed_hyperedge_ && bit_set_bytes() <= max_bit_set_bytes)
+      return local_anneal_bit_sets(rng, parameters, stop);
     std::vector<Index> order, stack;
     std::vector<Index> kept_scratch, count_scratch;
     for (Index level = 0; level < parameters.levels; ++level) {
@@ -576,6 +584,7 @@ class ContractionTree {
   };
 
   bool has_closed_hyperedge_ = false;  // a closed index on three or more tensors
+
 
   const Node& node(Index id) const { return nodes_[static_cast<std::size_t>(id)]; }
   Node& node(Index id) { return nodes_[static_cast<std::size_t>(id)]; }
