@@ -290,41 +290,15 @@ class ContractionTree {
   // accepted proposals.
   template <class Stop> std::int64_t local_anneal(Rng& rng, const LocalAnnealParameters& parameters, Stop&& stop) {
     detail::validate_nested(parameters, "ContractionTree::local_anneal", "parameters");
-    std::int64_t accepted = 0;
-    if (leaf_count_ < 3 || parameters.sweeps == 0) return accepted;
-    if (parameters.bit_sets && !has_closed_hyperedge_ && bit_set_bytes() <= max_bit_set_bytes)
-      return local_anneal_bit_sets(rng, parameters, stop);
-    std::vector<Index> order, stack;
-    std::vector<Index> kept_scratch, count_scratch;
-    for (Index level = 0; level < parameters.levels; ++level) {
-      const double beta = parameters.beta(level);
-      for (Index sweep = 0; sweep < parameters.sweeps; ++sweep) {
-        if (stop()) return accepted;
-        internal_depth_first([&](Index id) { return left(id); }, [&](Index id) { return right(id); }, order, stack);
-        for (const Index top : order) {
-          const bool left_internal = !is_leaf(left(top)), right_internal = !is_leaf(right(top));
-          if (!left_internal && !right_internal) continue;
-          const bool use_left = left_internal && (!right_internal || (rng() >> 63) != 0);
-          const Index x = use_left ? left(top) : right(top);
-          const Index y = use_left ? right(top) : left(top);
-          const bool first_moves = (rng() >> 63) != 0;
-          const Index moved = first_moves ? left(x) : right(x);  // goes up to P
-          const Index stays = first_moves ? right(x) : left(x);  // joins y in the new X
-          const double new_x_step = merge_into(node(stays), node(y), kept_scratch, count_scratch);
-          if (weight(kept_scratch) > parameters.max_log2_size) continue;
-          const double new_top_step = union_weight(kept_scratch, node(moved).indices);
-          const double delta = detail::log2_add(new_top_step, new_x_step) - detail::log2_add(log2_step_cost(top), log2_step_cost(x));
-          if (delta <= 0 || uniform01(rng) < std::exp(-beta * delta)) {
-            set_children(x, stays, y);
-            recompute(x);
-            set_children(top, x, moved);
-            recompute(top);
-            ++accepted;
-          }
-        }
-      }
+    if (leaf_count_ < 3 || parameters.sweeps == 0) return 0;
+    if (parameters.bit_sets && !has_closed_hyperedge_ && bit_set_bytes() <= max_bit_set_bytes) {
+      BitSets sets(*this);
+      const std::int64_t accepted = anneal_rotations(rng, parameters, stop, sets);
+      sets.finish();
+      return accepted;
     }
-    return accepted;
+    ListSets sets{*this, {}, {}};
+    return anneal_rotations(rng, parameters, stop, sets);
   }
 
   // Large-neighbourhood search (NeighbourhoodParameters, above the class): `steps` times, take
@@ -458,111 +432,163 @@ class ContractionTree {
   }
 
  private:
-  // local_anneal on bit sets: with no closed index on three or more tensors, a pair's kept
-  // indices are those on one side only of the closed pairs, plus the open ones of either side.
-  template <class Stop> std::int64_t local_anneal_bit_sets(Rng& rng, const LocalAnnealParameters& parameters, Stop&& stop) {
-    const std::size_t words = (log2_dimensions_.size() + 63) / 64;
-    const std::size_t nodes = nodes_.size();
-    std::vector<std::uint64_t> sets(nodes * words, 0), pair_mask(words, 0), open_mask(words, 0), scratch(words);
-    for (std::size_t i = 0; i < log2_dimensions_.size(); ++i) {
-      if (is_output_[i] != 0) open_mask[i / 64] |= std::uint64_t{1} << (i % 64);
-      else if (multiplicity_[i] == 2) pair_mask[i / 64] |= std::uint64_t{1} << (i % 64);
-    }
-    // Equal power-of-two dimensions (Sycamore's 2): a weight is a bit count times one integer
-    // log2 dimension, the same double as the general path's sum; else the bits' weights are
-    // summed in index order, as the general path sums them.
-    const double unit = log2_dimensions_.empty() ? 0.0 : log2_dimensions_.front();
-    bool uniform = unit == std::floor(unit);
-    for (const double w : log2_dimensions_) uniform = uniform && w == unit;
-    auto set_of = [&](Index id) { return sets.data() + static_cast<std::size_t>(id) * words; };
-    auto weight_of = [&](auto&& word_at) {
-      double total = 0;
-      if (uniform) {
-        int bits = 0;
-        for (std::size_t w = 0; w < words; ++w) bits += detail::bit_count(word_at(w));
-        return unit * bits;
-      }
-      for (std::size_t w = 0; w < words; ++w)
-        for (std::uint64_t x = word_at(w); x != 0; x &= x - 1)
-          total += log2_dimensions_[w * 64 + static_cast<std::size_t>(std::countr_zero(x))];
-      return total;
-    };
-    for (std::size_t id = 0; id < nodes; ++id)
-      for (const Index i : nodes_[id].indices) set_of(static_cast<Index>(id))[static_cast<std::size_t>(i) / 64] |= std::uint64_t{1} << (static_cast<std::size_t>(i) % 64);
-    std::vector<Index> left(nodes), right(nodes), parent(nodes);
-    std::vector<double> step(nodes);
-    for (std::size_t id = 0; id < nodes; ++id) {
-      left[id] = nodes_[id].left;
-      right[id] = nodes_[id].right;
-      parent[id] = nodes_[id].parent;
-      step[id] = nodes_[id].log2_step;
-    }
-    auto leaf = [&](Index id) { return id < leaf_count_; };
-    auto left_of = [&](Index id) { return left[static_cast<std::size_t>(id)]; };
-    auto right_of = [&](Index id) { return right[static_cast<std::size_t>(id)]; };
+  // local_anneal's walk over a representation of the tree, `Sets`: left(id), right(id) and
+  // step(id) (log2 cost) of its nodes; merge(a, b) puts the kept indices of a node with children
+  // a and b into its scratch and returns that step's log2 cost; scratch_weight() is their log2
+  // size; with_scratch(m) is the log2 cost of the step joining the scratch with m;
+  // rotate(top, x, stays, y, moved, x_step, top_step) makes x = (stays, y) and top = (x, moved).
+  template <class Stop, class Sets>
+  std::int64_t anneal_rotations(Rng& rng, const LocalAnnealParameters& parameters, Stop&& stop, Sets& sets) {
     std::int64_t accepted = 0;
     std::vector<Index> order, stack;
-    bool stopped = false;
-    for (Index level = 0; level < parameters.levels && !stopped; ++level) {
+    const bool limited = parameters.max_log2_size < std::numeric_limits<double>::infinity();
+    for (Index level = 0; level < parameters.levels; ++level) {
       const double beta = parameters.beta(level);
       for (Index sweep = 0; sweep < parameters.sweeps; ++sweep) {
-        if (stop()) {
-          stopped = true;
-          break;
-        }
-        internal_depth_first(left_of, right_of, order, stack);
+        if (stop()) return accepted;
+        internal_depth_first(sets, order, stack);
         for (const Index top : order) {
-          const std::size_t t = static_cast<std::size_t>(top);
-          const bool left_internal = !leaf(left[t]), right_internal = !leaf(right[t]);
+          const bool left_internal = !is_leaf(sets.left(top)), right_internal = !is_leaf(sets.right(top));
           if (!left_internal && !right_internal) continue;
           const bool use_left = left_internal && (!right_internal || (rng() >> 63) != 0);
-          const Index x = use_left ? left[t] : right[t];
-          const Index y = use_left ? right[t] : left[t];
-          const std::size_t xs = static_cast<std::size_t>(x);
+          const Index x = use_left ? sets.left(top) : sets.right(top);
+          const Index y = use_left ? sets.right(top) : sets.left(top);
           const bool first_moves = (rng() >> 63) != 0;
-          const Index moved = first_moves ? left[xs] : right[xs];
-          const Index stays = first_moves ? right[xs] : left[xs];
-          const std::uint64_t* a = set_of(stays);
-          const std::uint64_t* b = set_of(y);
-          const std::uint64_t* m = set_of(moved);
-          for (std::size_t w = 0; w < words; ++w) scratch[w] = ((a[w] ^ b[w]) & pair_mask[w]) | ((a[w] | b[w]) & open_mask[w]);
-          const double new_x_step = weight_of([&](std::size_t w) { return a[w] | b[w]; });
-          if (parameters.max_log2_size < std::numeric_limits<double>::infinity() &&
-              weight_of([&](std::size_t w) { return scratch[w]; }) > parameters.max_log2_size)
-            continue;
-          const double new_top_step = weight_of([&](std::size_t w) { return scratch[w] | m[w]; });
-          const double delta = detail::log2_add(new_top_step, new_x_step) - detail::log2_add(step[t], step[xs]);
+          const Index moved = first_moves ? sets.left(x) : sets.right(x);  // goes up to P
+          const Index stays = first_moves ? sets.right(x) : sets.left(x);  // joins y in the new X
+          const double new_x_step = sets.merge(stays, y);
+          if (limited && sets.scratch_weight() > parameters.max_log2_size) continue;
+          const double new_top_step = sets.with_scratch(moved);
+          const double delta = detail::log2_add(new_top_step, new_x_step) - detail::log2_add(sets.step(top), sets.step(x));
           if (delta <= 0 || uniform01(rng) < std::exp(-beta * delta)) {
-            std::copy(scratch.begin(), scratch.end(), set_of(x));
-            left[xs] = stays;
-            right[xs] = y;
-            parent[static_cast<std::size_t>(stays)] = x;
-            parent[static_cast<std::size_t>(y)] = x;
-            left[t] = x;
-            right[t] = moved;
-            parent[static_cast<std::size_t>(moved)] = top;
-            step[xs] = new_x_step;
-            step[t] = new_top_step;
+            sets.rotate(top, x, stays, y, moved, new_x_step, new_top_step);
             ++accepted;
           }
         }
       }
     }
-    // Back into the nodes: the new structure, each internal node recomputed after its children.
-    for (std::size_t id = 0; id < nodes; ++id) {
-      nodes_[id].left = left[id];
-      nodes_[id].right = right[id];
-      nodes_[id].parent = parent[id];
-    }
-    internal_depth_first(left_of, right_of, order, stack);
-    for (auto it = order.rbegin(); it != order.rend(); ++it) recompute(*it);  // children first
     return accepted;
   }
 
+  // The nodes themselves, with their sorted index lists and counts (any network).
+  struct ListSets {
+    ContractionTree& tree;
+    std::vector<Index> indices, counts;  // the scratch
+    Index left(Index id) const { return tree.left(id); }
+    Index right(Index id) const { return tree.right(id); }
+    double step(Index id) const { return tree.log2_step_cost(id); }
+    double merge(Index a, Index b) { return tree.merge_into(tree.node(a), tree.node(b), indices, counts); }
+    double scratch_weight() const { return tree.weight(indices); }
+    double with_scratch(Index m) const { return tree.union_weight(indices, tree.node(m).indices); }
+    void rotate(Index top, Index x, Index stays, Index y, Index moved, double, double) {
+      tree.set_children(x, stays, y);
+      tree.recompute(x);
+      tree.set_children(top, x, moved);
+      tree.recompute(top);
+    }
+  };
+
+  // Bit sets of the kept indices, where no closed index is on three or more tensors: a pair's
+  // kept indices are those on one side only of the closed pairs, plus the open ones of either
+  // side. The walk runs on compact copies of the structure and the step costs; finish() writes
+  // the structure back and recomputes the nodes' index lists.
+  class BitSets {
+   public:
+    explicit BitSets(ContractionTree& tree)
+        : tree_(tree), words_((tree.log2_dimensions_.size() + 63) / 64), sets_(tree.nodes_.size() * words_, 0),
+          pair_mask_(words_, 0), open_mask_(words_, 0), scratch_(words_), left_(tree.nodes_.size()), right_(tree.nodes_.size()),
+          parent_(tree.nodes_.size()), step_(tree.nodes_.size()) {
+      for (std::size_t i = 0; i < tree.log2_dimensions_.size(); ++i) {
+        if (tree.is_output_[i] != 0) open_mask_[i / 64] |= bit(i);
+        else if (tree.multiplicity_[i] == 2) pair_mask_[i / 64] |= bit(i);
+      }
+      // Equal power-of-two dimensions (Sycamore's 2): a weight is a bit count times one integer
+      // log2 dimension, the same double as the lists' sum; else the bits' weights are summed in
+      // index order, as the lists sum them.
+      unit_ = tree.log2_dimensions_.empty() ? 0.0 : tree.log2_dimensions_.front();
+      uniform_ = unit_ == std::floor(unit_);
+      for (const double w : tree.log2_dimensions_) uniform_ = uniform_ && w == unit_;
+      for (std::size_t id = 0; id < tree.nodes_.size(); ++id)
+        for (const Index i : tree.nodes_[id].indices) set_of(static_cast<Index>(id))[static_cast<std::size_t>(i) / 64] |= bit(static_cast<std::size_t>(i));
+      for (std::size_t id = 0; id < tree.nodes_.size(); ++id) {
+        left_[id] = tree.nodes_[id].left;
+        right_[id] = tree.nodes_[id].right;
+        parent_[id] = tree.nodes_[id].parent;
+        step_[id] = tree.nodes_[id].log2_step;
+      }
+    }
+    Index left(Index id) const { return left_[static_cast<std::size_t>(id)]; }
+    Index right(Index id) const { return right_[static_cast<std::size_t>(id)]; }
+    double step(Index id) const { return step_[static_cast<std::size_t>(id)]; }
+    double merge(Index a, Index b) {
+      a_ = set_of(a);
+      b_ = set_of(b);
+      for (std::size_t w = 0; w < words_; ++w) scratch_[w] = ((a_[w] ^ b_[w]) & pair_mask_[w]) | ((a_[w] | b_[w]) & open_mask_[w]);
+      return weight([&](std::size_t w) { return a_[w] | b_[w]; });
+    }
+    double scratch_weight() const { return weight([&](std::size_t w) { return scratch_[w]; }); }
+    double with_scratch(Index m) const {
+      const std::uint64_t* other = set_of(m);
+      return weight([&](std::size_t w) { return scratch_[w] | other[w]; });
+    }
+    void rotate(Index top, Index x, Index stays, Index y, Index moved, double x_step, double top_step) {
+      std::copy(scratch_.begin(), scratch_.end(), set_of(x));
+      const auto at = [](Index id) { return static_cast<std::size_t>(id); };
+      left_[at(x)] = stays;
+      right_[at(x)] = y;
+      parent_[at(stays)] = parent_[at(y)] = x;
+      left_[at(top)] = x;
+      right_[at(top)] = moved;
+      parent_[at(moved)] = top;
+      step_[at(x)] = x_step;
+      step_[at(top)] = top_step;
+    }
+    // The structure back into the nodes, and each internal node's index lists and size from
+    // its children's, children first.
+    void finish() {
+      for (std::size_t id = 0; id < tree_.nodes_.size(); ++id) {
+        tree_.nodes_[id].left = left_[id];
+        tree_.nodes_[id].right = right_[id];
+        tree_.nodes_[id].parent = parent_[id];
+      }
+      std::vector<Index> order, stack;
+      tree_.internal_depth_first(*this, order, stack);
+      for (auto it = order.rbegin(); it != order.rend(); ++it) tree_.recompute(*it);
+    }
+
+   private:
+    static std::uint64_t bit(std::size_t i) { return std::uint64_t{1} << (i % 64); }
+    std::uint64_t* set_of(Index id) { return sets_.data() + static_cast<std::size_t>(id) * words_; }
+    const std::uint64_t* set_of(Index id) const { return sets_.data() + static_cast<std::size_t>(id) * words_; }
+    template <class WordAt> double weight(WordAt&& word_at) const {
+      if (uniform_) {
+        int bits = 0;
+        for (std::size_t w = 0; w < words_; ++w) bits += detail::bit_count(word_at(w));
+        return unit_ * bits;
+      }
+      double total = 0;
+      for (std::size_t w = 0; w < words_; ++w)
+        for (std::uint64_t x = word_at(w); x != 0; x &= x - 1)
+          total += tree_.log2_dimensions_[w * 64 + static_cast<std::size_t>(std::countr_zero(x))];
+      return total;
+    }
+
+    ContractionTree& tree_;
+    std::size_t words_;
+    std::vector<std::uint64_t> sets_, pair_mask_, open_mask_, scratch_;
+    std::vector<Index> left_, right_, parent_;
+    std::vector<double> step_;
+    const std::uint64_t* a_ = nullptr;
+    const std::uint64_t* b_ = nullptr;
+    double unit_ = 0;
+    bool uniform_ = true;
+  };
+
   // The internal nodes in depth-first order from the root, each before its children (left
   // subtree first); a rotation at a node keeps its and its ancestors' leaf sets.
-  template <class Left, class Right>
-  void internal_depth_first(Left&& left_of, Right&& right_of, std::vector<Index>& order, std::vector<Index>& stack) const {
+  // `structure` gives left(id) and right(id): the tree itself or local_anneal's copy of it.
+  template <class Structure>
+  void internal_depth_first(const Structure& structure, std::vector<Index>& order, std::vector<Index>& stack) const {
     order.clear();
     stack.assign(1, root_);
     while (!stack.empty()) {
@@ -570,8 +596,8 @@ class ContractionTree {
       stack.pop_back();
       if (is_leaf(id)) continue;
       order.push_back(id);
-      stack.push_back(right_of(id));
-      stack.push_back(left_of(id));
+      stack.push_back(structure.right(id));
+      stack.push_back(structure.left(id));
     }
   }
 
