@@ -3,13 +3,18 @@
 Hopper and HalfCheetah, resumable.
 
     python3 bench/mujoco_study.py --out runs/mujoco [--binary PATH] [--threads 2] [--only TASK[,TASK]]
-                                  [--variants ppo,ppo+h,ppo+h-literal,ddpg,ddpg+h] [--dry-run]
+                                  [--variants ppo,ppo+h,ppo+h-literal,ddpg,ddpg+h] [--jobs J] [--dry-run]
     python3 bench/mujoco_study.py --out runs/mujoco --table [--gait-episodes 10]
 
 Runs `kspin-mujoco train --json` for every (task, variant) of PLAN in order, each into
 <out>/<task>-<variant>/ with the runner's per-seed checkpoints: killing it and running the same
 command again continues where it stopped (finished seeds are read back, the others resume from
 their checkpoints). Each finished configuration's JSON line is appended to <out>/study.jsonl.
+With --jobs J > 1 the unit of work is a seed instead of a configuration: J one-seed runs
+(`--seeds 1 --first-seed K --threads 1`) at a time over all the selected configurations, then one
+pass per configuration over all its seeds (which only reads them back) writes its summary.json
+and JSON line. That keeps J cores busy where a configuration has fewer seeds than cores (DDPG's 3
+seeds on 2 cores leave one idle for a third of the time with --threads 2).
 --table trains nothing: it reads every finished configuration under --out (summary.json) and
 prints, per task and variant, the seeds, mean, std, IQM, 95% percentile-bootstrap CIs of the
 mean and of the std, the variance change of each PPO+H variant against PPO (DDPG+H against
@@ -25,6 +30,7 @@ DDPG run: mujoco-ddpg-small.cfg (CleanRL's DDPG at 128x128, for cost) and mujoco
 weights).
 """
 import argparse
+import concurrent.futures
 import json
 import os
 import random
@@ -129,6 +135,13 @@ def table(args):
             if os.path.exists(summary):
                 with open(summary) as f:
                     line = json.load(f)
+                if line.get("first_seed", 1) != 1 or line["seeds"] < seeds_of(task, variant):
+                    # a one-seed run of --jobs (or a study cut off before its per-configuration
+                    # pass) leaves a summary of part of the seeds: not a row of the study
+                    print(f"mujoco_study.py: {summary} holds seeds {line.get('first_seed', 1)}.."
+                          f"{line.get('first_seed', 1) + line['seeds'] - 1} of {seeds_of(task, variant)}: "
+                          f"left out (run the study's command again to finish it)", file=sys.stderr)
+                    continue
                 finals[variant] = line["final_returns"]
                 diverged[variant] = line.get("diverged_seeds", [])  # kept in the statistics
         for variant, values in finals.items():
@@ -154,7 +167,9 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--binary", default=os.path.join(HERE, "..", "build", "examples", "kspin-mujoco"))
     parser.add_argument("--out", required=True)
-    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--threads", type=int, default=2, help="seeds of one configuration trained at once")
+    parser.add_argument("--jobs", type=int, default=1,
+                        help="one-seed runs at once over all the selected configurations (overrides --threads)")
     parser.add_argument("--only", default="", help="comma-separated tasks")
     parser.add_argument("--variants", default=",".join(VARIANTS))
     parser.add_argument("--dry-run", action="store_true")
@@ -169,16 +184,41 @@ def main():
     for variant in variants:
         if variant not in VARIANTS:
             sys.exit(f"mujoco_study.py: unknown variant '{variant}' (known: {', '.join(VARIANTS)})")
+    if args.jobs < 1:
+        sys.exit("mujoco_study.py: --jobs must be at least 1")
     os.makedirs(args.out, exist_ok=True)
-    for task, variant in PLAN:
-        if (only and task not in only) or variant not in variants:
-            continue
+    selected = [(task, variant) for task, variant in PLAN
+                if (not only or task in only) and variant in variants]
+
+    def train_command(task, variant, seeds, first_seed, threads):
         algo, config = VARIANTS[variant]
-        out = os.path.join(args.out, f"{task}-{variant}")
-        command = [args.binary, "train", "--task", task, "--algo", algo, "--seeds", str(seeds_of(task, variant)),
-                   "--threads", str(args.threads), "--config", os.path.join(CONFIGS, config), "--out", out, "--json"]
+        command = [args.binary, "train", "--task", task, "--algo", algo, "--seeds", str(seeds),
+                   "--threads", str(threads), "--config", os.path.join(CONFIGS, config),
+                   "--out", os.path.join(args.out, f"{task}-{variant}"), "--json"]
+        if first_seed != 1:
+            command += ["--first-seed", str(first_seed)]
         if algo.startswith("ddpg"):
             command += ["--steps", str(DDPG_STEPS)]
+        return command
+
+    if args.jobs > 1:
+        # First every seed on its own, J at a time; the per-configuration pass below then finds
+        # them all finished and only reads them back.
+        # The H-term's configurations first: they cost about twice their baseline, and starting
+        # the longest runs first ends the pool sooner.
+        by_cost = sorted(selected, key=lambda row: "+h" not in row[1])
+        seed_runs = [train_command(task, variant, 1, seed, 1) for task, variant in by_cost
+                     for seed in range(1, seeds_of(task, variant) + 1)]
+        for command in seed_runs:
+            print("queued:", " ".join(command), file=sys.stderr, flush=True)
+        if not args.dry_run:
+            with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+                runs = [pool.submit(subprocess.run, command, stdout=subprocess.DEVNULL) for command in seed_runs]
+                failed = [(" ".join(c), r.result().returncode) for c, r in zip(seed_runs, runs) if r.result().returncode]
+            if failed:
+                sys.exit("mujoco_study.py: " + "; ".join(f"{c} exited with {rc}" for c, rc in failed))
+    for task, variant in selected:
+        command = train_command(task, variant, seeds_of(task, variant), 1, 1 if args.jobs > 1 else args.threads)
         print("running:", " ".join(command), file=sys.stderr, flush=True)
         if args.dry_run:
             continue
