@@ -27,7 +27,7 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import mujoco_study  # noqa: E402  (VARIANTS, CONFIGS, seeds_of, DDPG_STEPS)
 
-TASKS = ("swimmer", "hopper", "walker2d", "halfcheetah", "ant", "humanoid")
+TASKS = tuple(mujoco_study.SEEDS)  # the study's tasks, in its table's order
 STUDY_STEPS = 1000000
 
 
