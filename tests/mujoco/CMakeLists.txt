@@ -45,8 +45,7 @@ if(KSPIN_BUILD_EXAMPLES)
               -P ${CMAKE_CURRENT_SOURCE_DIR}/threads_check.cmake)
   endforeach()
   add_test(NAME "mujoco-cli: a killed training run resumes from its checkpoints to the uninterrupted result"
-    COMMAND ${CMAKE_COMMAND} -DPROGRAM=${mj} -DWORK=${work}/resume -DCONFIG=${ppo}
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/resume_check.cmake)
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_check.sh ${mj} ${ppo} ${work}/resume)
   if(KSPIN_WITH_MPI)
     add_test(NAME "mujoco-cli: a 2-rank MPI sweep gives the single-process summary"
       COMMAND ${CMAKE_COMMAND} -DPROGRAM=${mj} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DWORK=${work}/mpi
