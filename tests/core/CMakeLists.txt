@@ -15,7 +15,11 @@ kspin_test_executable(kspin_core_tests PREFIX core BATCH 7 SOURCES
   test_finite_difference.cpp
   test_paper_example.cpp
   test_random.cpp
-  test_cli.cpp)
+  test_cli.cpp
+  test_worker_pool.cpp
+  test_json.cpp
+  test_text_io.cpp
+  test_schedule.cpp)
 
 # Replaces global operator new and makes Eigen throw on heap allocation: its own executable.
 kspin_test_executable(kspin_core_allocation_tests PREFIX core SOURCES test_allocations.cpp)

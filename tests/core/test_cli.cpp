@@ -59,7 +59,7 @@ TEST_CASE("cli: parse_and_run parses, then runs, and maps failures of either to 
   CHECK(kspin::cli::parse_and_run("p", "", [] { return 7; }, [](int options) { return options == 7 ? 0 : 3; }) == 0);
   CHECK(kspin::cli::parse_and_run("p", "", []() -> int { kspin::cli::bad_argument("bad flag"); }, [](int) { return 0; }) == 2);
   CHECK(kspin::cli::parse_and_run("p", "", [] { return 1; }, [](int) -> int { throw std::runtime_error("disk"); }) == 1);
-  CHECK(kspin::cli::json_string("a\"b\\c\n") == "\"a\\\"b\\\\c\\u000a\"");
+  CHECK(kspin::cli::json_string("a\"b\\c\n") == "\"a\\\"b\\\\c\\n\"");
 }
 
 TEST_CASE("error: fail is bad input, fail_io is a run-time failure", "[core][error]") {

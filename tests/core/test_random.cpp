@@ -17,9 +17,10 @@ TEST_CASE("Rng: the same seed gives the same stream and streams differ", "[core]
   }
   CHECK(sa == sb);
   CHECK(sa != sc);
-  Rng s0 = Rng::stream(42, 0), s1 = Rng::stream(42, 1), s0_again = Rng::stream(42, 0);
+  Rng s0(mix_seed(42, 0)), s1(mix_seed(42, 1)), s0_again(mix_seed(42, 0));
   CHECK(s0() == s0_again());
-  CHECK(Rng::stream(42, 0)() != s1());
+  CHECK(Rng(mix_seed(42, 0))() != s1());
+  CHECK(mix_seed(42, 0) != mix_seed(43, 0));
 }
 
 TEST_CASE("Rng: bounded draws stay in range and are close to uniform", "[core][random]") {
@@ -57,8 +58,6 @@ TEST_CASE("Rng and its draws give the pinned values on every platform", "[core][
   CHECK(standard_normal(normal) == Approx(-0.97210685145616649).epsilon(1e-15));
   CHECK(standard_normal(normal) == Approx(-0.68584709753340989).epsilon(1e-15));
   CHECK(standard_normal(normal) == Approx(-0.84865633672494656).epsilon(1e-15));
-  Rng stream = Rng::stream(4, 1);
-  CHECK(stream() == 16894582653455632013ull);
   Rng index(5);
   CHECK(uniform_index(index, 1000) == 288);
   CHECK(uniform_index(index, 1000) == 602);

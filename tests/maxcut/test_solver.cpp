@@ -238,3 +238,9 @@ TEST_CASE("the result reports the kernel searched and whether its descent was ta
   CHECK(result.cut == 3);
   CHECK_FALSE(result.tabu_descent);
 }
+
+TEST_CASE("solver: each search's random stream is pinned (the same seed keeps its cut)", "[maxcut][solver]") {
+  kspin::Rng stream = kspin::maxcut::detail::search_stream(4, 1);
+  CHECK(stream() == 16894582653455632013ull);  // the stream every earlier kspin-maxcut cut used
+  CHECK(kspin::maxcut::detail::search_stream(4, 0)() != kspin::maxcut::detail::search_stream(4, 1)());
+}

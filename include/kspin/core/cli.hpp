@@ -9,6 +9,8 @@
 // Not included by kspin/kspin.hpp; include it in your program's main file.
 #pragma once
 
+#include "kspin/core/json.hpp"
+
 #include <charconv>
 #include <cstdio>
 #include <cmath>
@@ -70,24 +72,8 @@ inline double parse_real(std::string_view flag, std::string_view text, double lo
   return value;
 }
 
-// `text` as a JSON string literal (quotes, backslashes and control characters escaped), for the
-// programs' final JSON lines.
-inline std::string json_string(std::string_view text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buffer[8];
-      std::snprintf(buffer, sizeof buffer, "\\u%04x", static_cast<unsigned>(c));
-      out += buffer;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
+// `text` as a JSON string literal (kspin/core/json.hpp: the one escaper of kspin).
+inline std::string json_string(std::string_view text) { return json::quoted(text); }
 
 // Walks argv from `first`: flags, their values and positional arguments.
 class ArgumentCursor {

@@ -1,5 +1,6 @@
 // kspin/core/core.hpp - the core engine: spin domains, transfer operators, path-reward tensors,
-// local terms, the energy/gradient engine, the Eq. 5 estimator and the optimizers.
+// local terms, the energy/gradient engine, the Eq. 5 estimator and the optimizers; and what every
+// family shares: the clock, the budget, the worker pool, the annealing schedule, text files, JSON.
 #pragma once
 
 #include "kspin/core/types.hpp"
@@ -19,3 +20,9 @@
 #include "kspin/core/finite_difference.hpp"
 #include "kspin/core/random.hpp"
 #include "kspin/core/entropy.hpp"
+#include "kspin/core/clock.hpp"
+#include "kspin/core/budget.hpp"
+#include "kspin/core/worker_pool.hpp"
+#include "kspin/core/schedule.hpp"
+#include "kspin/core/text_io.hpp"
+#include "kspin/core/json.hpp"

@@ -31,12 +31,6 @@ class Rng {
   void reseed(std::uint64_t seed) {
     for (std::uint64_t& word : state_) word = splitmix64(seed);
   }
-  // An independent generator for stream `stream` of the same seed (e.g. one per thread or trial).
-  static Rng stream(std::uint64_t seed, std::uint64_t stream) {
-    std::uint64_t mixed = seed ^ (0x9E3779B97F4A7C15ull * (stream + 1));
-    return Rng(splitmix64(mixed));
-  }
-
   static constexpr result_type min() { return 0; }
   static constexpr result_type max() { return std::numeric_limits<result_type>::max(); }
 
@@ -84,8 +78,9 @@ class Rng {
   std::uint64_t state_[4];
 };
 
-// SplitMix64 finalizer: decorrelates seeds that differ in few bits (seed, seed + 1, ...); derives
-// the seed of stream `stream` (an environment copy, a channel) from one user seed.
+// The one seed-stream derivation of kspin: the seed of stream `stream` (a trial, a thread's search,
+// an environment copy, a channel) from one user seed, as Rng(mix_seed(seed, stream)). The
+// SplitMix64 finalizer decorrelates seeds and streams that differ in few bits (seed, seed + 1).
 constexpr std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream = 0) {
   std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (stream + 1);
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;

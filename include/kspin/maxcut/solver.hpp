@@ -148,6 +148,13 @@ template <class C> constexpr bool check_max_cut_callback() {
 
 namespace detail {
 
+// The random stream of search `worker`. The derivation (mix_seed of the seed xor a per-worker
+// constant) is what every kspin-maxcut cut since the solver's first release was made with, so the
+// same seed keeps giving the same cut.
+inline Rng search_stream(std::uint64_t seed, int worker) {
+  return Rng(mix_seed(seed ^ (0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(worker) + 1))));
+}
+
 using Clock = std::chrono::steady_clock;
 
 // The best partition over all threads; ties go to the lowest thread index, so that a
@@ -195,7 +202,7 @@ void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutS
     }
   };
 
-  Rng seed_source = Rng::stream(p.seed, static_cast<std::uint64_t>(worker));
+  Rng seed_source = search_stream(p.seed, worker);
   std::unique_ptr<ReplicaRelaxation> relaxation;
   if (p.start == StartKind::kspin) relaxation = std::make_unique<ReplicaRelaxation>(graph, p.relaxation);
   CutState state(adjacency);

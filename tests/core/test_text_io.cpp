@@ -1,0 +1,40 @@
+// Tests for kspin/core/text_io.hpp: whole-file reads and writes, their errors, and fail_at.
+#include "support/helpers.hpp"
+
+#include <kspin/core/text_io.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+using namespace kspin;
+namespace fs = std::filesystem;
+
+TEST_CASE("text io: a file written is read back byte for byte", "[core][io]") {
+  const fs::path dir = fs::temp_directory_path() / "kspin-test-text-io";
+  fs::create_directories(dir);
+  const std::string text("line 1\r\nline 2\n\0 binary", 23);
+  detail::write_text_file(dir / "a.txt", text);
+  CHECK(detail::read_text_file(dir / "a.txt") == text);
+  detail::write_text_file_atomically(dir / "b.txt", "new");
+  CHECK(detail::read_text_file(dir / "b.txt") == "new");
+  CHECK_FALSE(fs::exists(dir / "b.txt.tmp"));
+  detail::write_text_file(dir / "a.txt", "shorter");  // truncates
+  CHECK(detail::read_text_file(dir / "a.txt") == "shorter");
+  fs::remove_all(dir);
+}
+
+TEST_CASE("text io: missing files and directories raise runtime_error naming the path", "[core][io]") {
+  const fs::path missing = fs::temp_directory_path() / "kspin-no-such-dir" / "x.txt";
+  CHECK_THROWS_AS(detail::read_text_file(missing), std::runtime_error);
+  CHECK_THROWS_WITH(detail::read_text_file(missing, "cannot open the graph"),
+                    Catch::Contains("kspin-no-such-dir") && Catch::Contains("cannot open the graph"));
+  CHECK_THROWS_WITH(detail::read_text_file(fs::temp_directory_path()), Catch::Contains("it is a directory"));
+  CHECK_THROWS_AS(detail::write_text_file(missing, "x"), std::runtime_error);
+}
+
+TEST_CASE("text io: fail_at names the source and the line", "[core][io]") {
+  REQUIRE_INVALID(detail::fail_at("g.txt", 7, "edge ", 3, " repeats"), "kspin: g.txt:7: edge 3 repeats");
+}
