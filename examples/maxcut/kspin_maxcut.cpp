@@ -67,14 +67,14 @@ struct Options {
 };
 
 using kspin::cli::bad_argument;
-using kspin::cli::json_string;
 using kspin::cli::parse_integer;
 using kspin::cli::parse_real;
 
 Options parse(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
+  kspin::cli::ArgumentCursor arguments(argc, argv);
+  while (!arguments.done()) {
+    const std::string flag = arguments.next();
     if (flag == "--help" || flag == "-h") {
       std::cout << usage;
       std::exit(0);
@@ -83,25 +83,24 @@ Options parse(int argc, char** argv) {
     if (flag == "--quiet") { o.quiet = true; continue; }
     if (flag == "--bls-paper") { o.solver.breakout = mc::BreakoutParameters::benlic_hao_2013(); continue; }
     if (flag == "--no-reduce") { o.solver.reduce = false; continue; }
-    if (flag.rfind("--", 0) != 0) {
+    if (!kspin::cli::ArgumentCursor::is_flag(flag)) {
       if (!o.file.empty()) bad_argument("more than one graph file: '" + o.file + "' and '" + flag + "'");
       o.file = flag;
       continue;
     }
-    if (i + 1 >= argc) bad_argument(flag + " needs a value (or is unknown; see --help)");
-    const std::string value = argv[++i];
+    const std::string value = arguments.value_of(flag);
     mc::MaxCutSolverParameters& s = o.solver;
     if (flag == "--format") {
       if (value != "gset" && value != "edges0" && value != "edges1") bad_argument("--format must be gset, edges0 or edges1, got '" + value + "'");
       o.format = value;
     } else if (flag == "--time-limit") {
-      s.time_limit_s = parse_real(flag, value, 1e-3, 1e7);
+      s.budget.time_limit_s = parse_real(flag, value, 1e-3, 1e7);
     } else if (flag == "--seed") {
-      s.seed = kspin::cli::parse_seed(flag, value);
+      s.budget.seed = kspin::cli::parse_seed(flag, value);
     } else if (flag == "--replicas") {
       s.relaxation.replicas = static_cast<kspin::Index>(parse_integer(flag, value, 1, 4096));
     } else if (flag == "--threads") {
-      s.threads = static_cast<int>(parse_integer(flag, value, 1, 1024));
+      s.budget.threads = static_cast<int>(parse_integer(flag, value, 1, 1024));
     } else if (flag == "--solution") {
       o.solution_path = value;
     } else if (flag == "--evaluate") {
@@ -118,7 +117,7 @@ Options parse(int argc, char** argv) {
     } else if (flag == "--move-limit") {
       s.move_limit = parse_integer(flag, value, 0, std::numeric_limits<long long>::max());
     } else if (flag == "--trial-limit") {
-      s.trial_limit = parse_integer(flag, value, 0, std::numeric_limits<long long>::max());
+      s.budget.trial_limit = parse_integer(flag, value, 0, std::numeric_limits<long long>::max());
     } else if (flag == "--initial-trials") {
       s.initial_trials = static_cast<kspin::Index>(parse_integer(flag, value, 1, 1000000));
     } else if (flag == "--batch") {
@@ -182,8 +181,9 @@ int run(const Options& o) {
     const mc::Spins spins = mc::read_partition(o.evaluate_path, graph.vertex_count);
     const double cut = mc::cut_value(graph, spins);
     if (o.json) {
-      std::cout << "{\"instance\": " << json_string(instance) << ", \"n\": " << graph.vertex_count
-                << ", \"m\": " << graph.edges.size() << ", \"cut\": " << number(cut) << "}\n";
+      kspin::json::JsonObject line;
+      line.add("instance", instance).add("n", graph.vertex_count).add("m", graph.edges.size()).add("cut", cut);
+      std::cout << line.str() << '\n';
     } else {
       std::cout << "cut " << number(cut) << '\n';
     }
@@ -193,23 +193,22 @@ int run(const Options& o) {
   std::ostream* progress_stream = o.quiet ? nullptr : (o.json ? &std::cerr : &std::cout);
   if (progress_stream)
     *progress_stream << instance << ": n = " << graph.vertex_count << ", m = " << graph.edges.size()
-                      << ", time limit " << o.solver.time_limit_s << " s, seed " << o.solver.seed << ", K = "
+                      << ", time limit " << o.solver.budget.time_limit_s << " s, seed " << o.solver.budget.seed << ", K = "
                       << o.solver.relaxation.replicas << ", polish " << mc::to_string(o.solver.polish) << ", start "
-                      << mc::to_string(o.solver.start) << ", threads " << o.solver.threads << std::endl;
+                      << mc::to_string(o.solver.start) << ", threads " << o.solver.budget.threads << std::endl;
   Progress progress{progress_stream};
   const mc::MaxCutResult result = mc::solve_max_cut(graph, o.solver, progress);
   if (!o.solution_path.empty()) mc::write_partition_file(o.solution_path, result.spins);
   if (o.json) {
-    std::cout << "{\"instance\": " << json_string(instance) << ", \"n\": " << graph.vertex_count
-              << ", \"m\": " << graph.edges.size() << ", \"cut\": " << number(result.cut)
-              << ", \"time_s\": " << number(result.time_s) << ", \"time_to_best_s\": " << number(result.time_to_best_s)
-              << ", \"seed\": " << o.solver.seed << ", \"replicas\": " << o.solver.relaxation.replicas
-              << ", \"threads\": " << o.solver.threads << ", \"polish\": \"" << mc::to_string(o.solver.polish)
-              << "\", \"start\": \"" << mc::to_string(o.solver.start) << "\", \"moves\": " << result.moves
-              << ", \"trials\": " << result.trials << ", \"kernel_n\": " << result.kernel_vertices
-              << ", \"kernel_m\": " << result.kernel_edges
-              << ", \"tabu_descent\": " << (result.tabu_descent ? "true" : "false") << ", \"status\": \"" << kspin::to_string(result.status) << "\"}"
-              << std::endl;
+    kspin::json::JsonObject line;
+    line.add("instance", instance).add("n", graph.vertex_count).add("m", graph.edges.size()).add("cut", result.cut)
+        .add("time_s", result.time_s).add("time_to_best_s", result.time_to_best_s).add("seed", o.solver.budget.seed)
+        .add("replicas", o.solver.relaxation.replicas).add("threads", o.solver.budget.threads)
+        .add("polish", mc::to_string(o.solver.polish)).add("start", mc::to_string(o.solver.start))
+        .add("moves", result.moves).add("trials", result.trials).add("kernel_n", result.kernel_vertices)
+        .add("kernel_m", result.kernel_edges).add("tabu_descent", result.tabu_descent)
+        .add("status", kspin::to_string(result.status));
+    std::cout << line.str() << std::endl;
   } else {
     std::cout << "cut " << number(result.cut) << " (best found at " << std::fixed << std::setprecision(3)
               << result.time_to_best_s << " s of " << result.time_s << " s; " << result.trials << " trials, "

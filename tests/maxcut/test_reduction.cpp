@@ -62,7 +62,7 @@ TEST_CASE("the solver with and without the reduction reaches the same optimum", 
   for (std::uint64_t seed = 0; seed < 4; ++seed) {
     const Graph graph = testing::random_graph(18, 0.17, 900 + seed, testing::Weights::small_integers);
     MaxCutSolverParameters p;
-    p.time_limit_s = 1e6;
+    p.budget.time_limit_s = 1e6;
     p.move_limit = 3000;
     p.relaxation.steps = 40;
     const MaxCutResult with = solve_max_cut(graph, p);

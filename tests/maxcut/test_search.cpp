@@ -45,9 +45,9 @@ TEST_CASE("Breakout Local Search finds the brute-force maximum cut (N <= 20)", "
       const Adjacency adjacency = make_adjacency(graph);
       CutState state(adjacency);
       state.assign(random_spins(n, 7));
-      SearchBudget budget;
+      BreakoutLimits budget;
       budget.move_limit = 20000;
-      const SearchOutcome outcome = breakout_local_search(
+      const BreakoutOutcome outcome = breakout_local_search(
           state, BreakoutParameters{}, 3, budget, [] { return false; }, [](double, const Spins&) {});
       INFO("n = " << n << ", weights " << static_cast<int>(weights));
       CHECK(outcome.best_cut == Approx(optimum).margin(1e-9));
@@ -67,9 +67,9 @@ TEST_CASE("huge integer weights use the linear scan and still find the optimum",
   CHECK_FALSE(use_gain_buckets(adjacency));
   CutState state(adjacency);
   state.assign(random_spins(14, 2));
-  SearchBudget budget;
+  BreakoutLimits budget;
   budget.move_limit = 5000;
-  const SearchOutcome outcome =
+  const BreakoutOutcome outcome =
       breakout_local_search(state, BreakoutParameters{}, 1, budget, [] { return false; }, [](double, const Spins&) {});
   CHECK(outcome.best_cut == testing::brute_force_max_cut(graph));
 }
@@ -80,7 +80,7 @@ TEST_CASE("Breakout Local Search: same seed same search, and its hooks", "[maxcu
   const auto run = [&](std::uint64_t seed, std::vector<double>* improvements) {
     CutState state(adjacency);
     state.assign(random_spins(200, 1));
-    SearchBudget budget;
+    BreakoutLimits budget;
     budget.move_limit = 50000;
     return breakout_local_search(state, BreakoutParameters{}, seed, budget, [] { return false; },
                                  [&](double cut, const Spins&) {
@@ -88,7 +88,7 @@ TEST_CASE("Breakout Local Search: same seed same search, and its hooks", "[maxcu
                                  });
   };
   std::vector<double> improvements;
-  const SearchOutcome a = run(5, &improvements), b = run(5, nullptr), c = run(6, nullptr);
+  const BreakoutOutcome a = run(5, &improvements), b = run(5, nullptr), c = run(6, nullptr);
   CHECK(a.best_spins == b.best_spins);
   CHECK(a.best_cut == b.best_cut);
   CHECK(a.local_optima == b.local_optima);
@@ -99,7 +99,7 @@ TEST_CASE("Breakout Local Search: same seed same search, and its hooks", "[maxcu
   // should_stop ends the search at the first local optimum.
   CutState state(adjacency);
   state.assign(random_spins(200, 1));
-  const SearchOutcome stopped = breakout_local_search(state, BreakoutParameters{}, 1, SearchBudget{},
+  const BreakoutOutcome stopped = breakout_local_search(state, BreakoutParameters{}, 1, BreakoutLimits{},
                                                       [] { return true; }, [](double, const Spins&) {});
   CHECK(stopped.local_optima == 1);
 }

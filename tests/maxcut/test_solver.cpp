@@ -14,7 +14,7 @@ using namespace kspin::maxcut;
 namespace {
 MaxCutSolverParameters deterministic(std::int64_t moves) {
   MaxCutSolverParameters p;
-  p.time_limit_s = 1e6;  // never binds: the move budget decides
+  p.budget.time_limit_s = 1e6;  // never binds: the move budget decides
   p.move_limit = moves;
   p.relaxation.steps = 50;
   p.relaxation.replicas = 4;
@@ -55,7 +55,7 @@ TEST_CASE("every ablation returns a valid partition and the cut it claims", "[ma
   for (const PolishKind polish : {PolishKind::none, PolishKind::local_search, PolishKind::tabu}) {
     MaxCutSolverParameters p = deterministic(20000);
     p.polish = polish;
-    p.trial_limit = 3;
+    p.budget.trial_limit = 3;
     const MaxCutResult result = solve_max_cut(graph, p);
     CHECK(result.cut == cut_value(graph, result.spins));
     CHECK(result.trials == 4);  // one batch of relaxation.batch = 4 trials in every case
@@ -80,7 +80,7 @@ TEST_CASE("same seed same result, on one thread or several", "[maxcut][solver]")
   const MaxCutResult a = solve_max_cut(graph, p), b = solve_max_cut(graph, p);
   CHECK(a.spins == b.spins);
   CHECK(a.cut == b.cut);
-  p.threads = 3;
+  p.budget.threads = 3;
   const MaxCutResult c = solve_max_cut(graph, p), d = solve_max_cut(graph, p);
   CHECK(c.spins == d.spins);
   CHECK(c.moves == 3 * 30000);
@@ -90,7 +90,7 @@ TEST_CASE("same seed same result, on one thread or several", "[maxcut][solver]")
 TEST_CASE("the time limit makes the solver anytime", "[maxcut][solver]") {
   const Graph graph = testing::random_graph(300, 0.03, 6, testing::Weights::unit);
   MaxCutSolverParameters p;
-  p.time_limit_s = 0.2;
+  p.budget.time_limit_s = 0.2;
   const MaxCutResult result = solve_max_cut(graph, p);
   CHECK(result.status == Status::time_limit);
   CHECK(result.time_s < 5);
@@ -145,7 +145,7 @@ TEST_CASE("solver callbacks: on_end alone, a stop from on_step, and the order of
 
   for (const int threads : {1, 3}) {
     MaxCutSolverParameters q = p;
-    q.threads = threads;
+    q.budget.threads = threads;
     StopAtFirst stopper;
     const MaxCutResult stopped = solve_max_cut(graph, q, stopper);
     INFO("threads = " << threads);
@@ -153,7 +153,7 @@ TEST_CASE("solver callbacks: on_end alone, a stop from on_step, and the order of
     REQUIRE(stopper.cuts.size() == 1);  // no on_step after the stop request, on any thread
     CHECK(stopped.cut == stopper.cuts[0]);  // the result is the best at the stop
     CHECK(stopped.cut == cut_value(graph, stopped.spins));
-    CHECK(stopped.moves < q.threads * q.move_limit);  // the tabu budget was not spent
+    CHECK(stopped.moves < q.budget.threads * q.move_limit);  // the tabu budget was not spent
     CHECK(stopped.cut <= full.cut);
   }
 
@@ -174,20 +174,20 @@ TEST_CASE("the solver handles graphs without edges and rejects bad parameters", 
   CHECK(empty.spins.size() == 5);
   CHECK(empty.status == Status::completed);  // the reduction eliminated every vertex
   MaxCutSolverParameters p;
-  p.time_limit_s = 0;
+  p.budget.time_limit_s = 0;
   REQUIRE_INVALID(solve_max_cut(Graph{2, {{0, 1, 1.0}}}, p), "MaxCutSolverParameters", "time_limit_s");
   p = {};
-  p.time_limit_s = std::numeric_limits<double>::infinity();
+  p.budget.time_limit_s = std::numeric_limits<double>::infinity();
   REQUIRE_INVALID(p.validate(), "no budget");
-  p.trial_limit = 5;  // the tabu phase ignores trial_limit: still no budget
+  p.budget.trial_limit = 5;  // the tabu phase ignores trial_limit: still no budget
   REQUIRE_INVALID(p.validate(), "no budget");
   p.polish = PolishKind::local_search;
   p.validate();
-  p.trial_limit = 0;
+  p.budget.trial_limit = 0;
   p.move_limit = 5;  // local search ignores move_limit
   REQUIRE_INVALID(p.validate(), "no budget");
   p = {};
-  p.threads = 0;
+  p.budget.threads = 0;
   REQUIRE_INVALID(p.validate(), "threads");
   p = {};
   p.initial_trials = 0;
@@ -243,4 +243,26 @@ TEST_CASE("solver: each search's random stream is pinned (the same seed keeps it
   kspin::Rng stream = kspin::maxcut::detail::search_stream(4, 1);
   CHECK(stream() == 16894582653455632013ull);  // the stream every earlier kspin-maxcut cut used
   CHECK(kspin::maxcut::detail::search_stream(4, 0)() != kspin::maxcut::detail::search_stream(4, 1)());
+}
+
+TEST_CASE("solver: an error in one search stops the others at once and is rethrown", "[maxcut][solver]") {
+  struct ThrowsOnFirstCut {
+    void on_step(const MaxCutProgress&) { throw std::runtime_error("the callback failed"); }
+  };
+  const Graph graph = testing::random_graph(200, 0.05, 5, testing::Weights::unit);
+  MaxCutSolverParameters p;
+  p.budget.time_limit_s = 120;  // the other search would run this long if it were not stopped
+  p.budget.threads = 2;
+  const Stopwatch watch;
+  CHECK_THROWS_WITH(solve_max_cut(graph, p, ThrowsOnFirstCut{}), "the callback failed");
+  CHECK(watch.elapsed_s() < 60);
+}
+
+TEST_CASE("solver: the one-call form takes a Budget and the defaults", "[maxcut][solver]") {
+  const Graph graph = testing::random_graph(14, 0.4, 3, testing::Weights::small_integers);
+  MaxCutSolverParameters p;
+  p.budget = Budget{.time_limit_s = 0.5, .trial_limit = 0, .threads = 1, .seed = 9};
+  const MaxCutResult from_budget = solve_max_cut(graph, p.budget);
+  CHECK(from_budget.cut == Approx(testing::brute_force_max_cut(graph)).margin(1e-9));
+  REQUIRE_INVALID(solve_max_cut(graph, Budget{.time_limit_s = -1}), "MaxCutSolverParameters: budget: Budget: time_limit_s");
 }

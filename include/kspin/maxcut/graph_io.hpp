@@ -7,6 +7,7 @@
 #pragma once
 
 #include "kspin/core/graph.hpp"
+#include "kspin/core/text_io.hpp"
 #include "kspin/core/types.hpp"
 #include "kspin/maxcut/common.hpp"
 
@@ -53,14 +54,6 @@ struct GraphReadOptions {
 };
 
 namespace detail {
-
-// Throws "kspin: <source>:<line>: <parts...>".
-template <class... Parts> [[noreturn]] void fail_at(std::string_view source, std::size_t line, const Parts&... parts) {
-  std::string where(source);
-  where += ':';
-  where += std::to_string(line);
-  detail::fail(where, parts...);
-}
 
 // Splits a line into whitespace-separated tokens; text after '#' or '%' is a comment when
 // `comments` is set. Returns the number of tokens, at most `capacity` stored (the count goes on).

@@ -10,6 +10,7 @@
 #include "kspin/core/optimize.hpp"
 #include "kspin/core/problem.hpp"
 #include "kspin/core/random.hpp"
+#include "kspin/core/schedule.hpp"
 #include "kspin/core/tensor.hpp"
 #include "kspin/maxcut/common.hpp"
 #include "kspin/maxcut/graph_io.hpp"
@@ -137,7 +138,7 @@ class ReplicaRelaxation {
     const double t0 = parameters_.initial_temperature * mean_degree_;
     const double t1 = parameters_.final_temperature * mean_degree_;
     const Index steps = parameters_.steps;
-    AnnealingSchedule schedule{temperature_.get(), t0, t1, steps};
+    TemperatureSchedule schedule{temperature_.get(), GeometricSchedule{t0, t1, steps}};
     *temperature_ = t0;
     AdamParameters adam;
     adam.learning_rate = parameters_.learning_rate;
@@ -167,17 +168,6 @@ class ReplicaRelaxation {
   template <class Predicate> struct StopWhen {
     Predicate* predicate;
     template <class X> bool on_step(const StepInfo<X>&) { return (*predicate)(); }
-  };
-
-  struct AnnealingSchedule {
-    double* temperature;
-    double initial, final;
-    Index steps;
-    template <class X> void on_step(const StepInfo<X>& step) {
-      if (initial == 0) return;
-      const double progress = static_cast<double>(step.iteration + 1) / static_cast<double>(steps);
-      *temperature = initial * std::pow(final / initial, std::min(progress, 1.0));
-    }
   };
 
   using Problem = decltype(make_problem(detail::replica_hamiltonian(std::declval<const Graph&>(),

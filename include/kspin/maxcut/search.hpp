@@ -177,8 +177,8 @@ struct BreakoutParameters {
   bool tabu_descent = true;                // the descent also skips tabu vertices, unless aspirated (paper: false)
   // ... on graphs with fewer vertices than this only (0: on none). On the 10000-20000-vertex
   // tori (G70-G81) the tabu descent cannot repair the perturbation's random flips and the search
-  // stalls ~4% below its best (issue 13's profile: G81 13578 with it, 13914 without, 20 s); on
-  // G14 (800 vertices) it diversifies. The threshold was chosen after those measurements.
+  // stalls ~4% below its best (G81 in 20 s: 13578 with it, 13914 without); on G14 (800 vertices)
+  // it diversifies. The threshold was chosen after those measurements (bench/README.md).
   Index tabu_descent_below_vertices = 10000;  // >= 0
   // ... and on graphs whose mean degree (2 m / n, of the kernel when reducing) is at least this
   // only. On the Gset tori (4-regular, +-1 weights) the descent without the tabu list was as good
@@ -226,12 +226,12 @@ struct BreakoutParameters {
 // When to stop a search: after `move_limit` flips (deterministic; 0 = no limit), after
 // `stall_limit` local optima in a row without a new best of this search (0 = no limit), or when
 // `should_stop()` says so (checked once per local optimum, e.g. a clock).
-struct SearchBudget {
+struct BreakoutLimits {
   std::int64_t move_limit = 0;
   std::int64_t stall_limit = 0;
 };
 
-struct SearchOutcome {
+struct BreakoutOutcome {
   Spins best_spins;
   double best_cut = -std::numeric_limits<double>::infinity();
   std::int64_t moves = 0;           // flips made
@@ -269,8 +269,8 @@ class RecencyList {
 
 template <class GainIndex, class ShouldStop, class OnImprovement>
 void breakout_local_search(CutState& state, GainIndex& index, const BreakoutParameters& p, Rng& rng,
-                           const SearchBudget& budget, ShouldStop& should_stop, OnImprovement& on_improvement,
-                           SearchOutcome& out) {
+                           const BreakoutLimits& budget, ShouldStop& should_stop, OnImprovement& on_improvement,
+                           BreakoutOutcome& out) {
   const Adjacency& adjacency = state.adjacency();
   const Index n = adjacency.vertex_count;
   const double tolerance = improvement_tolerance(adjacency);
@@ -393,13 +393,13 @@ void breakout_local_search(CutState& state, GainIndex& index, const BreakoutPara
 // best. The outcome holds the best partition; `state` ends wherever the search was. The same
 // start, parameters and seed give the same search, flip by flip.
 template <class ShouldStop, class OnImprovement>
-SearchOutcome breakout_local_search(CutState& state, const BreakoutParameters& parameters, std::uint64_t seed,
-                                    const SearchBudget& budget, ShouldStop should_stop, OnImprovement on_improvement) {
+BreakoutOutcome breakout_local_search(CutState& state, const BreakoutParameters& parameters, std::uint64_t seed,
+                                    const BreakoutLimits& budget, ShouldStop should_stop, OnImprovement on_improvement) {
   parameters.validate();
   detail::require(budget.move_limit >= 0, "breakout_local_search", "budget.move_limit must be >= 0");
   detail::require(budget.stall_limit >= 0, "breakout_local_search", "budget.stall_limit must be >= 0");
   Rng rng(seed);
-  SearchOutcome out;
+  BreakoutOutcome out;
   const Adjacency& adjacency = state.adjacency();
   if (use_gain_buckets(adjacency)) {
     BucketGainIndex index(state, static_cast<Index>(std::lround(adjacency.max_weighted_degree)), rng());

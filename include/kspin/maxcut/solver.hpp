@@ -3,9 +3,12 @@
 // time limit and/or a deterministic move budget, on one or several threads.
 #pragma once
 
+#include "kspin/core/budget.hpp"
 #include "kspin/core/callbacks.hpp"
+#include "kspin/core/clock.hpp"
 #include "kspin/core/random.hpp"
 #include "kspin/core/status.hpp"
+#include "kspin/core/worker_pool.hpp"
 #include "kspin/maxcut/common.hpp"
 #include "kspin/maxcut/cut.hpp"
 #include "kspin/maxcut/replica.hpp"
@@ -14,15 +17,12 @@
 #include "kspin/maxcut/reduction.hpp"
 
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <exception>
 #include <limits>
 #include <memory>
 #include <mutex>
 #include <string_view>
-#include <thread>
 #include <type_traits>
 #include <vector>
 
@@ -56,14 +56,16 @@ struct MaxCutSolverParameters {
   BreakoutParameters breakout{};             // the tabu phase
   StartKind start = StartKind::kspin;
   PolishKind polish = PolishKind::tabu;
-  // Wall-clock budget in seconds (> 0; infinity for none). The solver is anytime: it returns the
-  // best cut found when the budget runs out.
-  double time_limit_s = 10;
-  // Deterministic budget per thread, 0 for none: flips of the tabu phase, or trials for the
-  // polish kinds none and local_search (rounded up to whole batches of relaxation.batch). With it (and a time limit that does not bind) the same
-  // seed gives the same cut and partition on every run and thread count.
+  // budget.time_limit_s: wall-clock seconds (> 0; infinity for none). The solver is anytime: it
+  // returns the best cut found when the budget runs out.
+  // budget.threads independent searches run in parallel, search w on the seed stream
+  // search_stream(budget.seed, w).
+  // Deterministic budgets, per search (thread), 0 for none: budget.trial_limit trials for the
+  // polish kinds none and local_search (rounded up to whole batches of relaxation.batch), and
+  // move_limit flips of the tabu phase. With the one that applies (and a time limit that does not
+  // bind) the same seed and thread count give the same cut and partition on every run.
+  Budget budget{.time_limit_s = 10, .trial_limit = 0, .threads = 1, .seed = 1};
   std::int64_t move_limit = 0;
-  std::int64_t trial_limit = 0;
   // K-spin (or random) trials before the tabu phase, per thread (>= 1; rounded up to whole
   // batches); the best rounded replica after local search starts Breakout Local Search.
   Index initial_trials = 4;
@@ -83,16 +85,13 @@ struct MaxCutSolverParameters {
   // Solve the exact kernel of reduce_graph (vertices of degree <= 2 eliminated) and lift the
   // result; on sparse graphs the kernel is much smaller. Off: the search sees the whole graph.
   bool reduce = true;
-  int threads = 1;        // independent searches in parallel (>= 1), each on its own seed stream
-  std::uint64_t seed = 1;
 
   void validate() const {
     constexpr const char* where = "MaxCutSolverParameters";
     detail::validate_nested(relaxation, where, "relaxation");
     detail::validate_nested(breakout, where, "breakout");
-    detail::require(!std::isnan(time_limit_s) && time_limit_s > 0, where, "time_limit_s must be > 0");
+    detail::validate_nested(budget, where, "budget");
     detail::require(move_limit >= 0, where, "move_limit must be >= 0");
-    detail::require(trial_limit >= 0, where, "trial_limit must be >= 0");
     detail::require(initial_trials >= 1, where, "initial_trials must be >= 1");
     detail::require(restart_after >= 0, where, "restart_after must be >= 0");
     detail::require(restart_after_min >= 0 && (restart_after == 0 || restart_after_min <= restart_after),
@@ -100,12 +99,11 @@ struct MaxCutSolverParameters {
     detail::require(pool_size >= 2, where, "pool_size must be >= 2");
     detail::require(fresh_start_probability >= 0 && fresh_start_probability <= 1, where,
                     "fresh_start_probability must lie in [0, 1]");
-    detail::require(threads >= 1 && threads <= 1024, where, "threads must lie in [1, 1024]");
     // The tabu phase spends move_limit, the other polish kinds trial_limit; the other one is ignored.
-    const bool deterministic_budget = polish == PolishKind::tabu ? move_limit > 0 : trial_limit > 0;
-    detail::require(!(std::isinf(time_limit_s) && !deterministic_budget), where,
-                    "no budget: give a finite time_limit_s, or a move_limit (polish tabu) or a trial_limit "
-                    "(polish none or local_search)");
+    const bool deterministic_budget = polish == PolishKind::tabu ? move_limit > 0 : budget.trial_limit > 0;
+    detail::require(!(std::isinf(budget.time_limit_s) && !deterministic_budget), where,
+                    "no budget: give a finite budget.time_limit_s, or a move_limit (polish tabu) or a "
+                    "budget.trial_limit (polish none or local_search)");
   }
 };
 
@@ -140,8 +138,7 @@ namespace detail {
 template <class C> constexpr bool check_max_cut_callback() {
   static_assert(hooks::HasOnBegin<C, Graph> || hooks::HasOnStep<C, MaxCutProgress> || hooks::HasOnEnd<C, MaxCutResult>,
                 "kspin: a solve_max_cut callback needs at least one of `void on_begin(const Graph&)`, "
-                "`bool on_step(const MaxCutProgress&)` (or void) and `void on_end(const MaxCutResult&)` "
-                "(on_improvement(cut, elapsed_s) became on_step(const MaxCutProgress&))");
+                "`bool on_step(const MaxCutProgress&)` (or void) and `void on_end(const MaxCutResult&)`");
   return true;
 }
 }  // namespace detail
@@ -155,12 +152,9 @@ inline Rng search_stream(std::uint64_t seed, int worker) {
   return Rng(mix_seed(seed ^ (0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(worker) + 1))));
 }
 
-using Clock = std::chrono::steady_clock;
-
 // The best partition over all threads; ties go to the lowest thread index, so that a
 // deterministic budget gives a deterministic answer. The one object the workers share, on
-// purpose: every field but `stopped` is guarded by `mutex`, and the callbacks' on_step is called
-// under it.
+// purpose: every field is guarded by `mutex`, and the callbacks' on_step is called under it.
 struct SharedBest {
   std::mutex mutex;
   double cut = -std::numeric_limits<double>::infinity();
@@ -168,41 +162,39 @@ struct SharedBest {
   Spins spins;
   double found_at_s = 0;
   std::int64_t moves = 0, trials = 0;
-  int budget_spent = 0;             // workers that ended because their deterministic budget ran out
-  std::atomic<bool> stopped{false};  // an on_step asked to stop; read without the lock by every worker
+  int budget_spent = 0;  // workers that ended because their deterministic budget ran out
 };
 
 // One independent search on `graph` (the kernel when reducing); reported cuts add `cut_offset`.
 template <class... Callbacks>
 void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutSolverParameters& p, int worker,
-                   Clock::time_point started, double cut_offset, SharedBest& shared, Callbacks&... callbacks) {
+                   const StopToken& token, double cut_offset, SharedBest& shared, Callbacks&... callbacks) {
   const double tolerance = improvement_tolerance(adjacency);
-  const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - started).count(); };
-  const auto stop_requested = [&] { return shared.stopped.load(std::memory_order_relaxed); };
-  // Every place that used to ask the clock alone also sees a callback's stop request.
-  const auto out_of_time = [&] { return stop_requested() || elapsed() >= p.time_limit_s; };
+  // A stop: a callback asked for it, or another search failed.
+  const auto stop_requested = [&] { return token.stop_requested(); };
+  const auto out_of_time = [&] { return token.stop_requested() || token.elapsed_s() >= p.budget.time_limit_s; };
   double local_best = -std::numeric_limits<double>::infinity();
   const auto offer = [&](double cut, const Spins& spins) {
     if (!(cut > local_best + tolerance)) return;
     local_best = cut;
     std::lock_guard lock(shared.mutex);
-    if (shared.stopped) return;  // the result is the best at the moment of the stop request
+    if (token.stop_requested()) return;  // the result is the best at the moment of the stop request
     const bool better = cut > shared.cut + tolerance;
     if (better || (cut >= shared.cut - tolerance && worker < shared.owner)) {
       shared.cut = cut;
       shared.owner = worker;
       shared.spins = spins;
       if (better) {
-        shared.found_at_s = elapsed();
+        shared.found_at_s = token.elapsed_s();
         [[maybe_unused]] const MaxCutProgress progress{cut + cut_offset, shared.found_at_s, worker};
         bool stop = false;
         ((stop = hooks::step(callbacks, progress) || stop), ...);
-        if (stop) shared.stopped = true;
+        if (stop) token.request_stop();
       }
     }
   };
 
-  Rng seed_source = search_stream(p.seed, worker);
+  Rng seed_source = search_stream(p.budget.seed, worker);
   std::unique_ptr<ReplicaRelaxation> relaxation;
   if (p.start == StartKind::kspin) relaxation = std::make_unique<ReplicaRelaxation>(graph, p.relaxation);
   CutState state(adjacency);
@@ -267,7 +259,7 @@ void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutS
         state.assign(start_spins);
       }
       first_run = false;
-      SearchBudget budget;
+      BreakoutLimits budget;
       budget.move_limit = p.move_limit > 0 ? p.move_limit - moves : 0;
       budget.stall_limit = p.restart_after;
       if (p.restart_after_min > 0 && p.restart_after > p.restart_after_min) {
@@ -275,7 +267,7 @@ void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutS
         const double high = std::log(static_cast<double>(p.restart_after));
         budget.stall_limit = std::llround(std::exp(low + (high - low) * restart_rng.uniform01()));
       }
-      const SearchOutcome outcome = breakout_local_search(
+      const BreakoutOutcome outcome = breakout_local_search(
           state, p.breakout, restart_rng(), budget, out_of_time,
           [&](double cut, const Spins& spins) { offer(cut, spins); });
       moves += outcome.moves;
@@ -283,7 +275,7 @@ void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutS
     }
     budget_spent = out_of_moves();
   } else {
-    const auto out_of_trials = [&] { return p.trial_limit > 0 && trials >= p.trial_limit; };
+    const auto out_of_trials = [&] { return p.budget.trial_limit > 0 && trials >= p.budget.trial_limit; };
     while (!out_of_trials() && !stop_requested() && !(trials > 0 && out_of_time())) trial();
     budget_spent = out_of_trials();
   }
@@ -316,43 +308,31 @@ MaxCutResult solve_max_cut(const Graph& graph, const MaxCutSolverParameters& par
   parameters.validate();
   (void)make_adjacency(graph);  // validates the graph, naming the bad edge
   (hooks::begin(callbacks, graph), ...);
-  const auto started = detail::Clock::now();
+  const Stopwatch clock;
   ReducedGraph reduced;
   if (parameters.reduce) reduced = reduce_graph(graph);
   const Graph& searched = parameters.reduce ? reduced.kernel : graph;
   const double cut_offset = parameters.reduce ? reduced.constant : 0.0;
   detail::SharedBest shared;
+  PoolReport pool;
   if (searched.vertex_count == 0) {
     // Everything was eliminated: the lifted partition is optimal.
-    shared.found_at_s = std::chrono::duration<double>(detail::Clock::now() - started).count();
+    shared.found_at_s = clock.elapsed_s();
     [[maybe_unused]] const MaxCutProgress progress{cut_offset, shared.found_at_s, 0};
     ((void)hooks::step(callbacks, progress), ...);  // the work is done: a stop request changes nothing
   } else {
     const Adjacency adjacency = make_adjacency(searched);
-    const auto work = [&](int w) {
-      detail::search_worker(searched, adjacency, parameters, w, started, cut_offset, shared, callbacks...);
-    };
-    if (parameters.threads == 1) {
-      work(0);
-    } else {
-      std::vector<std::thread> threads;
-      std::vector<std::exception_ptr> errors(static_cast<std::size_t>(parameters.threads));
-      for (int w = 0; w < parameters.threads; ++w) {
-        threads.emplace_back([&, w] {
-          try {
-            work(w);
-          } catch (...) {
-            errors[w] = std::current_exception();
-          }
-        });
-      }
-      for (std::thread& t : threads) t.join();
-      for (const std::exception_ptr& e : errors)
-        if (e) std::rethrow_exception(e);
-    }
+    // One task per search, all started at once: each search watches the clock itself, so that a
+    // deterministic budget is spent whatever the machine; an error in one stops the others.
+    const int threads = parameters.budget.threads;
+    pool = run_pool(PoolOptions{threads, threads, Budget::no_time_limit}, clock,
+                    [&](std::int64_t worker, const StopToken& token) {
+                      detail::search_worker(searched, adjacency, parameters, static_cast<int>(worker), token,
+                                            cut_offset, shared, callbacks...);
+                    });
   }
   MaxCutResult result;
-  result.time_s = std::chrono::duration<double>(detail::Clock::now() - started).count();
+  result.time_s = clock.elapsed_s();
   result.spins = parameters.reduce ? lift_partition(reduced, shared.spins) : std::move(shared.spins);
   result.cut = cut_value(graph, result.spins);  // an independent recount, not the incremental sum
   result.time_to_best_s = shared.found_at_s;
@@ -365,11 +345,20 @@ MaxCutResult solve_max_cut(const Graph& graph, const MaxCutSolverParameters& par
       parameters.breakout.uses_tabu_descent(searched.vertex_count, 2.0 * static_cast<double>(searched.edges.size()) /
                                                                        static_cast<double>(searched.vertex_count));
   if (searched.vertex_count == 0) result.status = Status::completed;
-  else if (shared.stopped) result.status = Status::stopped_by_callback;
-  else if (shared.budget_spent == parameters.threads) result.status = Status::iteration_limit;
+  else if (pool.stop_requested) result.status = Status::stopped_by_callback;
+  else if (shared.budget_spent == parameters.budget.threads) result.status = Status::iteration_limit;
   else result.status = Status::time_limit;
   (hooks::end(callbacks, result), ...);
   return result;
+}
+
+// The one call for the common job: Max-Cut of `graph` within `budget` (time limit, threads, seed;
+// budget.trial_limit is not used by the default tabu polish), every other setting at its default.
+template <class... Callbacks>
+MaxCutResult solve_max_cut(const Graph& graph, const Budget& budget, Callbacks&&... callbacks) {
+  MaxCutSolverParameters parameters;
+  parameters.budget = budget;
+  return solve_max_cut(graph, parameters, std::forward<Callbacks>(callbacks)...);
 }
 
 }  // namespace kspin::maxcut

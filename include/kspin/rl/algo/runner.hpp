@@ -56,17 +56,18 @@
 #pragma once
 
 #include "kspin/core/callbacks.hpp"
+#include "kspin/core/clock.hpp"
 #include "kspin/core/status.hpp"
+#include "kspin/core/text_io.hpp"
+#include "kspin/core/worker_pool.hpp"
 #include "kspin/rl/algo/checkpoint.hpp"
 #include "kspin/rl/algo/config.hpp"
 #include "kspin/rl/algo/training.hpp"
 #include "kspin/rl/common.hpp"
 #include "kspin/rl/random.hpp"
 
-#include <atomic>
-#include <chrono>
+#include <algorithm>
 #include <cstdint>
-#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -75,7 +76,6 @@
 #include <sstream>
 #include <string>
 #include <string_view>
-#include <thread>
 #include <vector>
 
 namespace kspin::rl {
@@ -145,22 +145,6 @@ struct RunProgress {
 };
 
 namespace detail {
-// Writes `text` to `path` (truncating it); fail_io(path, what) when that fails.
-inline void write_text_file(const std::filesystem::path& path, const std::string& text, const char* what) {
-  std::ofstream out(path, std::ios::trunc);
-  if (out) out << text;
-  if (out) out.close();
-  if (!out) fail_io(path.string(), what);
-}
-
-inline std::string read_text_file(const std::filesystem::path& path, const char* what) {
-  std::ifstream in(path);
-  if (!in) fail_io(path.string(), what);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) fail_io(path.string(), what);
-  return text;
-}
-
 inline void create_output_directory(const std::filesystem::path& directory) {
   std::error_code error;
   std::filesystem::create_directories(directory, error);
@@ -229,12 +213,12 @@ namespace detail {
 template <class MakeTrainer, class Env, class Report>
 SeedResult run_one_seed(MakeTrainer& make_trainer, const Env& env, const RunParameters& p, std::uint64_t seed,
                         const std::string& kind, const std::filesystem::path& directory, Report&& report,
-                        const std::atomic<bool>* stop) {
+                        const StopToken* stop) {
   using T = std::decay_t<decltype(make_trainer(seed))>;
   static_assert(Trainer<T>, "kspin: run_seed needs a trainer type that satisfies kspin::rl::Trainer (training.hpp)");
   p.validate();
   namespace fs = std::filesystem;
-  const auto started = std::chrono::steady_clock::now();
+  const Stopwatch session;  // this session's time; earlier sessions' comes from the checkpoint
   SeedResult result;
   result.seed = seed;
   const bool writing = !directory.empty();
@@ -298,10 +282,8 @@ SeedResult run_one_seed(MakeTrainer& make_trainer, const Env& env, const RunPara
     iterations_out << std::setprecision(10);
     if (!episodes_out || !evaluations_out || !iterations_out) fail_io(directory.string(), "cannot write the CSV logs");
   }
-  const auto elapsed = [&] {
-    return previous_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  };
-  auto last_checkpoint = std::chrono::steady_clock::now();
+  const auto elapsed = [&] { return previous_seconds + session.elapsed_s(); };
+  Stopwatch since_checkpoint;
   const auto save = [&] {
     episodes_out.flush();
     evaluations_out.flush();
@@ -312,7 +294,7 @@ SeedResult run_one_seed(MakeTrainer& make_trainer, const Env& env, const RunPara
     out.write("runner.seconds", elapsed());
     out.write("runner.episodes", static_cast<std::int64_t>(result.episodes));
     out.commit();
-    last_checkpoint = std::chrono::steady_clock::now();
+    since_checkpoint.restart();
   };
   const auto act = [&](InMatrix<double> observations, OutMatrix<double> actions) {
     act_deterministic(trainer, observations, actions);
@@ -352,13 +334,12 @@ SeedResult run_one_seed(MakeTrainer& make_trainer, const Env& env, const RunPara
       stopped = report(RunProgress{seed, at, next_evaluation, record, elapsed()});
       ++next_evaluation;
     }
-    stopped = stopped || (stop != nullptr && stop->load());
+    stopped = stopped || (stop != nullptr && stop->stop_requested());
     // a stopped seed that is not done checkpoints now, so that a later run resumes it; a diverged
     // trainer is saved once, at the end (below)
     const bool unfinished = training_left() || next_evaluation <= p.evaluations;
     if (writing && !diverged &&
-        ((stopped && unfinished) ||
-         std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >= p.checkpoint_interval_s))
+        ((stopped && unfinished) || since_checkpoint.elapsed_s() >= p.checkpoint_interval_s))
       save();
     if (stopped && unfinished) result.status = Status::stopped_by_callback;
   }
@@ -378,10 +359,7 @@ SeedResult run_one_seed(MakeTrainer& make_trainer, const Env& env, const RunPara
       text << "status = " << to_string(result.status) << "\ndiverged_at_steps = " << result.environment_steps
            << "\ndivergence = " << message << "\n";
     }
-    write_text_file(done.string() + ".tmp", text.str(), "cannot write the seed's result");
-    std::error_code error;
-    fs::rename(done.string() + ".tmp", done, error);
-    if (error) fail_io(done.string(), "cannot rename the seed's result into place (", error.message(), ")");
+    write_text_file_atomically(done, text.str(), "cannot write the seed's result");
   }
   return result;
 }
@@ -427,9 +405,10 @@ inline void prepare_output_directory(const std::filesystem::path& out, const std
   }
 }
 
-// Trains seeds first_seed .. first_seed + seeds - 1 on p.threads threads; results are in seed
-// order. When a seed throws, no further seed starts, the running ones finish, and the first
-// error (in seed order) is rethrown (on_end is not called). `config_text` (the configuration as
+// Trains seeds first_seed .. first_seed + seeds - 1 on p.threads threads (kspin/core/worker_pool.hpp);
+// results are in seed order. When a seed throws, no further seed starts, the running ones stop
+// after their current iteration (saving a checkpoint, as after a callback's stop), and the error
+// of the lowest seed is rethrown (on_end is not called). `config_text` (the configuration as
 // key = value lines) goes to <out>/config.cfg; an existing directory with a different one is
 // refused. Callbacks: on_begin(p), on_step(progress) under a lock (true stops the run),
 // on_end(results); see the top of this file.
@@ -446,39 +425,19 @@ std::vector<SeedResult> run_seeds(MakeTrainer&& make_trainer, const Env& env, co
     results[i].seed = static_cast<std::uint64_t>(p.first_seed) + i;
     results[i].status = Status::stopped_by_callback;
   }
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(p.seeds));
-  std::atomic<Index> next{0};
-  std::atomic<bool> failed{false};  // after an error no new seed starts
-  std::atomic<bool> stop{false};    // a callback asked to stop
   std::mutex lock;
-  const auto report = [&](const RunProgress& progress) {
-    std::lock_guard guard(lock);
-    if (detail::report_step(progress, callbacks...)) stop = true;
-    return stop.load();
-  };
-  const auto work = [&] {
-    for (Index i = next++; i < p.seeds && !failed && !stop; i = next++) {
-      const std::uint64_t seed = static_cast<std::uint64_t>(p.first_seed + i);
-      try {
-        const fs::path directory = out.empty() ? fs::path() : out / ("seed-" + std::to_string(seed));
-        results[static_cast<std::size_t>(i)] =
-            detail::run_one_seed(make_trainer, env, p, seed, kind, directory, report, &stop);
-      } catch (...) {
-        errors[static_cast<std::size_t>(i)] = std::current_exception();
-        failed = true;
-      }
-    }
-  };
-  const Index threads = std::min(p.threads, p.seeds);
-  if (threads == 1) {
-    work();
-  } else {
-    std::vector<std::thread> pool;
-    for (Index k = 0; k < threads; ++k) pool.emplace_back(work);
-    for (std::thread& thread : pool) thread.join();
-  }
-  for (const std::exception_ptr& error : errors)
-    if (error) std::rethrow_exception(error);
+  const Stopwatch clock;
+  const PoolOptions pool{static_cast<int>(std::min<Index>(p.threads, p.seeds)), static_cast<std::int64_t>(p.seeds)};
+  run_pool(pool, clock, [&](std::int64_t i, const StopToken& token) {
+    const std::uint64_t seed = static_cast<std::uint64_t>(p.first_seed + i);
+    const auto report = [&](const RunProgress& progress) {
+      std::lock_guard guard(lock);
+      if (detail::report_step(progress, callbacks...)) token.request_stop();
+      return token.stop_requested();
+    };
+    const fs::path directory = out.empty() ? fs::path() : out / ("seed-" + std::to_string(seed));
+    results[static_cast<std::size_t>(i)] = detail::run_one_seed(make_trainer, env, p, seed, kind, directory, report, &token);
+  });
   (hooks::end(callbacks, static_cast<const std::vector<SeedResult>&>(results)), ...);
   return results;
 }
