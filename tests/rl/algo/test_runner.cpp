@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <fstream>
@@ -79,12 +80,21 @@ struct Recorder {
 struct DivergingTrainer {
   PpoTrainer<Env, float> inner;
   std::int64_t diverge_at = 0;
+  bool fails = false;  // throws std::runtime_error (a broken environment, a full disk) instead
   std::vector<EpisodeRecord> episode_log;
   UpdateStatistics last_update;
+  // When set: every iteration counts itself here, and a failing trainer first waits (up to a
+  // minute) until some other trainer has counted one, so that the other has surely started.
+  std::atomic<int>* iterations = nullptr;
 };
 void train_iteration(DivergingTrainer& t) {
-  if (t.diverge_at > 0 && environment_steps(t.inner) >= t.diverge_at)
+  if (t.iterations != nullptr && !(t.diverge_at > 0 && environment_steps(t.inner) >= t.diverge_at)) ++*t.iterations;
+  if (t.diverge_at > 0 && environment_steps(t.inner) >= t.diverge_at) {
+    for (int wait = 0; t.iterations != nullptr && *t.iterations < 2 && wait < 60000; ++wait)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (t.fails) throw std::runtime_error("kspin: DivergingTrainer: the environment failed");
     throw TrainingDiverged("kspin: DivergingTrainer: the gradient is not finite");
+  }
   train_iteration(t.inner);
   t.episode_log.insert(t.episode_log.end(), t.inner.episode_log.begin(), t.inner.episode_log.end());
   t.inner.episode_log.clear();
@@ -294,7 +304,7 @@ TEST_CASE("a seed whose training diverges stays in the results, evaluated as it 
   const PpoParameters p = tiny_ppo();
   const RunParameters run = tiny_run();  // 400 steps in iterations of 40, evaluations at 100, 200, 300, 400
   const auto make = [&](std::uint64_t seed) {
-    return DivergingTrainer{make_ppo_trainer<float>(Env{}, p, seed), seed == 2 ? 200 : 0, {}, {}};
+    return DivergingTrainer{make_ppo_trainer<float>(Env{}, p, seed), seed == 2 ? 200 : 0, false, {}, {}, nullptr};
   };
   const std::vector<SeedResult> results = run_seeds(make, Env{}, run, "ppo ReachTarget", format_config(p), dir.path);
   REQUIRE(results.size() == 3);
@@ -352,6 +362,26 @@ TEST_CASE("a seed whose training diverges stays in the results, evaluated as it 
   write_curve_csv(results, dir.path / "curve.csv");  // every seed has its 4 evaluations
   const std::string curve = read_file(dir.path / "curve.csv");
   CHECK(std::count(curve.begin(), curve.end(), '\n') == 1 + 4);
+}
+
+TEST_CASE("an error in one seed stops the other running seeds, which keep a checkpoint", "[rl][runner]") {
+  const std::filesystem::path out = std::filesystem::temp_directory_path() / "kspin-runner-error-stops";
+  std::filesystem::remove_all(out);
+  RunParameters run = tiny_run();
+  run.seeds = 2;
+  run.threads = 2;
+  run.steps = 4000000;  // seed 1 alone would train for minutes
+  PpoParameters p = tiny_ppo();
+  p.total_steps = run.steps;
+  std::atomic<int> iterations{0};
+  const auto make = [&](std::uint64_t seed) {
+    // seed 2 fails after its first iteration, once seed 1 has trained one too
+    return DivergingTrainer{make_ppo_trainer<float>(Env{}, p, seed), seed == 2 ? 40 : 0, true, {}, {}, &iterations};
+  };
+  CHECK_THROWS_WITH(run_seeds(make, Env{}, run, "test", "config", out), "kspin: DivergingTrainer: the environment failed");
+  CHECK(std::filesystem::exists(out / "seed-1" / "checkpoint.bin"));
+  CHECK_FALSE(std::filesystem::exists(out / "seed-1" / "result.cfg"));  // stopped, not finished
+  std::filesystem::remove_all(out);
 }
 
 TEST_CASE("RunParameters::validate names the field", "[rl][runner]") {
