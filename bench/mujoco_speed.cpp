@@ -439,7 +439,7 @@ int run_ddpg_table(const Options& o) {
                        [](std::string_view key) { return rl::is_run_parameter(key) || key.substr(0, 4) == "env_"; });
       for (const bool h_term : {false, true}) {
         rl::DdpgParameters p = base;
-        p.use_h_term = h_term;
+        p.h_term.enabled = h_term;
         p.warmup_steps = 1000;
         p.steps_per_iteration = 1000 + std::min<Index>(1000, o.updates);
         rl::DdpgTrainer<MujocoParameters, float> trainer = rl::make_ddpg_trainer<float>(env, p, o.seed);

@@ -111,9 +111,9 @@ void h_term_gradient(benchmark::State& state) {
                          random_matrix<double>(k, segments, 4), Matrix<double>::Zero(k, segments)};
   rl::GaussianPolicyWorkspace<double> ws;
   rl::GaussianPolicyGradient<double> gradient = rl::zero_gradient(policy);
-  const rl::HTermParameters parameters;
+  const rl::HTermParameters parameters = rl::HTermParameters::paper_literal();  // Eq. 5 as written
   for (auto _ : state) {
-    rl::accumulate_h_term_gradient(policy, ws, batch, parameters, gradient);
+    rl::accumulate_h_term_gradient(policy, ws, batch, parameters, 0.99, gradient);
     benchmark::DoNotOptimize(gradient.mean_network.data());
   }
   state.SetItemsProcessed(state.iterations() * k * segments);
@@ -126,10 +126,20 @@ template <class P> P bench_config(const char* name) {
   return p;
 }
 
+// The paper's literal H-term on the configuration's buffer and delta (what bench/README timed).
+rl::HTermParameters literal_h_term(const rl::HTermParameters& configured) {
+  rl::HTermParameters h = rl::HTermParameters::paper_literal();
+  h.buffer.segment_length = configured.buffer.segment_length;
+  h.buffer.capacity = configured.buffer.capacity;
+  h.segments_per_update = configured.segments_per_update;
+  h.delta = configured.delta;
+  return h;
+}
+
 void ppo_iteration_pendulum(benchmark::State& state) {
   rl::PpoParameters p = bench_config<rl::PpoParameters>("pendulum-ppo.cfg");
   p.total_steps = 300000;
-  p.use_h_term = state.range(0) == 1;
+  if (state.range(0) == 1) p.h_term = literal_h_term(p.h_term);
   rl::PpoTrainer<rl::PendulumParameters, float> trainer = rl::make_ppo_trainer(rl::PendulumParameters{}, p, 1);
   rl::train_iteration(trainer);  // warm: buffers sized, D2 filled
   for (auto _ : state) {
@@ -145,7 +155,7 @@ void ppo_iteration_pendulum(benchmark::State& state) {
 void ddpg_update_pendulum(benchmark::State& state) {
   rl::DdpgParameters p = bench_config<rl::DdpgParameters>("pendulum-ddpg.cfg");
   p.per_beta_steps = 50000;
-  p.use_h_term = state.range(0) == 1;
+  if (state.range(0) == 1) p.h_term = literal_h_term(p.h_term);
   rl::DdpgTrainer<rl::PendulumParameters, float> trainer = rl::make_ddpg_trainer(rl::PendulumParameters{}, p, 1);
   rl::train_iteration(trainer);  // 1000 steps: replay and D2 hold data
   for (auto _ : state) {

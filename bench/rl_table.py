@@ -25,6 +25,9 @@ CONFIGS = os.path.join(HERE, "configs")
 # The H-term settings of the * rows: off-policy correction of D2's stale segments (clipped
 # per-decision importance weights), rewards standardized with the buffer's running statistics
 # (a constant baseline: Eq. 5's expected gradient is unchanged), and, for PPO, a smaller lambda.
+# The unstarred +H rows: the paper's literal H-term, spelled out (kspin's defaults, when the H-term
+# is enabled, are the starred settings).
+H_LITERAL = ["h_lambda = 0.125", "h_correction = none", "segment_reward_normalization = none"]
 H_VARIANT = {
     "ppo+h": ["h_correction = clipped_importance", "segment_reward_normalization = running_standardize",
               "h_lambda = 0.01"],
@@ -72,12 +75,12 @@ def main():
                 continue
             config = os.path.join(CONFIGS, name)
             label = algo + ("*" if variant else "")
-            if variant:
+            if "+h" in algo:
                 with open(config) as f:
                     text = f.read()
-                config = os.path.join(scratch, f"{env}-{algo}-variant.cfg")
+                config = os.path.join(scratch, f"{env}-{algo}{'-variant' if variant else ''}.cfg")
                 with open(config, "w") as f:
-                    f.write(text + "\n" + "\n".join(H_VARIANT[algo]) + "\n")
+                    f.write(text + "\n" + "\n".join(H_VARIANT[algo] if variant else H_LITERAL) + "\n")
             out = os.path.join(args.out, f"{env}-{label.replace('+', 'p').replace('*', '-variant')}") if args.out else None
             r = run(args.binary, env, algo, config, args.seeds, threads or args.threads, out)
             results[(env, label)] = r

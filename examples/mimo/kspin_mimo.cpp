@@ -116,16 +116,15 @@ Options parse(int argc, char** argv) {
 }
 
 void print_json(const Options& options, const mimo::Comparison& comparison) {
-  std::cout << std::setprecision(10) << "{\"antennas\": " << options.antennas << ", \"users\": " << options.users
-            << ", \"snr_db\": " << options.snr_db << ", \"samples\": " << options.samples << ", \"methods\": {";
-  bool first = true;
+  kspin::json::JsonObject methods;
   for (const std::string& name : options.methods) {
     const mimo::MethodStats& stats = comparison.methods.at(name);
-    std::cout << (first ? "" : ", ") << '"' << name << "\": {\"sum_rate\": " << stats.sum_rate
-              << ", \"time_s\": " << stats.seconds << '}';
-    first = false;
+    methods.add(name, kspin::json::JsonObject().add("sum_rate", stats.sum_rate).add("time_s", stats.seconds));
   }
-  std::cout << "}}\n";
+  kspin::json::JsonObject line;
+  line.add("antennas", options.antennas).add("users", options.users).add("snr_db", options.snr_db)
+      .add("samples", options.samples).add("methods", methods);
+  std::cout << line.str() << '\n';
 }
 
 }  // namespace

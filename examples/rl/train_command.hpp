@@ -251,7 +251,7 @@ int train_with(const TrainOptions& o, const TrainContext& c, const Env& env, Par
     if (e.key == "use_h_term" && (e.value == "true") != with_h)
       kspin::cli::bad_argument(file.source + ":" + std::to_string(e.line) + ": use_h_term = " + e.value +
                                " contradicts --algo " + o.algo);
-  parameters.use_h_term = with_h;
+  parameters.h_term.enabled = with_h;
   if (o.steps > 0) run.steps = o.steps;
   if (o.steps == 0 && std::none_of(file.entries.begin(), file.entries.end(),
                                    [](const rl::ConfigEntry& e) { return e.key == "steps"; }))

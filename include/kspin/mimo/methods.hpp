@@ -8,6 +8,7 @@
 // same reason kspin/mimo/mimo.hpp does not include this header.
 #pragma once
 
+#include "kspin/core/clock.hpp"
 #include "kspin/mimo/common.hpp"
 #include "kspin/mimo/mimo.hpp"
 
@@ -19,7 +20,6 @@
 #endif
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -143,7 +143,6 @@ constexpr std::uint64_t training_seed(std::uint64_t seed) { return mix_seed(seed
 inline Comparison compare_methods(Index antennas, Index users, double snr_db, Index samples, std::uint64_t seed,
                                   const std::vector<std::string>& methods, MethodSettings settings,
                                   Index timing_repetitions = 1, double repeat_below_seconds = 1.0) {
-  using Clock = std::chrono::steady_clock;
   constexpr const char* where = "compare_methods";
   detail::require(antennas >= 1 && users >= 1, where, "antennas and users must be >= 1, got ", antennas, " and ",
                   users);
@@ -172,9 +171,9 @@ inline Comparison compare_methods(Index antennas, Index users, double snr_db, In
     } else {
       settings.training.seed = training_seed(seed);  // training channels differ from the test channels
       LearnedTrainingReport report;
-      const Clock::time_point start = Clock::now();
+      const Stopwatch training;
       model = train_learned_beamformer(antennas, users, budget, settings.training, &report);
-      comparison.training_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+      comparison.training_seconds = training.elapsed_s();
       comparison.learned_objective_before = report.initial_objective;
       comparison.learned_objective_after = report.final_objective;
       if (settings.save_model) save_learned_beamformer(model, *settings.save_model);
@@ -191,7 +190,7 @@ inline Comparison compare_methods(Index antennas, Index users, double snr_db, In
       stats = MethodStats{};
       for (const ComplexMatrix& channel : channels) {
         ComplexMatrix w;
-        const Clock::time_point start = Clock::now();
+        const Stopwatch solving;
         if (name == "mrt") {
           w = mrt_beamformer(channel, budget);
         } else if (name == "zf") {
@@ -211,7 +210,7 @@ inline Comparison compare_methods(Index antennas, Index users, double snr_db, In
         } else {
           w = learned_beamform(model, channel, learned_work).beamformer;
         }
-        stats.seconds += std::chrono::duration<double>(Clock::now() - start).count();
+        stats.seconds += solving.elapsed_s();
         stats.sum_rate += sum_rate(channel, w, budget.noise_variance, rate_work);
         stats.worst_power_ratio = std::max(stats.worst_power_ratio, transmit_power(w) / budget.power);
       }

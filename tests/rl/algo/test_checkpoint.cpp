@@ -120,7 +120,7 @@ TEST_CASE("state_io round-trips a segment buffer and a vector environment", "[rl
   SegmentBufferParameters sp;
   sp.segment_length = 3;
   sp.capacity = 4;
-  SegmentBuffer buffer = make_segment_buffer(sp, 1, 1, 2);
+  SegmentBuffer buffer = make_segment_buffer(sp, 0.99, 1, 1, 2);
   VectorEnvironment<reach_target::Parameters> env = make_vector_environment(reach_target::Parameters{}, 2);
   reset(env, 9);
   for (int t = 0; t < 7; ++t) {
@@ -135,7 +135,7 @@ TEST_CASE("state_io round-trips a segment buffer and a vector environment", "[rl
     save_vector_environment(out, "env", env);
     out.commit();
   }
-  SegmentBuffer loaded_buffer = make_segment_buffer(sp, 1, 1, 2);
+  SegmentBuffer loaded_buffer = make_segment_buffer(sp, 0.99, 1, 1, 2);
   VectorEnvironment<reach_target::Parameters> loaded_env = make_vector_environment(reach_target::Parameters{}, 2);
   CheckpointReader in(path, "io");
   load_segment_buffer(in, "d2", loaded_buffer);

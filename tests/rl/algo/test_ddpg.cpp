@@ -74,10 +74,10 @@ DdpgParameters tiny_parameters(bool h_term) {
   p.warmup_steps = 60;
   p.replay_capacity = 150;  // wraps within three iterations
   p.per_beta_steps = 300;
-  p.use_h_term = h_term;
-  p.h_term.segments = 3;
-  p.segments.segment_length = 4;
-  p.segments.capacity = 10;
+  p.h_term.enabled = h_term;
+  p.h_term.segments_per_update = 3;
+  p.h_term.buffer.segment_length = 4;
+  p.h_term.buffer.capacity = 10;
   return p;
 }
 PendulumParameters short_pendulum() {
@@ -217,8 +217,10 @@ TEST_CASE("DdpgParameters validate names the field and round-trip through config
   CHECK(defaults.replay_capacity == 1000000);
   CHECK(defaults.batch_size == 64);
   CHECK(defaults.critic_hidden == std::vector<Index>{256, 256, 256});
+  CHECK_FALSE(defaults.h_term.enabled);
   CHECK(defaults.h_term.lambda == 0.125);
-  CHECK(defaults.segments.segment_length == 16);
+  CHECK(defaults.h_term.correction == OffPolicyCorrection::clipped_importance);  // recommended_for_ddpg
+  CHECK(defaults.h_term.buffer.segment_length == 16);
   defaults.validate();
   const auto broken = [](auto&& change) {
     DdpgParameters p;
@@ -236,9 +238,9 @@ TEST_CASE("DdpgParameters validate names the field and round-trip through config
   REQUIRE_INVALID(broken([](DdpgParameters& p) { p.h_term.lambda = -1; }).validate(),
                   "DdpgParameters: h_term: HTermParameters: lambda");
   REQUIRE_INVALID(broken([](DdpgParameters& p) { p.h_term.delta = 0; }).validate(), "h_term: HTermParameters: delta");
-  REQUIRE_INVALID(broken([](DdpgParameters& p) { p.segments.capacity = 0; }).validate(),
-                  "DdpgParameters: segments: SegmentBufferParameters: capacity");
-  REQUIRE_INVALID(broken([](DdpgParameters& p) { p.segments.stride = 99; }).validate(), "segments: SegmentBufferParameters: stride");
+  REQUIRE_INVALID(broken([](DdpgParameters& p) { p.h_term.buffer.capacity = 0; }).validate(),
+                  "DdpgParameters: h_term: HTermParameters: buffer: SegmentBufferParameters: capacity");
+  REQUIRE_INVALID(broken([](DdpgParameters& p) { p.h_term.buffer.stride = 99; }).validate(), "buffer: SegmentBufferParameters: stride");
 
   DdpgParameters changed;
   changed.actor_hidden = {7, 3};
@@ -246,12 +248,12 @@ TEST_CASE("DdpgParameters validate names the field and round-trip through config
   changed.hidden_activation = Activation::tanh;
   changed.gamma = 0.97;
   changed.use_per = false;
-  changed.use_h_term = true;
+  changed.h_term.enabled = true;
   changed.h_term.lambda = 0.3;
   changed.h_term.correction = OffPolicyCorrection::clipped_importance;
-  changed.segments.selection = SegmentSelection::highest_return;
-  changed.segments.reward_normalization = RewardNormalization::min_max;
-  changed.segments.cross_episode_ends = true;
+  changed.h_term.buffer.selection = SegmentSelection::highest_return;
+  changed.h_term.buffer.reward_normalization = RewardNormalization::min_max;
+  changed.h_term.buffer.cross_episode_ends = true;
   changed.warmup_steps = 17;
   const std::string text = format_config(changed);
   CHECK(text.find("h_lambda = 0.29999999999999999") != std::string::npos);
@@ -271,7 +273,7 @@ TEST_CASE("DdpgParameters validate names the field and round-trip through config
   apply_config(pendulum, parse_config(pendulum_cfg, "pendulum-ddpg.cfg"), is_run_parameter);  // `steps` is the runner's
   CHECK(pendulum.gamma == 0.99);
   CHECK(pendulum.h_term.delta == 0.2);
-  CHECK_FALSE(pendulum.use_h_term);
+  CHECK_FALSE(pendulum.h_term.enabled);
   std::istringstream bad("tau = 0\n");
   REQUIRE_INVALID(apply_config(pendulum, parse_config(bad, "bad.cfg")), "bad.cfg", "tau");
 }
@@ -355,7 +357,7 @@ TEST_CASE("the H-term changes the actor update and only it", "[rl][ddpg][hterm]"
   train_iteration(with_h);
   REQUIRE(with_h.segments.size >= 1);
   DdpgTrainer<PendulumParameters> without_h = with_h;
-  without_h.parameters.use_h_term = false;
+  without_h.parameters.h_term.enabled = false;
   without_h.last_update = UpdateStatistics{};
   ddpg_update(with_h);
   ddpg_update(without_h);

@@ -146,10 +146,10 @@ TEST_CASE("PPO learns the reach-target task", "[rl][ppo][learning]") {
 
 TEST_CASE("a PPO run resumed from a checkpoint continues bit for bit", "[rl][ppo][checkpoint]") {
   PpoParameters p = small_ppo();
-  p.use_h_term = true;  // the segment buffer and its stream are part of the state
-  p.segments.segment_length = 4;
-  p.segments.capacity = 5;
-  p.h_term.segments = 3;
+  p.h_term.enabled = true;  // the segment buffer and its stream are part of the state
+  p.h_term.buffer.segment_length = 4;
+  p.h_term.buffer.capacity = 5;
+  p.h_term.segments_per_update = 3;
   p.h_term.correction = OffPolicyCorrection::clipped_importance;
   testing::TemporaryDirectory dir("ppo_resume");
   const std::string path = (dir.path / "ppo.bin").string();
@@ -205,10 +205,12 @@ TEST_CASE("PPO is reproducible seed by seed", "[rl][ppo]") {
 
 TEST_CASE("PPO+H adds the H-term's gradient to the actor's update", "[rl][ppo][hterm]") {
   PpoParameters p = small_ppo();
-  p.segments.segment_length = 4;
-  p.h_term.segments = 4;
+  p.h_term = HTermParameters::paper_literal();  // raw rewards: the sign of H^ below
+  p.h_term.enabled = false;
+  p.h_term.buffer.segment_length = 4;
+  p.h_term.segments_per_update = 4;
   PpoTrainer<Env, float> plain = make_ppo_trainer(Env{}, p, 13);
-  p.use_h_term = true;
+  p.h_term.enabled = true;
   PpoTrainer<Env, float> with_h = make_ppo_trainer(Env{}, p, 13);
   train_iteration(plain);
   train_iteration(with_h);
@@ -234,8 +236,8 @@ TEST_CASE("PPO rejects bad parameters and discrete actions", "[rl][ppo]") {
   p.hidden = {4, 0};
   REQUIRE_INVALID(p.validate(), "hidden[1]");
   p = small_ppo();
-  p.h_term.gamma = 2;
-  REQUIRE_INVALID(p.validate(), "PpoParameters: h_term: HTermParameters: gamma");
+  p.h_term.ratio_clip = 0;
+  REQUIRE_INVALID(p.validate(), "PpoParameters: h_term: HTermParameters: ratio_clip");
   p = small_ppo();
   p.learning_rate = std::nan("");
   REQUIRE_INVALID(p.validate(), "learning_rate");

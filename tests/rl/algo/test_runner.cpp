@@ -37,9 +37,9 @@ PpoParameters tiny_ppo() {
 // tiny_ppo with the H-term on short segments, so that the runs below also checkpoint D2.
 PpoParameters tiny_ppo_with_h() {
   PpoParameters p = tiny_ppo();
-  p.use_h_term = true;
-  p.segments.segment_length = 4;
-  p.h_term.segments = 2;
+  p.h_term.enabled = true;
+  p.h_term.buffer.segment_length = 4;
+  p.h_term.segments_per_update = 2;
   return p;
 }
 

@@ -35,11 +35,11 @@ TEST_CASE("the Gaussian policy's H-term gradient equals lambda times Eq. 5", "[r
   policy.mean_network.parameters = random_vector<double>(policy.mean_network.parameter_count(), gen);
   const Index k = 4, segments = 3;
   const SegmentBatch batch = random_batch(k, segments, 3, 2, 3);
-  HTermParameters parameters;
-  parameters.gamma = 0.9;
+  const HTermParameters parameters = HTermParameters::paper_literal();  // Eq. 5 as written
+  const double gamma = 0.9;
   GaussianPolicyWorkspace<double> ws;
   GaussianPolicyGradient<double> gradient = zero_gradient(policy);
-  accumulate_h_term_gradient(policy, ws, batch, parameters, gradient);
+  accumulate_h_term_gradient(policy, ws, batch, parameters, gamma, gradient);
 
   // scores s_ij = grad log pi(a_ij | s_ij) over (network parameters, log_std), by central differences
   const Index network_size = policy.mean_network.parameter_count();
@@ -55,7 +55,7 @@ TEST_CASE("the Gaussian policy's H-term gradient equals lambda times Eq. 5", "[r
     diagonal_gaussian_log_prob(mean, copy.log_std, batch.actions.col(column), out);
     return out[0];
   });
-  const Vector<double> expected = parameters.lambda * hamiltonian_policy_gradient(batch.rewards, scores, parameters.gamma);
+  const Vector<double> expected = parameters.lambda * hamiltonian_policy_gradient(batch.rewards, scores, gamma);
   Vector<double> got(theta.size());
   got << gradient.mean_network, gradient.log_std;
   CHECK((got - expected).norm() <= 1e-7 * std::max(1.0, expected.norm()));
@@ -69,12 +69,12 @@ TEST_CASE("the deterministic actor's H-term gradient equals lambda times Eq. 5 w
   actor.network.parameters = random_vector<double>(actor.network.parameter_count(), gen);
   const Index k = 5, segments = 2;
   const SegmentBatch batch = random_batch(k, segments, 3, 1, 6);
-  HTermParameters parameters;
-  parameters.gamma = 0.995;
+  HTermParameters parameters = HTermParameters::paper_literal();
+  const double gamma = 0.995;
   parameters.delta = 0.3;
   DeterministicActorWorkspace<double> ws;
   Vector<double> gradient = Vector<double>::Zero(actor.network.parameter_count());
-  accumulate_h_term_gradient(actor, ws, batch, parameters, gradient);
+  accumulate_h_term_gradient(actor, ws, batch, parameters, gamma, gradient);
   const Vector<double> log_delta = Vector<double>::Constant(1, std::log(0.3));
   const Matrix<double> scores =
       scores_by_differences(batch, actor.network.parameters, [&](Index column, const Vector<double>& x) {
@@ -86,7 +86,7 @@ TEST_CASE("the deterministic actor's H-term gradient equals lambda times Eq. 5 w
         diagonal_gaussian_log_prob(mean, log_delta, batch.actions.col(column), out);
         return out[0];
       });
-  const Vector<double> expected = parameters.lambda * hamiltonian_policy_gradient(batch.rewards, scores, parameters.gamma);
+  const Vector<double> expected = parameters.lambda * hamiltonian_policy_gradient(batch.rewards, scores, gamma);
   CHECK((gradient - expected).norm() <= 1e-7 * std::max(1.0, expected.norm()));
 }
 
@@ -122,20 +122,53 @@ TEST_CASE("the off-policy correction weights rewards by clipped per-decision rat
   HTermParameters corrected_parameters;
   corrected_parameters.correction = OffPolicyCorrection::clipped_importance;
   corrected_parameters.ratio_clip = 1.1;
+  HTermParameters uncorrected = corrected_parameters;
+  uncorrected.correction = OffPolicyCorrection::none;
   GaussianPolicyGradient<double> with_correction = zero_gradient(policy);
-  accumulate_h_term_gradient(policy, ws, segments, corrected_parameters, with_correction);
+  accumulate_h_term_gradient(policy, ws, segments, corrected_parameters, 0.99, with_correction);
   SegmentBatch reweighted = segments;
   reweighted.rewards = corrected_segment_rewards(segments, corrected_parameters, log_pi);
   GaussianPolicyGradient<double> reference = zero_gradient(policy);
-  accumulate_h_term_gradient(policy, ws, reweighted, HTermParameters{}, reference);
+  accumulate_h_term_gradient(policy, ws, reweighted, uncorrected, 0.99, reference);
   CHECK((with_correction.mean_network - reference.mean_network).norm() <= 1e-12 * std::max(1.0, reference.mean_network.norm()));
   CHECK((with_correction.log_std - reference.log_std).norm() <= 1e-12 * std::max(1.0, reference.log_std.norm()));
   // and on-policy segments (ratios 1) change nothing
   segments.log_probs = Eigen::Map<const Matrix<double>>(log_pi.data(), 3, 4);
   GaussianPolicyGradient<double> on_policy = zero_gradient(policy), plain = zero_gradient(policy);
-  accumulate_h_term_gradient(policy, ws, segments, corrected_parameters, on_policy);
-  accumulate_h_term_gradient(policy, ws, segments, HTermParameters{}, plain);
+  accumulate_h_term_gradient(policy, ws, segments, corrected_parameters, 0.99, on_policy);
+  accumulate_h_term_gradient(policy, ws, segments, uncorrected, 0.99, plain);
   CHECK((on_policy.mean_network - plain.mean_network).norm() <= 1e-12 * std::max(1.0, plain.mean_network.norm()));
+}
+
+TEST_CASE("the H-term presets: off by default, the recommended settings and the paper's literal one", "[rl][hterm]") {
+  const HTermParameters defaults;
+  CHECK_FALSE(defaults.enabled);
+  const HTermParameters ppo = HTermParameters::recommended_for_ppo();
+  CHECK(ppo.enabled);
+  CHECK(ppo.lambda == 0.01);
+  CHECK(ppo.correction == OffPolicyCorrection::clipped_importance);
+  CHECK(ppo.ratio_clip == 1.0);
+  CHECK(ppo.buffer.reward_normalization == RewardNormalization::running_standardize);
+  CHECK(ppo.buffer.segment_length == 16);
+  CHECK(ppo.buffer.capacity == 1000);
+  const HTermParameters ddpg = HTermParameters::recommended_for_ddpg();
+  CHECK(ddpg.enabled);
+  CHECK(ddpg.lambda == 0.125);
+  CHECK(ddpg.correction == OffPolicyCorrection::clipped_importance);
+  CHECK(ddpg.buffer.reward_normalization == RewardNormalization::none);
+  const HTermParameters literal = HTermParameters::paper_literal();
+  CHECK(literal.enabled);
+  CHECK(literal.lambda == 0.125);  // Table 4: 2^-3
+  CHECK(literal.correction == OffPolicyCorrection::none);
+  CHECK(literal.buffer.reward_normalization == RewardNormalization::none);
+  CHECK(literal.segments_per_update == 32);
+  for (const HTermParameters& h : {defaults, ppo, ddpg, literal}) h.validate();
+  // the trainers' defaults: off, and the recommended setting once enabled
+  CHECK_FALSE(PpoParameters{}.h_term.enabled);
+  CHECK(PpoParameters{}.h_term.lambda == ppo.lambda);
+  CHECK_FALSE(DdpgParameters{}.h_term.enabled);
+  CHECK(DdpgParameters{}.h_term.lambda == ddpg.lambda);
+  CHECK(DdpgParameters{}.h_term.buffer.reward_normalization == RewardNormalization::none);
 }
 
 TEST_CASE("bad H-term parameters are rejected", "[rl][hterm]") {
@@ -146,8 +179,11 @@ TEST_CASE("bad H-term parameters are rejected", "[rl][hterm]") {
   p.delta = -1;
   REQUIRE_INVALID(p.validate(), "delta must be finite and > 0");
   p = {};
-  p.segments = 0;
-  REQUIRE_INVALID(p.validate(), "segments must be >= 1");
+  p.segments_per_update = 0;
+  REQUIRE_INVALID(p.validate(), "segments_per_update must be >= 1");
+  p = {};
+  p.buffer.segment_length = 0;
+  REQUIRE_INVALID(p.validate(), "HTermParameters: buffer: SegmentBufferParameters: segment_length must be >= 1");
   p = {};
   p.ratio_clip = 0;
   REQUIRE_INVALID(p.validate(), "ratio_clip must be finite and > 0");

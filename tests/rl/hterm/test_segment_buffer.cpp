@@ -13,7 +13,6 @@ SegmentBufferParameters parameters_with(Index k, Index capacity) {
   SegmentBufferParameters p;
   p.segment_length = k;
   p.capacity = capacity;
-  p.gamma = 1.0;
   return p;
 }
 
@@ -34,7 +33,7 @@ std::vector<double> stored_first_rewards(const SegmentBuffer& buffer) {
 }  // namespace
 
 TEST_CASE("disjoint segments of K steps are formed per stream", "[rl][segments]") {
-  SegmentBuffer buffer = make_segment_buffer(parameters_with(3, 10), 2, 1, 2);
+  SegmentBuffer buffer = make_segment_buffer(parameters_with(3, 10), 1.0, 2, 1, 2);
   for (int t = 1; t <= 7; ++t) {
     record(buffer, 0, t);
     record(buffer, 1, 100 + t);
@@ -52,28 +51,28 @@ TEST_CASE("disjoint segments of K steps are formed per stream", "[rl][segments]"
 TEST_CASE("stride 1 gives every window and episode ends cut segments unless crossing is allowed", "[rl][segments]") {
   SegmentBufferParameters p = parameters_with(3, 10);
   p.stride = 1;
-  SegmentBuffer sliding = make_segment_buffer(p, 2, 1, 1);
+  SegmentBuffer sliding = make_segment_buffer(p, 1.0, 2, 1, 1);
   for (int t = 1; t <= 6; ++t) record(sliding, 0, t);
   CHECK(stored_first_rewards(sliding) == std::vector<double>{1, 2, 3, 4});
 
-  SegmentBuffer cut = make_segment_buffer(parameters_with(3, 10), 2, 1, 1);
+  SegmentBuffer cut = make_segment_buffer(parameters_with(3, 10), 1.0, 2, 1, 1);
   for (int t = 1; t <= 8; ++t) record(cut, 0, t, t == 2);  // the episode ends after step 2
   CHECK(stored_first_rewards(cut) == std::vector<double>{3, 6});
 
   SegmentBufferParameters crossing = parameters_with(3, 10);
   crossing.cross_episode_ends = true;
-  SegmentBuffer across = make_segment_buffer(crossing, 2, 1, 1);
+  SegmentBuffer across = make_segment_buffer(crossing, 1.0, 2, 1, 1);
   for (int t = 1; t <= 8; ++t) record(across, 0, t, t == 2);
   CHECK(stored_first_rewards(across) == std::vector<double>{1, 4});
 }
 
 TEST_CASE("a full buffer keeps the most recent or the highest-return segments", "[rl][segments]") {
-  SegmentBuffer recent = make_segment_buffer(parameters_with(2, 2), 2, 1, 1);
+  SegmentBuffer recent = make_segment_buffer(parameters_with(2, 2), 1.0, 2, 1, 1);
   for (int t : {5, 5, 1, 1, 3, 3}) record(recent, 0, t);
   CHECK(stored_first_rewards(recent) == std::vector<double>{1, 3});
   SegmentBufferParameters best = parameters_with(2, 2);
   best.selection = SegmentSelection::highest_return;
-  SegmentBuffer highest = make_segment_buffer(best, 2, 1, 1);
+  SegmentBuffer highest = make_segment_buffer(best, 1.0, 2, 1, 1);
   for (int t : {5, 5, 1, 1, 3, 3, 2, 2}) record(highest, 0, t);
   CHECK(stored_first_rewards(highest) == std::vector<double>{3, 5});
   CHECK(highest.segments_offered == 4);
@@ -81,7 +80,7 @@ TEST_CASE("a full buffer keeps the most recent or the highest-return segments", 
 
 TEST_CASE("sampling is seeded and normalizes rewards as configured", "[rl][segments]") {
   SegmentBufferParameters p = parameters_with(2, 50);
-  SegmentBuffer buffer = make_segment_buffer(p, 2, 1, 1);
+  SegmentBuffer buffer = make_segment_buffer(p, 1.0, 2, 1, 1);
   std::vector<double> all;
   for (int t = 0; t < 40; ++t) {
     record(buffer, 0, (t * 7) % 11 - 3);
@@ -129,8 +128,8 @@ TEST_CASE("bad segment buffer input is rejected", "[rl][segments]") {
   p = {};
   p.capacity = 0;
   REQUIRE_INVALID(p.validate(), "capacity must be >= 1");
-  REQUIRE_INVALID(make_segment_buffer(SegmentBufferParameters{}, 2, 1, 0), "make_segment_buffer", "streams must be >= 1");
-  SegmentBuffer buffer = make_segment_buffer(parameters_with(2, 4), 2, 1, 1);
+  REQUIRE_INVALID(make_segment_buffer(SegmentBufferParameters{}, 1.0, 2, 1, 0), "make_segment_buffer", "streams must be >= 1");
+  SegmentBuffer buffer = make_segment_buffer(parameters_with(2, 4), 1.0, 2, 1, 1);
   Rng rng(0);
   SegmentBatch batch;
   REQUIRE_INVALID(sample_segments(buffer, 1, rng, batch), "sample_segments", "empty");

@@ -212,10 +212,11 @@ inline std::string config_value_hint(const std::vector<Index>&) { return "a comm
 // own (DDPG's h_delta), so that every key keeps its place in format_config's text (what an output
 // directory's config.cfg is compared with on resume).
 template <class V, class After>
-void visit_h_term_fields(HTermParameters& h, SegmentBufferParameters& s, V&& visit, After&& after_segments) {
+void visit_h_term_fields(HTermParameters& h, V&& visit, After&& after_segments) {
+  SegmentBufferParameters& s = h.buffer;
+  visit("use_h_term", h.enabled);
   visit("h_lambda", h.lambda);
-  visit("h_gamma", h.gamma);
-  visit("h_segments", h.segments);
+  visit("h_segments", h.segments_per_update);
   after_segments();
   visit("h_correction", h.correction);
   visit("h_ratio_clip", h.ratio_clip);
@@ -225,11 +226,8 @@ void visit_h_term_fields(HTermParameters& h, SegmentBufferParameters& s, V&& vis
   visit("segment_selection", s.selection);
   visit("segment_cross_episode_ends", s.cross_episode_ends);
   visit("segment_reward_normalization", s.reward_normalization);
-  visit("segment_gamma", s.gamma);
 }
-template <class V> void visit_h_term_fields(HTermParameters& h, SegmentBufferParameters& s, V&& visit) {
-  visit_h_term_fields(h, s, visit, [] {});
-}
+template <class V> void visit_h_term_fields(HTermParameters& h, V&& visit) { visit_h_term_fields(h, visit, [] {}); }
 
 // ---------------------------------------------------------------- applying and writing
 template <class P>
@@ -258,6 +256,9 @@ void apply_config(P& target, const ConfigFile& file, Ignore&& ignore) {
         detail::fail(where, "bad value '", entry.value, "' for key '", entry.key, "' (expected ", config_value_hint(field),
                      ")");
     });
+    if (!found && (entry.key == "h_gamma" || entry.key == "segment_gamma"))
+      detail::fail(where, "key '", entry.key, "' is not a setting: the H-term and its segment buffer discount with ",
+                   "the agent's `gamma` (remove the line)");
     if (!found) detail::fail(where, "unknown key '", entry.key, "' (known keys: ", config_keys(parameters), ")");
   }
   try {

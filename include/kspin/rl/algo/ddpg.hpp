@@ -71,19 +71,12 @@ struct DdpgParameters {
   Index per_beta_steps = 1000000;      // environment steps over which beta reaches 1, >= 1 (the runner
                                        // sets it to its `steps`, so no config key)
   // the H-term (Sec. 3.2): lambda 2^-3 and K = 16 (Table 4), |D2| = 1000 (Sec. 4)
-  bool use_h_term = false;
-  HTermParameters h_term = default_h_term();
-  SegmentBufferParameters segments = default_segments();
+  // off; when enabled, HTermParameters::recommended_for_ddpg()'s setting, discounted with `gamma`
+  HTermParameters h_term = disabled(HTermParameters::recommended_for_ddpg());
 
-  static HTermParameters default_h_term() {
-    HTermParameters h;
-    h.gamma = 0.995;  // Table 4's DDPG discount
+  static HTermParameters disabled(HTermParameters h) {
+    h.enabled = false;
     return h;
-  }
-  static SegmentBufferParameters default_segments() {
-    SegmentBufferParameters s;
-    s.gamma = 0.995;
-    return s;
   }
 
   void validate() const {
@@ -119,8 +112,7 @@ struct DdpgParameters {
     detail::require(std::isfinite(per_epsilon) && per_epsilon > 0, where, "per_epsilon must be finite and > 0, got ",
                     per_epsilon);
     detail::require(per_beta_steps >= 1, where, "per_beta_steps must be >= 1, got ", per_beta_steps);
-    detail::validate_nested(h_term, where, "h_term");  // config keys h_* (visit_h_term_fields, h_delta)
-    detail::validate_nested(segments, where, "segments");  // config keys segment_*
+    detail::validate_nested(h_term, where, "h_term");  // config keys use_h_term, h_*, segment_*
   }
 };
 
@@ -154,9 +146,8 @@ template <class V> void visit_fields(DdpgParameters& p, V&& visit) {
   visit("per_alpha", p.per_alpha);
   visit("per_beta0", p.per_beta0);
   visit("per_epsilon", p.per_epsilon);
-  visit("use_h_term", p.use_h_term);
   // the shared h_* / segment_* keys, and DDPG's own h_delta (Eq. 29's std) after h_segments
-  visit_h_term_fields(p.h_term, p.segments, visit, [&] { visit("h_delta", p.h_term.delta); });
+  visit_h_term_fields(p.h_term, visit, [&] { visit("h_delta", p.h_term.delta); });
 }
 
 // ---------------------------------------------------------------- losses and their gradients
@@ -271,7 +262,7 @@ template <class Env, class S = float> struct DdpgTrainer {
   AdamState<S> actor_adam, critic_adam;
   AdamHyperparameters actor_optimizer, critic_optimizer;
   ReplayBuffer replay;
-  SegmentBuffer segments;  // D2 (used when parameters.use_h_term)
+  SegmentBuffer segments;  // D2 (used when parameters.h_term.enabled)
   VectorEnvironment<Env> env;
   Rng exploration_rng, replay_rng, segment_rng;
   std::int64_t steps = 0;    // environment steps over all copies
@@ -305,7 +296,7 @@ DdpgTrainer<Env, S> make_ddpg_trainer(const Env& environment, const DdpgParamete
   t.actor_optimizer.learning_rate = parameters.actor_learning_rate;
   t.critic_optimizer.learning_rate = parameters.critic_learning_rate;
   t.replay = make_replay_buffer(replay_parameters(parameters), o, a);
-  if (parameters.use_h_term) t.segments = make_segment_buffer(parameters.segments, o, a, n);
+  if (parameters.h_term.enabled) t.segments = make_segment_buffer(parameters.h_term.buffer, parameters.gamma, o, a, n);
   t.exploration_rng.reseed(mix_seed(seed, 3));
   t.replay_rng.reseed(mix_seed(seed, 4));
   t.segment_rng.reseed(mix_seed(seed, 5));
@@ -374,11 +365,11 @@ template <class Env, class S> void ddpg_update(DdpgTrainer<Env, S>& t) {
 
   ws.actor_gradient.setZero();
   t.last_update.actor_loss = ddpg_actor_loss_gradient(t.actor, t.critic, ws, ws.observations, ws.actor_gradient);
-  if (p.use_h_term && t.segments.size >= 1) {
+  if (p.h_term.enabled && t.segments.size >= 1) {
     // Eq. 6's + lambda H: lambda grad H^ (Eq. 5) with Eq. 29's Gaussian on N' segments of D2
-    sample_segments(t.segments, p.h_term.segments, t.segment_rng, ws.segments);
-    accumulate_h_term_gradient(t.actor, ws.h_actor, ws.segments, p.h_term, OutVector<S>(ws.actor_gradient));
-    t.last_update.h_energy = segment_energy(ws.segments, p.h_term.gamma);
+    sample_segments(t.segments, p.h_term.segments_per_update, t.segment_rng, ws.segments);
+    accumulate_h_term_gradient(t.actor, ws.h_actor, ws.segments, p.h_term, p.gamma, OutVector<S>(ws.actor_gradient));
+    t.last_update.h_energy = segment_energy(ws.segments, p.gamma);
   }
   finite_clipped_gradient<S>(ws.actor_gradient, p.actor_max_grad_norm, "DDPG actor");
   adam_step(t.actor_adam, t.actor_optimizer, t.actor.network.parameters, ws.actor_gradient);
@@ -409,7 +400,7 @@ template <class Env, class S> void ddpg_collect_step(DdpgTrainer<Env, S>& t) {
   const EnvironmentSpec& s = t.env.spec;
   const Index n = environment_count(t.env);
   const bool warmup = t.steps < p.warmup_steps;
-  const bool need_mean = !warmup || p.use_h_term;
+  const bool need_mean = !warmup || p.h_term.enabled;
   ws.previous_observations = t.env.observations;
   if (need_mean) {
     ws.act_observations = t.env.observations.template cast<S>();
@@ -438,7 +429,7 @@ template <class Env, class S> void ddpg_collect_step(DdpgTrainer<Env, S>& t) {
     const InVector<double> next = ended ? t.env.final_observations.col(e) : t.env.observations.col(e);
     add_transition(t.replay, ws.previous_observations.col(e), ws.step_actions.col(e), t.env.rewards[e], next,
                    t.env.terminated[k]);
-    if (p.use_h_term) {
+    if (p.h_term.enabled) {
       const double log_prob = detail::fixed_std_log_prob(ws.step_actions.col(e), mean.col(e), p.h_term.delta);
       record_step(t.segments, e, ws.previous_observations.col(e), ws.step_actions.col(e), t.env.rewards[e], ended,
                   log_prob);
@@ -474,7 +465,7 @@ template <class Env, class S> void save_state(CheckpointWriter& out, const DdpgT
   save_adam(out, "actor_adam", t.actor_adam);
   save_adam(out, "critic_adam", t.critic_adam);
   save_replay(out, t.replay, "replay.");
-  if (t.parameters.use_h_term) save_segment_buffer(out, "d2", t.segments);
+  if (t.parameters.h_term.enabled) save_segment_buffer(out, "d2", t.segments);
   save_vector_environment(out, "env", t.env);
   save_rng(out, "rng.exploration", t.exploration_rng);
   save_rng(out, "rng.replay", t.replay_rng);
@@ -494,7 +485,7 @@ template <class Env, class S> void load_state(CheckpointReader& in, DdpgTrainer<
   load_adam(in, "actor_adam", t.actor_adam);
   load_adam(in, "critic_adam", t.critic_adam);
   load_replay(in, t.replay, "replay.");
-  if (t.parameters.use_h_term) load_segment_buffer(in, "d2", t.segments);
+  if (t.parameters.h_term.enabled) load_segment_buffer(in, "d2", t.segments);
   load_vector_environment(in, "env", t.env);
   load_rng(in, "rng.exploration", t.exploration_rng);
   load_rng(in, "rng.replay", t.replay_rng);

@@ -73,10 +73,9 @@ struct PpoParameters {
   bool scale_rewards = true;
   double reward_clip = 10;                    // > 0
   double initial_log_std = 0.0;               // log sigma at the start (finite)
-  // PPO+H (Sec. 3.2)
-  bool use_h_term = false;
-  HTermParameters h_term{};                   // lambda = 2^-3, N' = 32 segments per step, ...
-  SegmentBufferParameters segments{};         // K = 16, 1000 segments, most recent, ...
+  // PPO+H (Sec. 3.2): off; when enabled, HTermParameters::recommended_for_ppo()'s setting
+  // (HTermParameters::paper_literal() for the paper's), discounted with `gamma`
+  HTermParameters h_term{};
 
   Index rollout_size() const { return environments * steps_per_environment; }
 
@@ -107,8 +106,7 @@ struct PpoParameters {
     detail::require(std::isfinite(observation_clip) && observation_clip > 0, where, "observation_clip must be finite and > 0");
     detail::require(std::isfinite(reward_clip) && reward_clip > 0, where, "reward_clip must be finite and > 0");
     detail::require(std::isfinite(initial_log_std), where, "initial_log_std must be finite");
-    detail::validate_nested(h_term, where, "h_term");  // config keys h_* (visit_h_term_fields)
-    detail::validate_nested(segments, where, "segments");  // config keys segment_*
+    detail::validate_nested(h_term, where, "h_term");  // config keys use_h_term, h_*, segment_*
   }
 };
 
@@ -137,8 +135,7 @@ template <class V> void visit_fields(PpoParameters& p, V&& visit) {
   visit("scale_rewards", p.scale_rewards);
   visit("reward_clip", p.reward_clip);
   visit("initial_log_std", p.initial_log_std);
-  visit("use_h_term", p.use_h_term);
-  visit_h_term_fields(p.h_term, p.segments, visit);
+  visit_h_term_fields(p.h_term, visit);
 }
 
 // Everything one seed's PPO run holds; make it with make_ppo_trainer. Plain data: it owns copies of
@@ -154,7 +151,7 @@ template <class Env, class S = float> struct PpoTrainer {
   AdamHyperparameters adam;
   RunningMeanStd observation_stats;
   RewardScaler reward_scaler;
-  SegmentBuffer segments;  // D2 (used when parameters.use_h_term)
+  SegmentBuffer segments;  // D2 (used when parameters.h_term.enabled)
   Rng action_rng, shuffle_rng, segment_rng;
   std::int64_t iteration = 0;
 
@@ -209,9 +206,9 @@ PpoTrainer<Env, S> make_ppo_trainer(const Env& environment, const PpoParameters&
   t.adam.epsilon = parameters.adam_epsilon;
   t.observation_stats = make_running_mean_std(obs);
   t.reward_scaler = make_reward_scaler(n, parameters.gamma);
-  SegmentBufferParameters segment_parameters = parameters.segments;
-  if (!parameters.use_h_term) segment_parameters.capacity = 1;  // unused: keep it small
-  t.segments = make_segment_buffer(segment_parameters, obs, act, n);
+  SegmentBufferParameters segment_parameters = parameters.h_term.buffer;
+  if (!parameters.h_term.enabled) segment_parameters.capacity = 1;  // unused: keep it small
+  t.segments = make_segment_buffer(segment_parameters, parameters.gamma, obs, act, n);
   t.action_rng = Rng(mix_seed(seed, 3));
   t.shuffle_rng = Rng(mix_seed(seed, 4));
   t.segment_rng = Rng(mix_seed(seed, 5));
@@ -288,14 +285,14 @@ template <class Env, class S> void collect_rollout(PpoTrainer<Env, S>& t) {
     const Eigen::Ref<const Matrix<S>> value = forward(t.critic, t.critic_ws, t.step_observations);
     t.rollout_values.segment(ts * n, n) = value.row(0).transpose();
     t.values.row(ts) = value.row(0).template cast<double>();
-    if (p.use_h_term) t.acted_observations = t.env.observations;  // raw, for D2
+    if (p.h_term.enabled) t.acted_observations = t.env.observations;  // raw, for D2
     t.env_actions = t.step_actions.template cast<double>();
     step(t.env, t.env_actions);
     for (Index c = 0; c < n; ++c) {
       const std::size_t k = static_cast<std::size_t>(c);
       t.terminated(ts, c) = t.env.terminated[k];
       t.truncated(ts, c) = t.env.truncated[k];
-      if (p.use_h_term)
+      if (p.h_term.enabled)
         record_step(t.segments, c, InVector<double>(t.acted_observations.col(c)), InVector<double>(t.env_actions.col(c)),
                     t.env.rewards[c], t.env.terminated[k] || t.env.truncated[k], static_cast<double>(t.step_log_probs[c]));
     }
@@ -408,15 +405,15 @@ template <class Env, class S> void minibatch_step(PpoTrainer<Env, S>& t, double 
   const PpoParameters& p = t.parameters;
   prepare_minibatch(t);
   actor_loss = actor_loss_and_gradient(t);
-  if (p.use_h_term && t.segments.size >= 1) {
-    sample_segments(t.segments, p.h_term.segments, t.segment_rng, t.segment_batch);
+  if (p.h_term.enabled && t.segments.size >= 1) {
+    sample_segments(t.segments, p.h_term.segments_per_update, t.segment_rng, t.segment_batch);
     if (p.normalize_observations) {
       t.segment_observations.resize(t.segment_batch.observations.rows(), t.segment_batch.observations.cols());
       normalize(t.observation_stats, t.segment_batch.observations, t.segment_observations, p.observation_clip);
       t.segment_batch.observations.swap(t.segment_observations);
     }
-    accumulate_h_term_gradient(t.policy, t.h_ws, t.segment_batch, p.h_term, t.policy_gradient);
-    h_energy = segment_energy(t.segment_batch, p.h_term.gamma);
+    accumulate_h_term_gradient(t.policy, t.h_ws, t.segment_batch, p.h_term, p.gamma, t.policy_gradient);
+    h_energy = segment_energy(t.segment_batch, p.gamma);
   }
   {  // one norm over the mean network and log sigma; checked even when not clipping
     const double norm = std::sqrt(static_cast<double>(t.policy_gradient.mean_network.squaredNorm() +

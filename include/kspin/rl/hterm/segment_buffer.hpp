@@ -46,7 +46,6 @@ struct SegmentBufferParameters {
   SegmentSelection selection = SegmentSelection::most_recent;
   bool cross_episode_ends = false;
   RewardNormalization reward_normalization = RewardNormalization::none;
-  double gamma = 0.99;        // discount of the segment return used by highest_return, in (0, 1]
 
   Index effective_stride() const { return stride == 0 ? segment_length : stride; }
 
@@ -55,7 +54,6 @@ struct SegmentBufferParameters {
     detail::require(segment_length >= 1, where, "segment_length must be >= 1, got ", segment_length);
     detail::require(capacity >= 1, where, "capacity must be >= 1, got ", capacity);
     detail::require(stride >= 0 && stride <= segment_length, where, "stride must lie in [0, segment_length], got ", stride);
-    detail::require(std::isfinite(gamma) && gamma > 0 && gamma <= 1, where, "gamma must lie in (0, 1]");
   }
 };
 
@@ -70,6 +68,7 @@ struct SegmentStaging {
 
 struct SegmentBuffer {
   SegmentBufferParameters parameters;
+  double gamma = 0.99;           // the agent's discount: of the segment returns (highest_return)
   Index observation_size = 0;
   Index action_size = 0;
   Matrix<double> observations;   // observation_size x (K capacity); segment i: columns [i K, i K + K)
@@ -93,15 +92,18 @@ struct SegmentBatch {
   Matrix<double> log_probs;     // K x N': log mu(a | s) recorded with each step
 };
 
-inline SegmentBuffer make_segment_buffer(const SegmentBufferParameters& parameters, Index observation_size,
-                                         Index action_size, Index streams) {
+// `gamma` is the agent's discount (the one of Eq. 5's weights too), in (0, 1].
+inline SegmentBuffer make_segment_buffer(const SegmentBufferParameters& parameters, double gamma,
+                                         Index observation_size, Index action_size, Index streams) {
   parameters.validate();
   constexpr const char* where = "make_segment_buffer";
+  detail::require(std::isfinite(gamma) && gamma > 0 && gamma <= 1, where, "gamma must lie in (0, 1]");
   detail::require(observation_size >= 1 && action_size >= 1, where, "observation_size and action_size must be >= 1");
   detail::require(streams >= 1, where, "streams must be >= 1, got ", streams);
   const Index k = parameters.segment_length;
   SegmentBuffer buffer;
   buffer.parameters = parameters;
+  buffer.gamma = gamma;
   buffer.observation_size = observation_size;
   buffer.action_size = action_size;
   buffer.observations = Matrix<double>::Zero(observation_size, k * parameters.capacity);
@@ -125,7 +127,7 @@ inline void store_segment(SegmentBuffer& buffer, const SegmentStaging& staging) 
   const SegmentBufferParameters& p = buffer.parameters;
   const Index k = p.segment_length;
   double segment_return = 0, discount = 1;
-  for (Index j = 0; j < k; ++j, discount *= p.gamma) segment_return += discount * staging.rewards[j];
+  for (Index j = 0; j < k; ++j, discount *= buffer.gamma) segment_return += discount * staging.rewards[j];
   Index slot = -1;
   if (p.selection == SegmentSelection::most_recent) {
     slot = buffer.next;
