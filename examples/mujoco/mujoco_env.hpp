@@ -627,7 +627,7 @@ inline void reset(const MujocoParameters& p, MujocoState& s, rl::OutVector<doubl
                                                             : noise * rl::standard_normal(s.rng);
   mj_forward(m, d);
   s.last_terms = {};
-  rl::detail::start_episode(s.clock);
+  rl::start_episode(s.clock);
   detail::observe(p, d, observation);
 }
 
@@ -669,7 +669,7 @@ inline rl::StepResult step(const MujocoParameters& p, MujocoState& s, const rl::
     s.last_terms = {};
     result.terminated = true;
     detail::observe(p, d, observation);
-    rl::detail::end_step(s.clock, p.max_episode_steps, result);
+    rl::end_step(s.clock, p.max_episode_steps, result);
     return result;
   }
   mj_rnePostConstraint(m, d);
@@ -694,7 +694,7 @@ inline rl::StepResult step(const MujocoParameters& p, MujocoState& s, const rl::
   result.reward = terms.forward_reward + terms.healthy_reward - terms.control_cost - terms.contact_cost;
   result.terminated = p.terminate_when_unhealthy && !is_healthy;
   detail::observe(p, d, observation);
-  rl::detail::end_step(s.clock, p.max_episode_steps, result);
+  rl::end_step(s.clock, p.max_episode_steps, result);
   return result;
 }
 

@@ -32,16 +32,16 @@ inline kspin::rl::EnvironmentSpec spec(const Parameters& p) {
 }
 inline void reset(const Parameters&, State& s, kspin::rl::OutVector<double> observation) {
   s.x = kspin::rl::uniform(s.rng, -1.0, 1.0);
-  kspin::rl::detail::start_episode(s.clock);
+  kspin::rl::start_episode(s.clock);
   observation[0] = s.x;
 }
 inline kspin::rl::StepResult step(const Parameters& p, State& s, const kspin::rl::InVector<double>& action,
                                   kspin::rl::OutVector<double> observation) {
-  kspin::rl::detail::begin_step(s.clock, action, 1, 1, observation.size(), "step (ReachTarget)");
+  kspin::rl::require_step_input(s.clock, action, 1, 1, observation.size(), "step (ReachTarget)");
   s.x = std::clamp(s.x + p.gain * std::clamp(action[0], -1.0, 1.0), -2.0, 2.0);
   kspin::rl::StepResult result;
   result.reward = -s.x * s.x;
-  kspin::rl::detail::end_step(s.clock, p.episode_steps, result);
+  kspin::rl::end_step(s.clock, p.episode_steps, result);
   observation[0] = s.x;
   return result;
 }

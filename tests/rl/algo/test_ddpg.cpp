@@ -37,16 +37,16 @@ inline kspin::rl::EnvironmentSpec spec(const TrackParameters& p) {
 }
 inline void reset(const TrackParameters&, TrackState& s, kspin::rl::OutVector<double> observation) {
   s.x = kspin::rl::uniform(s.rng, -1.0, 1.0);
-  kspin::rl::detail::start_episode(s.clock);
+  kspin::rl::start_episode(s.clock);
   observation[0] = s.x;
 }
 inline kspin::rl::StepResult step(const TrackParameters& p, TrackState& s, const kspin::rl::InVector<double>& action,
                                   kspin::rl::OutVector<double> observation) {
-  kspin::rl::detail::begin_step(s.clock, action, 1, 1, observation.size(), "step (Track)");
+  kspin::rl::require_step_input(s.clock, action, 1, 1, observation.size(), "step (Track)");
   kspin::rl::StepResult result;
   result.reward = -(action[0] - s.x) * (action[0] - s.x);
   s.x = kspin::rl::uniform(s.rng, -1.0, 1.0);
-  kspin::rl::detail::end_step(s.clock, p.max_episode_steps, result);
+  kspin::rl::end_step(s.clock, p.max_episode_steps, result);
   observation[0] = s.x;
   return result;
 }

@@ -5,6 +5,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <limits>
+
 using namespace kspin;
 using namespace kspin::rl;
 
@@ -30,15 +32,18 @@ inline kspin::rl::EnvironmentSpec spec(const WalkParameters&) {
 }
 inline void reset(const WalkParameters&, WalkState& s, kspin::rl::OutVector<double> observation) {
   s.position = 0;
-  s.clock = {0, true};
+  kspin::rl::start_episode(s.clock);
   observation[0] = 0;
 }
-inline kspin::rl::StepResult step(const WalkParameters&, WalkState& s, const kspin::rl::InVector<double>&,
+inline kspin::rl::StepResult step(const WalkParameters&, WalkState& s, const kspin::rl::InVector<double>& action,
                                   kspin::rl::OutVector<double> observation) {
+  kspin::rl::require_step_input(s.clock, action, 1, 1, observation.size(), "step (Walk)");
   s.position += kspin::rl::uniform01(s.rng) < 0.5 ? -1 : 1;
   observation[0] = s.position;
-  ++s.clock.elapsed_steps;
-  kspin::rl::StepResult result{-1.0, std::abs(s.position) == 3, s.clock.elapsed_steps >= 50};
+  kspin::rl::StepResult result;
+  result.reward = -1.0;
+  result.terminated = std::abs(s.position) == 3;
+  kspin::rl::end_step(s.clock, 50, result);
   return result;
 }
 }  // namespace user_walk
@@ -57,6 +62,54 @@ TEST_CASE("an environment from another namespace gets the seeded reset and vecto
   };
   CHECK(run(5) == run(5));
   CHECK(run(5) > 0);
+}
+
+TEST_CASE("the episode clock counts steps, truncates at the limit and refuses a step after the end", "[rl][env]") {
+  EpisodeClock clock;
+  const Vector<double> action = Vector<double>::Zero(2);
+  Vector<double> observation(3);
+  CHECK_THROWS_WITH(require_step_input(clock, action, 2, 3, observation.size(), "step (Test)"),
+                    Catch::Contains("step (Test)") && Catch::Contains("call reset first"));
+  start_episode(clock);
+  CHECK(clock.active);
+  CHECK(clock.elapsed_steps == 0);
+  CHECK_NOTHROW(require_step_input(clock, action, 2, 3, observation.size(), "step (Test)"));
+  CHECK_THROWS_WITH(require_step_input(clock, action, 3, 3, observation.size(), "step (Test)"),
+                    Catch::Contains("action must have 3 entries, got 2"));
+  CHECK_THROWS_WITH(require_step_input(clock, action, 2, 4, observation.size(), "step (Test)"),
+                    Catch::Contains("observation must have 4 entries, got 3"));
+  Vector<double> not_finite = action;
+  not_finite[1] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_AS(require_step_input(clock, not_finite, 2, 3, observation.size(), "step (Test)"), std::invalid_argument);
+
+  // a limit of 3 steps: steps 1 and 2 run on, step 3 is truncated and stops the clock
+  for (Index t = 1; t <= 3; ++t) {
+    StepResult result;
+    end_step(clock, 3, result);
+    CHECK(clock.elapsed_steps == t);
+    CHECK(result.truncated == (t == 3));
+    CHECK(clock.active == (t < 3));
+  }
+  CHECK_THROWS_WITH(require_step_input(clock, action, 2, 3, observation.size(), "step (Test)"),
+                    Catch::Contains("call reset first"));
+
+  // a terminating step stops the clock before the limit, without truncation
+  start_episode(clock);
+  StepResult terminal;
+  terminal.terminated = true;
+  end_step(clock, 3, terminal);
+  CHECK(!terminal.truncated);
+  CHECK(!clock.active);
+  CHECK(clock.elapsed_steps == 1);
+}
+
+TEST_CASE("a discrete action is an integer index in range", "[rl][env]") {
+  CHECK(discrete_action(Vector<double>::Constant(1, 0.0), 3, "step (Test)") == 0);
+  CHECK(discrete_action(Vector<double>::Constant(1, 2.0), 3, "step (Test)") == 2);
+  CHECK_THROWS_WITH(discrete_action(Vector<double>::Constant(1, 3.0), 3, "step (Test)"),
+                    Catch::Contains("action[0] must be an integer in [0, 3)"));
+  CHECK_THROWS_AS(discrete_action(Vector<double>::Constant(1, -1.0), 3, "step (Test)"), std::invalid_argument);
+  CHECK_THROWS_AS(discrete_action(Vector<double>::Constant(1, 0.5), 3, "step (Test)"), std::invalid_argument);
 }
 
 TEST_CASE("a vector environment steps copies seeded like single ones", "[rl][env][vector]") {

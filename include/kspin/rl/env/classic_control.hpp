@@ -93,16 +93,16 @@ inline void observe(const PendulumParameters& p, const PendulumState& s, OutVect
 }
 
 inline void reset(const PendulumParameters& p, PendulumState& s, OutVector<double> observation) {
-  detail::require_observation_size(observation.size(), 3, "reset (Pendulum)");
+  require_observation_size(observation.size(), 3, "reset (Pendulum)");
   s.theta = uniform(s.rng, -p.initial_angle_bound, p.initial_angle_bound);
   s.theta_dot = uniform(s.rng, -p.initial_speed_bound, p.initial_speed_bound);
-  detail::start_episode(s.clock);
+  start_episode(s.clock);
   observe(p, s, observation);
 }
 
 inline StepResult step(const PendulumParameters& p, PendulumState& s, const InVector<double>& action,
                        OutVector<double> observation) {
-  detail::begin_step(s.clock, action, 1, 3, observation.size(), "step (Pendulum)");
+  require_step_input(s.clock, action, 1, 3, observation.size(), "step (Pendulum)");
   const double u = std::clamp(action[0], -p.max_torque, p.max_torque);
   const double normalized = angle_normalize(s.theta);
   const double costs = normalized * normalized + 0.1 * s.theta_dot * s.theta_dot + 0.001 * (u * u);
@@ -113,7 +113,7 @@ inline StepResult step(const PendulumParameters& p, PendulumState& s, const InVe
   s.theta_dot = new_theta_dot;
   StepResult result;
   result.reward = -costs;
-  detail::end_step(s.clock, p.max_episode_steps, result);
+  end_step(s.clock, p.max_episode_steps, result);
   observe(p, s, observation);
   return result;
 }
@@ -167,16 +167,16 @@ inline void observe(const MountainCarContinuousParameters&, const MountainCarSta
 }
 
 inline void reset(const MountainCarContinuousParameters& p, MountainCarState& s, OutVector<double> observation) {
-  detail::require_observation_size(observation.size(), 2, "reset (MountainCarContinuous)");
+  require_observation_size(observation.size(), 2, "reset (MountainCarContinuous)");
   s.position = uniform(s.rng, p.initial_position_low, p.initial_position_high);  // kept in double until the first step
   s.velocity = 0;
-  detail::start_episode(s.clock);
+  start_episode(s.clock);
   observe(p, s, observation);
 }
 
 inline StepResult step(const MountainCarContinuousParameters& p, MountainCarState& s, const InVector<double>& action,
                        OutVector<double> observation) {
-  detail::begin_step(s.clock, action, 1, 2, observation.size(), "step (MountainCarContinuous)");
+  require_step_input(s.clock, action, 1, 2, observation.size(), "step (MountainCarContinuous)");
   const double force = std::min(std::max(action[0], p.min_action), p.max_action);
   double position = s.position;
   double velocity = s.velocity + (force * p.power - 0.0025 * std::cos(3.0 * position));  // `velocity += ...`
@@ -191,7 +191,7 @@ inline StepResult step(const MountainCarContinuousParameters& p, MountainCarStat
   result.reward = (result.terminated ? p.goal_reward : 0.0) - p.action_cost * (action[0] * action[0]);
   s.position = detail::round_to_float(position, p.float32_state);
   s.velocity = detail::round_to_float(velocity, p.float32_state);
-  detail::end_step(s.clock, p.max_episode_steps, result);
+  end_step(s.clock, p.max_episode_steps, result);
   observe(p, s, observation);
   return result;
 }

@@ -60,11 +60,56 @@ inline EnvironmentSpec discrete_action_spec(std::string name, Index observation_
           Vector<double>::Constant(1, static_cast<double>(count - 1)), count, max_episode_steps};
 }
 
-// Episode bookkeeping shared by the environments' states.
+// ---------------------------------------------------------------- the episode clock
+// Episode bookkeeping for an environment's State: how many steps the current episode has taken
+// and whether it is still running. An environment written against this header calls
+//     start_episode(state.clock);                     // at the end of reset
+//     require_step_input(state.clock, action, ...);   // first thing in step
+//     end_step(state.clock, max_episode_steps, result);  // last thing in step
+// which gives every environment the same checks and Gymnasium's TimeLimit truncation.
 struct EpisodeClock {
   Index elapsed_steps = 0;
   bool active = false;  // reset() called and the episode not ended yet
 };
+
+// A new episode: no steps taken, stepping allowed.
+inline void start_episode(EpisodeClock& clock) {
+  clock.elapsed_steps = 0;
+  clock.active = true;
+}
+
+// Ends a step: counts it and applies the time limit (Gymnasium's TimeLimit wrapper): truncated
+// once elapsed_steps reaches max_episode_steps; a terminated or truncated step stops the clock.
+inline void end_step(EpisodeClock& clock, Index max_episode_steps, StepResult& result) {
+  ++clock.elapsed_steps;
+  result.truncated = clock.elapsed_steps >= max_episode_steps;
+  if (result.terminated || result.truncated) clock.active = false;
+}
+
+// Raises std::invalid_argument naming `where` unless the observation buffer has `expected` entries.
+inline void require_observation_size(Index size, Index expected, const char* where) {
+  detail::require(size == expected, where, "observation must have ", expected, " entries, got ", size);
+}
+
+// The checks at the start of every step (std::invalid_argument naming `where`): an active episode,
+// an action of action_size finite entries and an observation buffer of observation_size entries.
+inline void require_step_input(const EpisodeClock& clock, const InVector<double>& action, Index action_size,
+                               Index observation_size, Index observation_given, const char* where) {
+  detail::require(clock.active, where, "the episode has ended or was never started; call reset first");
+  detail::require(action.size() == action_size, where, "action must have ", action_size, " entries, got ",
+                  action.size());
+  detail::require_finite(action, where, "action");
+  require_observation_size(observation_given, observation_size, where);
+}
+
+// A discrete action (discrete_action_spec): action[0] must be an integer in [0, count), returned
+// as an index; anything else raises std::invalid_argument naming `where`.
+inline Index discrete_action(const InVector<double>& action, Index count, const char* where) {
+  const double value = action[0];
+  detail::require(value == std::floor(value) && value >= 0 && value < static_cast<double>(count), where,
+                  "action[0] must be an integer in [0, ", count, "), got ", value);
+  return static_cast<Index>(value);
+}
 
 // ---------------------------------------------------------------- the concept
 template <class P>
@@ -114,39 +159,6 @@ template <class P> constexpr bool check_environment() {
 }
 
 namespace detail {
-
-inline void require_observation_size(Index size, Index expected, const char* where) {
-  require(size == expected, where, "observation must have ", expected, " entries, got ", size);
-}
-
-// The checks at the start of every step: an active episode and a well-formed action.
-inline void begin_step(const EpisodeClock& clock, const InVector<double>& action, Index action_size,
-                       Index observation_size, Index observation_given, const char* where) {
-  require(clock.active, where, "the episode has ended or was never started; call reset first");
-  require(action.size() == action_size, where, "action must have ", action_size, " entries, got ", action.size());
-  require_finite(action, where, "action");
-  require_observation_size(observation_given, observation_size, where);
-}
-
-// Ends a step: counts it and applies the time limit (Gymnasium's TimeLimit wrapper).
-inline void end_step(EpisodeClock& clock, Index max_episode_steps, StepResult& result) {
-  ++clock.elapsed_steps;
-  result.truncated = clock.elapsed_steps >= max_episode_steps;
-  if (result.terminated || result.truncated) clock.active = false;
-}
-
-inline void start_episode(EpisodeClock& clock) {
-  clock.elapsed_steps = 0;
-  clock.active = true;
-}
-
-// A discrete action: action[0] must be an integer in [0, count).
-inline Index discrete_action(const InVector<double>& action, Index count, const char* where) {
-  const double value = action[0];
-  require(value == std::floor(value) && value >= 0 && value < static_cast<double>(count), where,
-          "action[0] must be an integer in [0, ", count, "), got ", value);
-  return static_cast<Index>(value);
-}
 
 inline void require_positive_steps(Index steps, const char* where) {
   require(steps >= 1, where, "max_episode_steps must be >= 1, got ", steps);

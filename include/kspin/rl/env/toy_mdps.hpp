@@ -46,21 +46,21 @@ inline EnvironmentSpec spec(const ShortestPathParameters& p) {
 }
 
 inline void reset(const ShortestPathParameters&, ShortestPathState& s, OutVector<double> observation) {
-  detail::require_observation_size(observation.size(), 1, "reset (ShortestPath)");
-  detail::start_episode(s.clock);
+  require_observation_size(observation.size(), 1, "reset (ShortestPath)");
+  start_episode(s.clock);
   observation[0] = 1.0;
 }
 
 inline StepResult step(const ShortestPathParameters& p, ShortestPathState& s, const InVector<double>& action,
                        OutVector<double> observation) {
   constexpr const char* where = "step (ShortestPath)";
-  detail::begin_step(s.clock, action, 1, 1, observation.size(), where);
-  const Index chosen = detail::discrete_action(action, 2, where);
+  require_step_input(s.clock, action, 1, 1, observation.size(), where);
+  const Index chosen = discrete_action(action, 2, where);
   StepResult result;
   result.terminated = chosen == ShortestPathParameters::go;
   result.reward = result.terminated ? p.b : p.c;
   observation[0] = result.terminated ? 0.0 : 1.0;
-  detail::end_step(s.clock, p.max_episode_steps, result);
+  end_step(s.clock, p.max_episode_steps, result);
   return result;
 }
 
@@ -93,20 +93,20 @@ inline EnvironmentSpec spec(const BlackmailerParameters& p) {
 }
 
 inline void reset(const BlackmailerParameters&, BlackmailerState& s, OutVector<double> observation) {
-  detail::require_observation_size(observation.size(), 1, "reset (Blackmailer)");
-  detail::start_episode(s.clock);
+  require_observation_size(observation.size(), 1, "reset (Blackmailer)");
+  start_episode(s.clock);
   observation[0] = 1.0;
 }
 
 inline StepResult step(const BlackmailerParameters& p, BlackmailerState& s, const InVector<double>& action,
                        OutVector<double> observation) {
-  detail::begin_step(s.clock, action, 1, 1, observation.size(), "step (Blackmailer)");
+  require_step_input(s.clock, action, 1, 1, observation.size(), "step (Blackmailer)");
   const double demand = std::clamp(action[0], p.min_demand, 1.0);
   StepResult result;
   result.reward = demand;
   result.terminated = uniform01(s.rng) < demand;  // refuses with probability a
   observation[0] = result.terminated ? 0.0 : 1.0;
-  detail::end_step(s.clock, p.max_episode_steps, result);
+  end_step(s.clock, p.max_episode_steps, result);
   return result;
 }
 
@@ -161,12 +161,12 @@ inline EnvironmentSpec spec(const OptimalStoppingParameters& p) {
 }
 
 inline void reset(const OptimalStoppingParameters& p, OptimalStoppingState& s, OutVector<double> observation) {
-  detail::require_observation_size(observation.size(), 2, "reset (OptimalStopping)");
+  require_observation_size(observation.size(), 2, "reset (OptimalStopping)");
   const double radius = uniform(s.rng, p.initial_radius_low, p.initial_radius_high);
   const double angle = uniform(s.rng, 0.0, 2.0 * std::numbers::pi);
   s.x = radius * std::cos(angle);
   s.y = radius * std::sin(angle);
-  detail::start_episode(s.clock);
+  start_episode(s.clock);
   observation[0] = s.x;
   observation[1] = s.y;
 }
@@ -174,8 +174,8 @@ inline void reset(const OptimalStoppingParameters& p, OptimalStoppingState& s, O
 inline StepResult step(const OptimalStoppingParameters& p, OptimalStoppingState& s, const InVector<double>& action,
                        OutVector<double> observation) {
   constexpr const char* where = "step (OptimalStopping)";
-  detail::begin_step(s.clock, action, 1, 2, observation.size(), where);
-  const Index chosen = detail::discrete_action(action, 2, where);
+  require_step_input(s.clock, action, 1, 2, observation.size(), where);
+  const Index chosen = discrete_action(action, 2, where);
   StepResult result;
   if (chosen == OptimalStoppingParameters::stop_action) {
     result.reward = -p.c;
@@ -189,7 +189,7 @@ inline StepResult step(const OptimalStoppingParameters& p, OptimalStoppingState&
   }
   observation[0] = s.x;
   observation[1] = s.y;
-  detail::end_step(s.clock, p.max_episode_steps, result);
+  end_step(s.clock, p.max_episode_steps, result);
   return result;
 }
 
