@@ -22,15 +22,14 @@ add_executable(kspin-rl rl/kspin_rl.cpp)
 target_link_libraries(kspin-rl PRIVATE kspin::kspin kspin_warnings)
 
 # The MuJoCo adapter example (examples/mujoco/): the six Gymnasium v4 locomotion tasks and your
-# own MJCF models through MuJoCo 2.2's C API; shares kspin-rl's train command (rl/train_command.hpp).
+# own MJCF models through MuJoCo 2.2's C API; its train command is kspin-rl's (kspin/rl/algo/train_program.hpp).
 if(KSPIN_WITH_MUJOCO)
   add_executable(kspin-mujoco mujoco/kspin_mujoco.cpp)
-  target_include_directories(kspin-mujoco PRIVATE rl)
   target_link_libraries(kspin-mujoco PRIVATE kspin_mujoco_adapter kspin_warnings)
   list(APPEND kspin_programs kspin-mujoco)
 endif()
 
-# Seed sweeps over MPI ranks (rl/train_command.hpp) when MPI is there.
+# Seed sweeps over MPI ranks (kspin/rl/algo/train_program.hpp) when MPI is there.
 foreach(program kspin-rl kspin-mujoco)
   if(TARGET ${program})
     if(KSPIN_WITH_MPI)

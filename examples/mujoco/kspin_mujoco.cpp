@@ -25,9 +25,9 @@
 // action); 1 a failure while running (a file that cannot be written, a MuJoCo error).
 #include "gait.hpp"
 #include "mujoco_env.hpp"
-#include "train_command.hpp"
 
 #include <kspin/core/cli.hpp>
+#include <kspin/rl/algo/train_program.hpp>
 #include <kspin/rl/rl.hpp>
 
 #include <algorithm>
@@ -68,7 +68,7 @@ const std::string usage = std::string(
     "                  scripts/plot_filmstrip.sh\n"
     "  --gait          (evaluate) each episode's gait mode (examples/mujoco/gait.hpp), a label per seed\n"
     "                  (its episodes' majority), the counts, and DIR/gait.json\n") +
-    kspin::examples::train_options_usage;
+    kspin::rl::program::train_options_usage;
 
 // --task or --model/--body: which environment.
 struct TaskChoice {
@@ -113,7 +113,7 @@ mj::MujocoParameters make_environment(const TaskChoice& choice) {
 // ---------------------------------------------------------------- train
 struct TrainOptions {
   TaskChoice choice;
-  kspin::examples::TrainOptions common;
+  kspin::rl::program::TrainOptions common;
 };
 
 TrainOptions parse_train(int argc, char** argv) {
@@ -121,11 +121,11 @@ TrainOptions parse_train(int argc, char** argv) {
   kspin::cli::ArgumentCursor arguments(argc, argv, 2);
   while (!arguments.done()) {
     const std::string flag = arguments.next();
-    if (o.choice.parse(flag, arguments) || kspin::examples::parse_train_option(flag, arguments, o.common)) continue;
+    if (o.choice.parse(flag, arguments) || kspin::rl::program::parse_train_option(flag, arguments, o.common)) continue;
     bad_argument("unknown option: " + flag);
   }
   o.choice.check();
-  kspin::examples::require_train_options(o.common);
+  kspin::rl::program::require_train_options(o.common);
   return o;
 }
 
@@ -143,7 +143,7 @@ int run_train(const TrainOptions& o) {
   rl::apply_config(env, file, [](std::string_view key) { return !mj::is_environment_key(key); });
   const fs::path warnings = o.common.out.empty() ? fs::path() : fs::path(o.common.out) / "mujoco-warnings.log";
   env.log->file = warnings;
-  kspin::examples::TrainContext context;
+  kspin::rl::program::TrainContext context;
   context.program = "kspin-mujoco";
   const std::string task = o.choice.task.empty() ? "custom" : o.choice.task;
   context.json_fields = "\"env\": " + kspin::cli::json_string(env.name) + ", \"task\": " + kspin::cli::json_string(task);
@@ -153,7 +153,7 @@ int run_train(const TrainOptions& o) {
     const std::int64_t failures = warnings.empty() ? env.log->total() : count_lines(warnings);
     return ", \"simulation_failures\": " + std::to_string(failures);
   };
-  return kspin::examples::train_on(o.common, context, env, file);
+  return kspin::rl::program::train_on(o.common, context, env, file);
 }
 
 // ---------------------------------------------------------------- evaluate
@@ -392,7 +392,7 @@ int run_evaluate(const EvaluateOptions& o) {
   const rl::SampleSummary s = rl::summarize(means, 12345);
   std::printf("%s on %s: mean return over %zu seeds %.2f, std %.2f\n", algo.c_str(), env.name.c_str(), seeds.size(), s.mean,
               s.std);
-  json << "], \"mean\": " << kspin::examples::json_number(s.mean) << ", \"std\": " << kspin::examples::json_number(s.std);
+  json << "], \"mean\": " << kspin::rl::program::json_number(s.mean) << ", \"std\": " << kspin::rl::program::json_number(s.std);
   if (o.gait) {
     const std::string wanted = mj::wanted_gait(env.task);
     std::printf("gaits over %zu seeds:", seeds.size());
@@ -498,6 +498,6 @@ int main(int argc, char** argv) {
     else bad_argument("unknown command '" + command + "' (commands: train, evaluate, info)");
     return 0;
   });
-  if (parsed != 0) return kspin::examples::finish_rank(parsed);
-  return kspin::examples::finish_rank(kspin::cli::run_program("kspin-mujoco", "", job));
+  if (parsed != 0) return kspin::rl::program::finish_rank(parsed);
+  return kspin::rl::program::finish_rank(kspin::cli::run_program("kspin-mujoco", "", job));
 }

@@ -14,14 +14,13 @@
 //       stderr and a summary over seeds (mean, std, IQM, 95% bootstrap CI of the final returns).
 //       --config reads `key = value` hyperparameters (bench/configs/); --out writes per-seed CSVs,
 //       checkpoints, curve.csv and summary.json, and a rerun with the same --out resumes.
-//       Under `mpirun -n R` (built with MPI) the ranks split the seeds (examples/rl/train_command.hpp).
+//       Under `mpirun -n R` (built with MPI) the ranks split the seeds (kspin/rl/algo/train_program.hpp).
 // Exit codes (kspin/core/cli.hpp): 0 success; 2 bad input (an unknown or malformed option, a
 // malformed config file, an unknown key, a checkpoint or output directory of another
 // configuration); 1 a failure while running (a config file that does not exist or cannot be read,
 // an output directory or log that cannot be created or written).
-#include "train_command.hpp"
-
 #include <kspin/core/cli.hpp>
+#include <kspin/rl/algo/train_program.hpp>
 #include <kspin/rl/rl.hpp>
 
 #include <algorithm>
@@ -50,7 +49,7 @@ const std::string usage = std::string(
     "                      [--threads T] [--config FILE] [--out DIR] [--first-seed K] [--checkpoint-every S]\n"
     "                      [--json]\n"
     "  --env E         pendulum or mountaincar\n") +
-    kspin::examples::train_options_usage;
+    kspin::rl::program::train_options_usage;
 
 struct ToyOptions {
   std::string problem;
@@ -122,7 +121,7 @@ int run_toy(const ToyOptions& options) {
 // ---------------------------------------------------------------- train
 struct TrainOptions {
   std::string env;
-  kspin::examples::TrainOptions common;
+  kspin::rl::program::TrainOptions common;
 };
 
 TrainOptions parse_train(int argc, char** argv) {
@@ -130,7 +129,7 @@ TrainOptions parse_train(int argc, char** argv) {
   kspin::cli::ArgumentCursor arguments(argc, argv, 2);
   while (!arguments.done()) {
     const std::string flag = arguments.next();
-    if (kspin::examples::parse_train_option(flag, arguments, o.common)) continue;
+    if (kspin::rl::program::parse_train_option(flag, arguments, o.common)) continue;
     if (flag != "--env") bad_argument("unknown option: " + flag);
     const std::string value = arguments.value_of(flag);
     if (value != "pendulum" && value != "mountaincar")
@@ -138,22 +137,22 @@ TrainOptions parse_train(int argc, char** argv) {
     o.env = value;
   }
   if (o.env.empty()) bad_argument("train needs --env");
-  kspin::examples::require_train_options(o.common);
+  kspin::rl::program::require_train_options(o.common);
   return o;
 }
 
 int run_train(const TrainOptions& o) {
   rl::ConfigFile file{"(no config)", {}};
   if (!o.common.config.empty()) file = rl::read_config(o.common.config);
-  kspin::examples::TrainContext context;
+  kspin::rl::program::TrainContext context;
   context.program = "kspin-rl";
   context.json_fields = "\"env\": \"" + o.env + "\"";
   if (o.env == "pendulum") {
     context.config_lines = "env = " + rl::spec(rl::PendulumParameters{}).name + "\n";
-    return kspin::examples::train_on(o.common, context, rl::PendulumParameters{}, file);
+    return kspin::rl::program::train_on(o.common, context, rl::PendulumParameters{}, file);
   }
   context.config_lines = "env = " + rl::spec(rl::MountainCarContinuousParameters{}).name + "\n";
-  return kspin::examples::train_on(o.common, context, rl::MountainCarContinuousParameters{}, file);
+  return kspin::rl::program::train_on(o.common, context, rl::MountainCarContinuousParameters{}, file);
 }
 
 }  // namespace
@@ -163,7 +162,7 @@ int main(int argc, char** argv) {
     std::cout << usage;
     return 0;
   }
-  return kspin::examples::finish_rank(kspin::cli::run_program("kspin-rl", usage, [&] {
+  return kspin::rl::program::finish_rank(kspin::cli::run_program("kspin-rl", usage, [&] {
     if (argc < 2) bad_argument("missing command");
     const std::string command = argv[1];
     if (command == "toy") return run_toy(parse_toy(argc, argv));

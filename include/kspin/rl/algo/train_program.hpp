@@ -1,6 +1,11 @@
-// examples/rl/train_command.hpp - the `train` command that kspin-rl and kspin-mujoco share: the
-// common options, the config file split between the run, the environment and the algorithm,
-// kspin::rl's multi-seed runner, the summary over seeds, and seed sweeps over MPI ranks.
+// kspin/rl/algo/train_program.hpp - a program's `train` command on any kspin::rl environment (what
+// kspin-rl and kspin-mujoco run): the common options, the config file split between the run, the
+// environment and the algorithm, kspin::rl's multi-seed runner, the summary over seeds, and seed
+// sweeps over MPI ranks. Not part of <kspin/rl/rl.hpp>: a program includes it on its own.
+//
+//   kspin::rl::program::TrainOptions o;            // filled by parse_train_option per flag
+//   kspin::rl::program::TrainContext context;      // the program's name, JSON fields, config lines
+//   return kspin::rl::program::train_on(o, context, environment_parameters, config_file);
 //
 // MPI (built with KSPIN_WITH_MPI, Debian's OpenMPI): started by mpirun / srun (detected from the
 // launcher's environment: OMPI_COMM_WORLD_SIZE, PMI_SIZE or PMIX_RANK), the R ranks split the S
@@ -33,9 +38,7 @@
 #include <mpi.h>
 #endif
 
-namespace kspin::examples {
-
-namespace rl = kspin::rl;
+namespace kspin::rl::program {
 
 // ---------------------------------------------------------------- MPI
 // The process's place in an MPI job (rank 0 of 1 without one).
@@ -352,4 +355,4 @@ int train_on(const TrainOptions& o, const TrainContext& c, const Env& env, const
   });
 }
 
-}  // namespace kspin::examples
+}  // namespace kspin::rl::program
