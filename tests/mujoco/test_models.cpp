@@ -1,6 +1,6 @@
 // The six task models (examples/mujoco/models/*.xml, embedded in the binary) compile in MuJoCo to the
-// sizes, body masses, timesteps, integrators and actuators that shared/design/mujoco-tasks.md
-// (section 3, the Gymnasium v4 assets) documents. Body order is observation order and actuator order
+// sizes, body masses, timesteps, integrators and actuators that docs/mujoco-tasks.md
+// ("The models") documents. Body order is observation order and actuator order
 // is action order, so bodies are checked by index and by name, actuators by index.
 // uses examples/mujoco/mujoco_env.hpp
 #include "mujoco_env.hpp"

@@ -1,5 +1,5 @@
 <!-- Ant (Gymnasium Ant-v4): authored for kspin from the Gymnasium v4 model's documented
-     bodies, joints, geoms and actuators (see ../shared/design/mujoco-tasks.md).
+     bodies, joints, geoms and actuators (see docs/mujoco-tasks.md).
      Derived from the Gymnasium/OpenAI gym locomotion models (MIT), which derive from MuJoCo models by Roboti LLC.
      The torso is body 1; each leg is base body, aux body (hip) and an unnamed body (ankle). The ankles start
      at 0, outside their ranges, and the limit constraints push them in. Actuator order differs from qpos order. -->

@@ -1,5 +1,5 @@
 <!-- HalfCheetah (Gymnasium HalfCheetah-v4): authored for kspin from the Gymnasium v4 model's documented
-     bodies, joints, geoms and actuators (see ../shared/design/mujoco-tasks.md).
+     bodies, joints, geoms and actuators (see docs/mujoco-tasks.md).
      Derived from the Gymnasium/OpenAI gym locomotion models (MIT), which derive from MuJoCo models by Roboti LLC.
      Angles in radians; the compiler scales the masses to a total of 14 kg; Euler integrator (the default). -->
 <mujoco model="half_cheetah">

@@ -1,5 +1,5 @@
 <!-- Humanoid (Gymnasium Humanoid-v4, the gym >= 0.21 model): authored for kspin from the Gymnasium v4 model's
-     documented bodies, joints, geoms and actuators (see ../shared/design/mujoco-tasks.md).
+     documented bodies, joints, geoms and actuators (see docs/mujoco-tasks.md).
      Derived from the Gymnasium/OpenAI gym locomotion models (MIT), which derive from MuJoCo models by Roboti LLC.
      The original's two fixed tendons (left/right_hipknee) are omitted: they have no stiffness, limits or
      actuators, so they do not change the dynamics. Self-collisions are on (except parent/child pairs).

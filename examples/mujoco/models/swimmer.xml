@@ -1,5 +1,5 @@
 <!-- Swimmer (Gymnasium Swimmer-v4): authored for kspin from the Gymnasium v4 model's documented
-     bodies, joints, geoms and actuators (see ../shared/design/mujoco-tasks.md).
+     bodies, joints, geoms and actuators (see docs/mujoco-tasks.md).
      Derived from the Gymnasium/OpenAI gym locomotion models (MIT), which derive from MuJoCo models by Roboti LLC.
      Three capsules in a viscous fluid; contacts are disabled (contype = conaffinity = 0 on every geom). -->
 <mujoco model="swimmer">

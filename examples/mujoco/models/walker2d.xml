@@ -1,5 +1,5 @@
 <!-- Walker2d (Gymnasium Walker2d-v4, the v2-v4 asset): authored for kspin from the Gymnasium v4 model's
-     documented bodies, joints, geoms and actuators (see ../shared/design/mujoco-tasks.md).
+     documented bodies, joints, geoms and actuators (see docs/mujoco-tasks.md).
      Derived from the Gymnasium/OpenAI gym locomotion models (MIT), which derive from MuJoCo models by Roboti LLC.
      Local coordinates: each child body's frame sits at its joint; at qpos0 the torso frame is at z = 1.25.
      Body geoms have conaffinity 0, so only body-floor contacts occur. Left foot friction 1.9, right 0.9. -->
