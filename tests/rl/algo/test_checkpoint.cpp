@@ -106,6 +106,30 @@ TEST_CASE("a checkpoint of another kind, shape or length is refused", "[rl][chec
                         "no-such-dir", "cannot write the checkpoint");
 }
 
+TEST_CASE("next_record_is looks at the next record's name without consuming it", "[rl][checkpoint]") {
+  testing::TemporaryDirectory dir("checkpoint_next_record");
+  const std::string path = (dir.path / "state.bin").string();
+  {
+    CheckpointWriter out(path, "test");
+    out.write("first", 1.5);
+    out.write("optional", std::int64_t{9});
+    out.commit();
+  }
+  CheckpointReader in(path, "test");
+  CHECK_FALSE(in.next_record_is("optional"));
+  CHECK(in.next_record_is("first"));
+  double first = 0;
+  in.read("first", first);
+  CHECK(first == 1.5);
+  CHECK_FALSE(in.next_record_is("optiona"));
+  CHECK(in.next_record_is("optional"));
+  std::int64_t optional = 0;
+  in.read("optional", optional);
+  CHECK(optional == 9);
+  CHECK_FALSE(in.next_record_is("optional"));  // the end marker is no record
+  in.finish();
+}
+
 TEST_CASE("an unfinished checkpoint writer leaves no file", "[rl][checkpoint]") {
   testing::TemporaryDirectory dir("checkpoint_unfinished");
   const std::string path = (dir.path / "state.bin").string();

@@ -186,6 +186,20 @@ class CheckpointReader {
     detail::require(h.name == name, path_, "expected record '", name, "', found '", h.name, "'");
     return h.rows;
   }
+  // Whether the next record is called `name`, without consuming it: for a record that checkpoints
+  // of an older version of a program lack.
+  bool next_record_is(const std::string& name) {
+    const std::streampos at = in_.tellg();
+    std::uint32_t length = 0;
+    in_.read(reinterpret_cast<char*>(&length), sizeof length);
+    std::string found(in_ && length < 256 ? length : 0, '\0');
+    in_.read(found.data(), static_cast<std::streamsize>(found.size()));
+    const bool match = static_cast<bool>(in_) && found == name;
+    check_read();
+    in_.clear();
+    in_.seekg(at);
+    return match;
+  }
   // Checks that every record was read.
   void finish() {
     std::uint32_t length = 1;
