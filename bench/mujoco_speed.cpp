@@ -57,6 +57,7 @@
 #include <iostream>
 #include <latch>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -133,12 +134,11 @@ Options parse(int argc, char** argv) {
       std::stringstream list(args.value_of(flag));
       std::string name;
       while (std::getline(list, name, ',')) {
-        const auto* found = std::find_if(std::begin(kspin_mujoco::task_names), std::end(kspin_mujoco::task_names),
-                                         [&](const auto& entry) { return name == entry.first; });
-        if (found == std::end(kspin_mujoco::task_names))
+        const std::optional<Task> found = kspin_mujoco::find_task(name);
+        if (!found)
           kspin::cli::bad_argument("--tasks: unknown task '" + name +
                                    "' (swimmer, hopper, walker2d, halfcheetah, ant, humanoid)");
-        if (std::find(o.tasks.begin(), o.tasks.end(), found->second) == o.tasks.end()) o.tasks.push_back(found->second);
+        if (std::find(o.tasks.begin(), o.tasks.end(), *found) == o.tasks.end()) o.tasks.push_back(*found);
       }
       if (o.tasks.empty()) kspin::cli::bad_argument("--tasks needs at least one task");
     } else {
@@ -152,7 +152,8 @@ Options parse(int argc, char** argv) {
   }
   if (o.tasks.empty() && o.ddpg) o.tasks.push_back(Task::hopper);
   if (o.tasks.empty())
-    for (const auto& entry : kspin_mujoco::task_names) o.tasks.push_back(entry.second);
+    for (const kspin_mujoco::TaskDefinition& row : kspin_mujoco::task_table)
+      if (row.task != Task::custom) o.tasks.push_back(row.task);
   return o;
 }
 

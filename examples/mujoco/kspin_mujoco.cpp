@@ -36,9 +36,10 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <map>
 #include <iomanip>
 #include <iostream>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -76,8 +77,7 @@ struct TaskChoice {
   bool parse(const std::string& flag, kspin::cli::ArgumentCursor& arguments) {
     if (flag == "--task") {
       task = arguments.value_of(flag);
-      for (const auto& [name, t] : mj::task_names)
-        if (task == name) return true;
+      if (mj::find_task(task)) return true;
       bad_argument("--task must be swimmer, hopper, walker2d, halfcheetah, ant or humanoid, got '" + task + "'");
     }
     if (flag == "--model") {
@@ -104,8 +104,7 @@ struct TaskChoice {
 };
 
 mj::MujocoParameters make_environment(const TaskChoice& choice) {
-  for (const auto& [name, t] : mj::task_names)
-    if (choice.task == name) return mj::make_task(t);
+  if (const std::optional<mj::Task> task = mj::find_task(choice.task)) return mj::make_task(*task);
   const mj::Model model = mj::load_model_file(choice.model);
   return mj::make_custom_task(model, choice.body, "custom:" + fs::path(choice.model).stem().string());
 }
@@ -129,13 +128,6 @@ TrainOptions parse_train(int argc, char** argv) {
   return o;
 }
 
-std::int64_t count_lines(const fs::path& path) {
-  std::ifstream in(path);
-  std::int64_t lines = 0;
-  for (std::string line; std::getline(in, line);) ++lines;
-  return lines;
-}
-
 int run_train(const TrainOptions& o) {
   rl::ConfigFile file{"(no config)", {}};
   if (!o.common.config.empty()) file = rl::read_config(o.common.config);
@@ -150,7 +142,7 @@ int run_train(const TrainOptions& o) {
   context.config_lines = o.choice.config_lines() + rl::format_config(env);
   context.other_key = mj::is_environment_key;
   context.json_after = [&] {
-    const std::int64_t failures = warnings.empty() ? env.log->total() : count_lines(warnings);
+    const std::int64_t failures = warnings.empty() ? env.log->total() : mj::count_logged_events(warnings);
     return ", \"simulation_failures\": " + std::to_string(failures);
   };
   return kspin::rl::program::train_on(o.common, context, env, file);
@@ -235,7 +227,7 @@ std::vector<EpisodeOutcome> evaluate_trainer(Trainer& trainer, const mj::MujocoP
   for (Index e = 0; e < episodes; ++e) {
     mj::MujocoState state;
     // evaluation episodes are seeded apart from training's (the runner's evaluations use 0x5EED....)
-    rl::reset(env, state, rl::mix_seed(seed, 0xE7A10000ULL + static_cast<std::uint64_t>(e)),
+    mj::reset(env, state, rl::mix_seed(seed, 0xE7A10000ULL + static_cast<std::uint64_t>(e)),
               rl::OutVector<double>(observation.col(0)));
     EpisodeOutcome outcome;
     mj::GaitRecorder gait(env);

@@ -45,7 +45,11 @@ if(KSPIN_BUILD_EXAMPLES)
               -P ${CMAKE_CURRENT_SOURCE_DIR}/threads_check.cmake)
   endforeach()
   add_test(NAME "mujoco-cli: a killed training run resumes from its checkpoints to the uninterrupted result"
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_check.sh ${mj} ${ppo} ${work}/resume)
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_check.sh ${mj} ${ppo} ${work}/resume 12288 --task halfcheetah)
+  # every episode of the table ends in a full contact buffer: the resumed run counts each event once
+  add_test(NAME "mujoco-cli: a killed and resumed run reports the simulation failures of an uninterrupted one"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_check.sh ${mj} ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-ppo.cfg
+            ${work}/resume-failures 3072 --model ${CMAKE_CURRENT_SOURCE_DIR}/data/table.xml --body table)
   if(KSPIN_WITH_MPI)
     add_test(NAME "mujoco-cli: a 2-rank MPI sweep gives the single-process summary"
       COMMAND ${CMAKE_COMMAND} -DPROGRAM=${mj} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DWORK=${work}/mpi

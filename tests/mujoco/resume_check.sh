@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
-# Usage: resume_check.sh PROGRAM CONFIG WORK
-# Starts a PPO run on halfcheetah (CONFIG, a checkpoint after every one of its 6 iterations), kills it
-# with SIGKILL as soon as its first checkpoint is on disk, runs it again with the same --out to the
-# end, and requires the final return of an uninterrupted run: a killed run loses nothing that was
-# checkpointed. The kill waits for the checkpoint instead of a fixed time, so a loaded machine
-# (ctest -j, a sanitized build) only makes the test slower, never makes it fail.
+# Usage: resume_check.sh PROGRAM CONFIG WORK STEPS ENVIRONMENT-ARGUMENTS...
+# Starts a PPO run (CONFIG, a checkpoint after every iteration) on the environment the arguments name,
+# kills it with SIGKILL as soon as its first checkpoint is on disk, runs it again with the same --out
+# to the end, and requires the final returns and the simulation_failures count of an uninterrupted run:
+# a killed run loses nothing that was checkpointed and counts a simulation event it replays once.
+# The kill waits for the checkpoint instead of a fixed time, so a loaded machine (ctest -j, a
+# sanitized build) only makes the test slower, never makes it fail.
 set -u
-program=$1 config=$2 work=$3
+program=$1 config=$2 work=$3 steps=$4
+shift 4
 fail() { echo "resume_check: $*" >&2; exit 1; }
 rm -rf "$work" && mkdir -p "$work" || fail "cannot make $work"
-arguments=(train --task halfcheetah --algo ppo --steps 12288 --seeds 1 --config "$config" --checkpoint-every 0 --json)
+arguments=(train "$@" --algo ppo --steps "$steps" --seeds 1 --config "$config" --checkpoint-every 0 --json)
 
 "$program" "${arguments[@]}" --out "$work/killed" > "$work/killed.out" 2> "$work/killed.err" &
 pid=$!
@@ -22,18 +24,20 @@ done
 kill -KILL "$pid" 2> /dev/null
 { wait "$pid"; } 2> /dev/null  # no "Killed" line from the shell
 code=$?
-[[ -f $checkpoint ]] || fail "no checkpoint was written (exit code $code): $(cat "$work/killed.err")"
+[[ -f $checkpoint ]] || fail "no checkpoint was written (exit code $code): $(tail -5 "$work/killed.err")"
 # 137 = killed by SIGKILL; anything else means the run ended on its own before the kill
 ((code == 137)) || fail "the run ended (exit code $code) before it could be killed after its first checkpoint"
 [[ ! -f $work/killed/seed-1/result.cfg ]] || fail "the killed run has a result.cfg: it was not killed mid-run"
 
 resumed=$("$program" "${arguments[@]}" --out "$work/killed" 2> "$work/resumed.err") ||
-  fail "resuming: exit code $?: $(cat "$work/resumed.err")"
-grep -q "seed 1: continued from" "$work/resumed.err" || fail "the second run did not continue: $(cat "$work/resumed.err")"
+  fail "resuming: exit code $?: $(tail -5 "$work/resumed.err")"
+grep -q "seed 1: continued from" "$work/resumed.err" || fail "the second run did not continue: $(tail -5 "$work/resumed.err")"
 whole=$("$program" "${arguments[@]}" --out "$work/whole" 2> "$work/whole.err") ||
-  fail "the uninterrupted run: exit code $?: $(cat "$work/whole.err")"
+  fail "the uninterrupted run: exit code $?: $(tail -5 "$work/whole.err")"
 
-a=$(grep -o '"final_returns": \[[^]]*\]' <<< "$resumed")
-b=$(grep -o '"final_returns": \[[^]]*\]' <<< "$whole")
-[[ -n $a && $a == "$b" ]] || fail "resumed run: ${a:-no final_returns}; uninterrupted run: ${b:-no final_returns}"
-echo "resumed run and uninterrupted run agree: $a"
+for field in '"final_returns": \[[^]]*\]' '"simulation_failures": [0-9]*'; do
+  a=$(grep -o "$field" <<< "$resumed")
+  b=$(grep -o "$field" <<< "$whole")
+  [[ -n $a && $a == "$b" ]] || fail "resumed run: ${a:-nothing}; uninterrupted run: ${b:-nothing}"
+  echo "resumed run and uninterrupted run agree: $a"
+done

@@ -5,6 +5,7 @@
 #include "mujoco_env.hpp"
 #include "support/helpers.hpp"
 
+#include <kspin/rl/algo/config.hpp>
 #include <kspin/rl/algo/state_io.hpp>
 
 #include <catch2/catch.hpp>
@@ -71,7 +72,7 @@ TEST_CASE("mujoco env: observation and action sizes of the six v4 tasks (Ant 111
 }
 
 // The position whose difference over dt gives the forward velocity, computed here from the
-// documented source (section 1 of shared/design/mujoco-tasks.md), independently of the adapter.
+// documented source (docs/mujoco-tasks.md, "One step, one reset"), independently of the adapter.
 double documented_position(Task task, const mjModel* m, const mjData* d) {
   if (task == Task::ant) return d->xpos[3];  // body 1 (torso), x
   if (task == Task::humanoid) {
@@ -114,6 +115,72 @@ TEST_CASE("mujoco env: the reward decomposes into the forward term, the healthy 
   }
 }
 
+// A copy of a task's model without gravity, contacts, joint limits, passive forces (springs,
+// damping, Swimmer's fluid) or actuation: a body started with a root x velocity then translates
+// at exactly that velocity whatever the action, so the reward is known without simulating.
+mj::Model free_flight_model(const mj::Model& model) {
+  mjModel* copy = mj_copyModel(nullptr, model.get());
+  copy->opt.disableflags |= mjDSBL_GRAVITY | mjDSBL_CONTACT | mjDSBL_LIMIT | mjDSBL_PASSIVE | mjDSBL_ACTUATION;
+  return mj::Model(copy, [](const mjModel* m) { mj_deleteModel(const_cast<mjModel*>(m)); });
+}
+
+TEST_CASE("mujoco env: golden rewards of one scripted step per task, computed by hand", "[mujoco]") {
+  // The state: qpos0 with the height coordinate set to `height`, qvel zero but for the root's x
+  // velocity 0.5 (dof 0 of every task). The action: a_i = step * (i + 1). Each expected reward was
+  // worked out by hand from docs/mujoco-tasks.md's table: forward weight * 0.5 + healthy reward
+  // (paid also on a terminating step in v4) - control weight * sum(a_i^2).
+  struct Golden {
+    Task task;
+    int height_coordinate;  // qpos index of the height the healthy range applies to
+    double height;
+    double action_step;
+    double reward;
+    bool terminated;
+  };
+  const Golden cases[] = {
+      // 0.5 - 1e-4 * (0.01 + 0.04)
+      {Task::swimmer, 1, 0.0, 0.1, 0.499995, false},
+      // 0.5 + 1 - 1e-3 * (0.01 + 0.04 + 0.09); z = 1.25 > 0.7
+      {Task::hopper, 1, 1.25, 0.1, 1.49986, false},
+      // the same below z = 0.7: unhealthy, terminated, the healthy reward still paid
+      {Task::hopper, 1, 0.6, 0.1, 1.49986, true},
+      // 0.5 + 1 - 1e-3 * 0.91 (0.91 = 0.1^2 + ... + 0.6^2); 0.8 < z < 2
+      {Task::walker2d, 1, 1.25, 0.1, 1.49909, false},
+      {Task::walker2d, 1, 2.2, 0.1, 1.49909, true},
+      // 0.5 - 0.1 * 0.91; never terminates
+      {Task::half_cheetah, 1, 0.0, 0.1, 0.409, false},
+      // 0.5 + 1 - 0.5 * 2.04 (2.04 = 0.1^2 + ... + 0.8^2); 0.2 <= z <= 1 (closed: 1 itself is healthy)
+      {Task::ant, 2, 0.75, 0.1, 0.48, false},
+      {Task::ant, 2, 1.0, 0.1, 0.48, false},
+      {Task::ant, 2, 1.2, 0.1, 0.48, true},
+      // 1.25 * 0.5 + 5 - 0.1 * 0.0004 * 1785 (1785 = 1^2 + ... + 17^2); 1 < z < 2
+      {Task::humanoid, 2, 1.4, 0.02, 5.5536, false},
+      {Task::humanoid, 2, 2.5, 0.02, 5.5536, true},
+  };
+  for (const Golden& golden : cases) {
+    INFO("task " << mj::task_name(golden.task) << ", height " << golden.height);
+    mj::MujocoParameters p = mj::make_task(golden.task);
+    p.model = free_flight_model(p.model);
+    const rl::EnvironmentSpec s = mj::spec(p);
+    mj::MujocoState state;
+    Vector<double> observation(s.observation_size), action(s.action_size);
+    mj::reset(p, state, 1, rl::OutVector<double>(observation));
+    const mjModel* m = p.model.get();
+    mjData* d = state.simulation.get();
+    for (int i = 0; i < m->nq; ++i) d->qpos[i] = m->qpos0[i];
+    for (int i = 0; i < m->nv; ++i) d->qvel[i] = 0;
+    d->qpos[golden.height_coordinate] = golden.height;
+    d->qvel[0] = 0.5;
+    mj_forward(m, d);
+    for (Index a = 0; a < s.action_size; ++a) action[a] = golden.action_step * static_cast<double>(a + 1);
+    const rl::StepResult r = mj::step(p, state, action, observation);
+    CHECK(state.last_terms.forward_velocity == Approx(0.5).epsilon(0).margin(1e-9));
+    CHECK(r.reward == Approx(golden.reward).epsilon(0).margin(1e-9));
+    CHECK(r.terminated == golden.terminated);
+    CHECK_FALSE(r.truncated);
+  }
+}
+
 TEST_CASE("mujoco env: observations are the documented parts of the state", "[mujoco]") {
   SECTION("hopper: qpos[1:] and qvel clipped to +-10") {
     const mj::MujocoParameters p = mj::make_task(Task::hopper);
@@ -128,7 +195,7 @@ TEST_CASE("mujoco env: observations are the documented parts of the state", "[mu
     const mjModel* m = p.model.get();
     mj::MujocoParameters copy = p;
     Vector<double> clipped(11);
-    mj::detail::observe(copy, d, rl::OutVector<double>(clipped));
+    mj::observe(copy, d, rl::OutVector<double>(clipped));
     CHECK(clipped[5 + 3] == 10.0);
     CHECK(m->nq == 6);
   }
@@ -314,6 +381,33 @@ TEST_CASE("mujoco env: a checkpointed vector environment continues bit for bit",
     rl::CheckpointReader in(file.string(), "test");
     REQUIRE_INVALID(rl::load_vector_environment(in, "env", walker), "another model");
   }
+  fs::remove(file);
+}
+
+TEST_CASE("mujoco env: the checkpoint's model fingerprint is 64-bit and unchanged for the tasks' models", "[mujoco]") {
+  // the value earlier checkpoints hold (nq * 10^6 + nv * 10^3 + nbody, then computed in int)
+  CHECK(mj::model_fingerprint(6, 6, 5) == 6006005);            // hopper
+  CHECK(mj::model_fingerprint(24, 23, 14) == 24023014);        // humanoid
+  CHECK(mj::model_fingerprint(mj::make_task(Task::ant).model.get()) == 15014014);
+  // a model with 3000 coordinates overflowed an int (2^31 - 1 = 2147483647)
+  CHECK(mj::model_fingerprint(3000, 2000, 1500) == std::int64_t{3002001500});
+  CHECK(mj::model_fingerprint(3000, 2000, 1500) != mj::model_fingerprint(3000, 2000, 1501));
+}
+
+TEST_CASE("mujoco env: a simulation event replayed after a resume is counted once", "[mujoco]") {
+  namespace fs = std::filesystem;
+  const fs::path file = fs::temp_directory_path() / "kspin-test-mujoco-replayed.log";
+  fs::remove(file);
+  CHECK(mj::count_logged_events(file) == 0);  // no file, no events
+  mj::SimulationLog log;
+  log.echo = false;
+  log.file = file;
+  log.report("Hopper-v4", true, 0.5, 3, {7, 10}, "first");
+  log.report("Hopper-v4", false, 0.9, 2, {7, 25}, "second");
+  log.report("Hopper-v4", true, 0.5, 3, {8, 10}, "another stream");
+  log.report("Hopper-v4", false, 0.9, 2, {7, 25}, "second");  // what a resumed run replays
+  CHECK(log.total() == 4);
+  CHECK(mj::count_logged_events(file) == 3);
   fs::remove(file);
 }
 
