@@ -99,15 +99,21 @@ struct SimulationLog {
 
 // The number of distinct events in a log file that SimulationLog wrote: a run killed after a
 // checkpoint and resumed appends the events it replays a second time, with the same stream key,
-// so this count equals that of an uninterrupted run. A missing file has none.
+// so this count equals that of an uninterrupted run. A line without a key (written before events
+// were keyed) counts once per line. A missing file has none.
 inline std::int64_t count_logged_events(const std::filesystem::path& file) {
   std::ifstream in(file);
   std::set<std::string> keys;
+  std::int64_t unkeyed = 0;
   for (std::string line; std::getline(in, line);) {
     const std::size_t key = line.rfind(" [stream ");
-    keys.insert(key == std::string::npos ? line : line.substr(key));
+    if (key == std::string::npos) {
+      ++unkeyed;
+    } else {
+      keys.insert(line.substr(key));
+    }
   }
-  return static_cast<std::int64_t>(keys.size());
+  return unkeyed + static_cast<std::int64_t>(keys.size());
 }
 
 }  // namespace kspin_mujoco

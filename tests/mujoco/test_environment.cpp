@@ -408,6 +408,12 @@ TEST_CASE("mujoco env: a simulation event replayed after a resume is counted onc
   log.report("Hopper-v4", false, 0.9, 2, {7, 25}, "second");  // what a resumed run replays
   CHECK(log.total() == 4);
   CHECK(mj::count_logged_events(file) == 3);
+  {
+    std::ofstream old(file, std::ios::app);  // two identical lines of a log written before events had keys
+    old << "Hopper-v4: episode step 3, simulation time 0.5: MuJoCo reset a diverged state\n";
+    old << "Hopper-v4: episode step 3, simulation time 0.5: MuJoCo reset a diverged state\n";
+  }
+  CHECK(mj::count_logged_events(file) == 5);
   fs::remove(file);
 }
 
