@@ -47,13 +47,13 @@ int kspin_formulation_table(const std::filesystem::path& data) {
   std::printf("|---|---|---|---|---|---|---|\n");
   auto row = [](const std::string& name, const tn::Network& network, std::int64_t kspin_trials) {
     const double optimum = network.tensor_count() <= 12 ? log10_flops(network, tn::optimal_path(network)) : NAN;
-    tn::SearchBudget budget;
+    kspin::Budget budget;
     budget.time_limit_s = 1e9;
     budget.seed = 1;
     budget.trial_limit = 64;
-    const double random_greedy = tn::random_greedy(network, {}, budget).cost.log10_flops();
+    const double random_greedy = tn::random_greedy(network, {}, budget, tn::Objective::flops).cost.log10_flops();
     budget.trial_limit = kspin_trials;
-    const tn::SearchResult kspin = tn::kspin_order_search(network, {}, budget);
+    const tn::SearchResult kspin = tn::kspin_order_search(network, {}, budget, tn::Objective::flops);
     const std::string optimum_text = std::isnan(optimum) ? std::string("-") : std::to_string(optimum).substr(0, 6);
     std::printf("| %s | %ld | %s | %.3f | %.3f | %.3f | %.2f |\n", name.c_str(), static_cast<long>(network.tensor_count()),
                 optimum_text.c_str(), log10_flops(network, tn::greedy_path(network)), random_greedy,
@@ -103,7 +103,7 @@ int run(int argc, char** argv) {
     const tn::RandomGreedyParameters draws;
     const double random_greedy = median_seconds(repeats * 5, [&](int r) {
       kspin::Rng rng(kspin::mix_seed(1, static_cast<std::uint64_t>(r)));
-      (void)tn::greedy_path(network, draws.draw(rng), rng());
+      (void)tn::greedy_path(network, draws.draw(rng), rng);
     });
     tn::PartitionTrialParameters bisection;
     bisection.subtree_size = 0;

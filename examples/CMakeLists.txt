@@ -43,6 +43,8 @@ endforeach()
 # Tensor-network contraction ordering (App. E).
 add_executable(kspin-tnco tnco/kspin_tnco.cpp)
 target_link_libraries(kspin-tnco PRIVATE kspin::kspin kspin_warnings)
+add_executable(kspin-tnco-example tnco/find_path_example.cpp)  # the README's TNCO example, not installed
+target_link_libraries(kspin-tnco-example PRIVATE kspin::kspin kspin_warnings)
 
 if(KSPIN_INSTALL)
   install(TARGETS ${kspin_programs} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

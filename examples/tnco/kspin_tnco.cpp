@@ -2,12 +2,13 @@
 //   kspin-tnco FILE [options]              search, print each improvement and the final cost
 //   kspin-tnco --tensor-train N [options]  the same on the paper's Table 10 networks
 //   kspin-tnco FILE --evaluate PATH        recount the cost of a path file
+#include <kspin/core/budget.hpp>
 #include <kspin/core/cli.hpp>
+#include <kspin/core/json.hpp>
 #include <kspin/tnco/tnco.hpp>
 #include <kspin/tnco/formats.hpp>
 #include <kspin/tnco/qsim.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -57,25 +58,25 @@ struct Options {
   std::string bitstring;
   Index train = 0;
   Index ring = 0;
-  std::string method = "auto";
+  tn::Method method = tn::Method::automatic;
+  tn::Objective minimize = tn::Objective::flops;
   std::string path_out;
   std::string path_format = "linear";
   std::string evaluate_path;
   bool json = false;
   bool quiet = false;
-  tn::SearchBudget budget{};
+  kspin::Budget budget{};
 };
 
 using kspin::cli::bad_argument;
-using kspin::cli::json_string;
 using kspin::cli::parse_integer;
 using kspin::cli::parse_real;
 
 Options parse(int argc, char** argv) {
   Options o;
   o.budget.seed = 1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
+  for (kspin::cli::ArgumentCursor arguments(argc, argv); !arguments.done();) {
+    const std::string flag = arguments.next();
     if (flag == "--help" || flag == "-h") {
       std::cout << usage;
       std::exit(0);
@@ -87,8 +88,8 @@ Options parse(int argc, char** argv) {
       o.file = flag;
       continue;
     }
-    if (i + 1 >= argc) bad_argument(flag + " needs a value (or is unknown; see --help)");
-    const std::string value = argv[++i];
+    if (arguments.done()) bad_argument(flag + " needs a value (or is unknown; see --help)");
+    const std::string value = arguments.value_of(flag);
     if (flag == "--format") {
       if (value != "json" && value != "einsum" && value != "adjacency" && value != "qsim")
         bad_argument("--format must be json, einsum, adjacency or qsim, got '" + value + "'");
@@ -100,10 +101,11 @@ Options parse(int argc, char** argv) {
     } else if (flag == "--tensor-ring") {
       o.ring = static_cast<Index>(parse_integer(flag, value, 3, 10000000));
     } else if (flag == "--method") {
-      if (value != "greedy" && value != "random-greedy" && value != "optimal" && value != "kspin" &&
-          value != "partition" && value != "auto")
-        bad_argument("--method must be greedy, random-greedy, optimal, kspin, partition or auto, got '" + value + "'");
-      o.method = value;
+      try {
+        o.method = tn::parse_method(value);
+      } catch (const std::invalid_argument& error) {
+        bad_argument(std::string("--") + error.what());
+      }
     } else if (flag == "--time-limit") {
       o.budget.time_limit_s = parse_real(flag, value, 1e-3, 1e7);
     } else if (flag == "--trial-limit") {
@@ -113,8 +115,8 @@ Options parse(int argc, char** argv) {
     } else if (flag == "--threads") {
       o.budget.threads = static_cast<int>(parse_integer(flag, value, 1, 1024));
     } else if (flag == "--minimize") {
-      if (value == "flops") o.budget.minimize = tn::Objective::flops;
-      else if (value == "width") o.budget.minimize = tn::Objective::width;
+      if (value == "flops") o.minimize = tn::Objective::flops;
+      else if (value == "width") o.minimize = tn::Objective::width;
       else bad_argument("--minimize must be flops or width, got '" + value + "'");
     } else if (flag == "--path") {
       o.path_out = value;
@@ -196,61 +198,43 @@ Loaded load(const Options& o) {
 // Prints every new best path (the searches call on_step one call at a time).
 struct Progress {
   std::ostream* out;
-  bool on_step(const tn::SearchImprovement& improvement) {
+  bool on_step(const tn::PathProgress& progress) {
     if (out)
-      *out << "log10 F " << number(improvement.cost.log10_flops(), 4) << ", width " << number(improvement.cost.log2_width, 1)
-           << ", at " << number(improvement.time_s, 3) << " s" << std::endl;
+      *out << "log10 F " << number(progress.cost.log10_flops(), 4) << ", width " << number(progress.cost.log2_width, 1)
+           << ", at " << number(progress.elapsed_s, 3) << " s" << std::endl;
     return false;
   }
 };
 
-tn::SearchResult search(const tn::Network& network, const Options& o, std::string& method, Progress& progress) {
-  const auto start = std::chrono::steady_clock::now();
-  if (method == "auto") {
-    // What fits: the exact optimum of small networks; greedy alone where a tree refinement would
-    // not pay (more than 5000 tensors: trains, rings); the partition search otherwise.
-    if (network.tensor_count() <= 14) method = "optimal";
-    else if (network.tensor_count() > 5000) method = "greedy";
-    else method = "partition";
-  }
-  tn::SearchResult result;
-  if (method == "greedy") {
-    result = tn::single_result(network, tn::greedy_path(network), start);
-    progress.on_step({result.cost, result.time_s, 0});
-  } else if (method == "optimal") {
-    result = tn::single_result(network, tn::optimal_path(network, o.budget.minimize), start);
-    progress.on_step({result.cost, result.time_s, 0});
-  } else if (method == "random-greedy") {
-    result = tn::random_greedy(network, {}, o.budget, progress);
-  } else if (method == "partition") {
-    result = tn::partition_search(network, {}, o.budget, progress).search;
-  } else {
-    result = tn::kspin_order_search(network, {}, o.budget, progress);
-  }
-  return result;
-}
-
-void print_result(const Options& o, const Loaded& loaded, const tn::ContractionCost& cost, const std::string& method,
-                  const tn::SearchResult* result) {
+void print_result(const Options& o, const Loaded& loaded, const tn::ContractionCost& cost, const tn::SearchResult* result) {
   const tn::Network& network = loaded.network;
   if (o.json) {
-    std::cout << "{\"instance\": " << json_string(loaded.instance) << ", \"tensors\": " << network.tensor_count()
-              << ", \"indices\": " << network.index_count() << ", \"log10_flops\": " << number(cost.log10_flops())
-              << ", \"log10_opt_einsum_cost\": " << number(cost.log10_opt_einsum_cost())
-              << ", \"log2_width\": " << number(cost.log2_width, 3) << ", \"log10_total_write\": " << number(cost.log10_total_write());
+    kspin::json::JsonObject line;
+    line.add("instance", loaded.instance)
+        .add("tensors", network.tensor_count())
+        .add("indices", network.index_count())
+        .add_raw("log10_flops", number(cost.log10_flops()))
+        .add_raw("log10_opt_einsum_cost", number(cost.log10_opt_einsum_cost()))
+        .add_raw("log2_width", number(cost.log2_width, 3))
+        .add_raw("log10_total_write", number(cost.log10_total_write()));
     if (result != nullptr) {
-      std::cout << ", \"time_s\": " << number(result->time_s) << ", \"time_to_best_s\": " << number(result->time_to_best_s)
-                << ", \"seed\": " << o.budget.seed << ", \"threads\": " << o.budget.threads << ", \"method\": \"" << method
-                << "\", \"minimize\": \"" << tn::to_string(o.budget.minimize) << "\", \"trials\": " << result->trials
-                << ", \"status\": \"" << kspin::to_string(result->status) << "\"";
+      line.add_raw("time_s", number(result->time_s))
+          .add_raw("time_to_best_s", number(result->time_to_best_s))
+          .add("seed", o.budget.seed)
+          .add("threads", o.budget.threads)
+          .add("method", tn::to_string(result->method))
+          .add("minimize", tn::to_string(o.minimize))
+          .add("trials", result->trials)
+          .add("status", kspin::to_string(result->status));
     }
-    std::cout << "}" << std::endl;
+    std::cout << line.str() << std::endl;
   } else {
     std::cout << "log10 F " << number(cost.log10_flops(), 4) << " (opt_einsum's cost: log10 "
               << number(cost.log10_opt_einsum_cost(), 4) << "), width " << number(cost.log2_width, 1);
     if (result != nullptr)
-      std::cout << "; " << method << ", best found at " << number(result->time_to_best_s, 3) << " s of "
-                << number(result->time_s, 3) << " s, " << result->trials << " trials, " << kspin::to_string(result->status);
+      std::cout << "; " << tn::to_string(result->method) << ", best found at " << number(result->time_to_best_s, 3)
+                << " s of " << number(result->time_s, 3) << " s, " << result->trials << " trials, "
+                << kspin::to_string(result->status);
     std::cout << std::endl;
   }
 }
@@ -264,26 +248,24 @@ int run(const Options& o) {
                                                     : tn::linear_to_ssa(network.tensor_count(),
                                                                         tn::read_linear_path_file(o.evaluate_path, network.tensor_count()),
                                                                         o.evaluate_path);
-    print_result(o, loaded, tn::contraction_cost(network, path), "", nullptr);
+    print_result(o, loaded, tn::contraction_cost(network, path), nullptr);
     return 0;
   }
-  o.budget.validate();
+  o.budget.validate("Budget");
   std::ostream* progress_stream = o.quiet ? nullptr : (o.json ? &std::cerr : &std::cout);
   if (progress_stream) {
     if (!loaded.note.empty()) *progress_stream << loaded.note << '\n';
     *progress_stream << loaded.instance << ": " << network.tensor_count() << " tensors, " << network.index_count()
-                     << " indices, method " << o.method << ", time limit " << o.budget.time_limit_s << " s, seed "
+                     << " indices, method " << tn::to_string(o.method) << ", time limit " << o.budget.time_limit_s << " s, seed "
                      << o.budget.seed << ", threads " << o.budget.threads << ", minimize "
-                     << tn::to_string(o.budget.minimize) << std::endl;
+                     << tn::to_string(o.minimize) << std::endl;
   }
-  Progress progress{progress_stream};
-  std::string method = o.method;
-  const tn::SearchResult result = search(network, o, method, progress);
+  const tn::SearchResult result = tn::find_path(network, o.method, o.budget, o.minimize, Progress{progress_stream});
   if (!o.path_out.empty()) {
     if (o.path_format == "ssa") tn::write_path_file(o.path_out, result.path);
     else tn::write_path_file(o.path_out, tn::ssa_to_linear(network.tensor_count(), result.path));
   }
-  print_result(o, loaded, result.cost, method, &result);
+  print_result(o, loaded, result.cost, &result);
   return 0;
 }
 

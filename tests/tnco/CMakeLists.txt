@@ -9,7 +9,8 @@ kspin_test_executable(kspin_tnco_tests PREFIX tnco BATCH 8 SOURCES
   test_formats.cpp
   test_qsim.cpp
   test_kspin_order.cpp
-  test_optimizer_paths.cpp)
+  test_optimizer_paths.cpp
+  test_find_path.cpp)
 
 # The contraction-ordering command line on small embedded networks.
 if(KSPIN_BUILD_EXAMPLES)
@@ -31,6 +32,10 @@ if(KSPIN_BUILD_EXAMPLES)
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/small.qsim --bitstring 101 --method greedy)
   kspin_cli_test("tnco-cli: the tensor train's optimum, (N+1) log10 2" 0 "\"log10_flops\": 30.404030"
     COMMAND $<TARGET_FILE:kspin-tnco> --tensor-train 100 --method greedy --json)
+  # Cut short, the partition search alone ends above greedy's optimum (log10 F 303.67 at 0.2 s
+  # before find_path kept the better of the two); --method auto must give greedy's 301.3310.
+  kspin_cli_test("tnco-cli: auto is never worse than greedy on a tensor train" 0 "^log10 F 301.3310 .*; partition,"
+    COMMAND $<TARGET_FILE:kspin-tnco> --tensor-train 1000 --method auto --time-limit 0.2 --quiet)
   kspin_cli_test("tnco-cli: the paper's K-spin formulation returns a valid path" 0
     "\"method\": \"kspin\".*\"trials\": 2, \"status\": \"iteration_limit\""
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --method kspin --trial-limit 2 --json)
@@ -45,6 +50,9 @@ if(KSPIN_BUILD_EXAMPLES)
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/k4.txt --method best)
   kspin_cli_test("tnco-cli: the exact optimum refuses a large network" 2 "at most 16 tensors"
     COMMAND $<TARGET_FILE:kspin-tnco> --tensor-ring 40 --method optimal)
+  add_test(NAME "tnco-example: find_path on an einsum expression gives the optimum" COMMAND kspin-tnco-example)
+  set_tests_properties("tnco-example: find_path on an einsum expression gives the optimum" PROPERTIES
+    PASS_REGULAR_EXPRESSION "^optimal: F = 64, opt_einsum path \\[\\[0, 1\\], \\[1, 0\\]\\]\n")
   kspin_cli_test("tnco-cli: rejects a missing file" 1 "kspin-tnco: kspin: [^\n]*/nonexistent.json"
     COMMAND $<TARGET_FILE:kspin-tnco> /nonexistent.json)
 endif()

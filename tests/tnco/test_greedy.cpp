@@ -150,26 +150,26 @@ TEST_CASE("greedy reaches the train's optimum far past double's range", "[tnco][
 TEST_CASE("random greedy is seeded, never worse than greedy, and the same on 1 or 2 threads", "[tnco][greedy]") {
   Rng rng(9);
   const Network network = test::random_network(rng, 40, 40, 3);
-  SearchBudget budget;
+  Budget budget;
   budget.trial_limit = 24;
   budget.time_limit_s = 1e9;
   budget.seed = 17;
-  const SearchResult one = random_greedy(network, {}, budget);
+  const SearchResult one = random_greedy(network, {}, budget, Objective::flops);
   budget.threads = 2;
-  const SearchResult two = random_greedy(network, {}, budget);
+  const SearchResult two = random_greedy(network, {}, budget, Objective::flops);
   CHECK(one.path.steps == two.path.steps);
   CHECK(one.best_trial == two.best_trial);
   CHECK(one.trials == 24);
   CHECK(one.status == Status::iteration_limit);
   CHECK(one.cost.flops <= contraction_cost(network, greedy_path(network)).flops);
   budget.seed = 18;
-  CHECK(random_greedy(network, {}, budget).trials == 24);
+  CHECK(random_greedy(network, {}, budget, Objective::flops).trials == 24);
 
   struct StopAtFirst {
     int calls = 0;
-    bool on_step(const SearchImprovement&) { return ++calls >= 1; }
+    bool on_step(const PathProgress&) { return ++calls >= 1; }
   } stopper;
-  const SearchResult stopped = random_greedy(network, {}, budget, stopper);
+  const SearchResult stopped = random_greedy(network, {}, budget, Objective::flops, stopper);
   CHECK(stopped.status == Status::stopped_by_callback);
   CHECK(stopper.calls == 1);
 }
@@ -183,10 +183,10 @@ TEST_CASE("optimizer parameters are validated", "[tnco][greedy]") {
   REQUIRE_INVALID(greedy_path(network, bad), "GreedyParameters: temperature must be finite and >= 0");
   RandomGreedyParameters range;
   range.costmod_max = 0.01;
-  REQUIRE_INVALID(random_greedy(network, range, SearchBudget{}), "costmod_max must be finite and >= costmod_min");
-  SearchBudget unbounded;
+  REQUIRE_INVALID(random_greedy(network, range, Budget{}, Objective::flops), "costmod_max must be finite and >= costmod_min");
+  Budget unbounded;
   unbounded.time_limit_s = std::numeric_limits<double>::infinity();
-  REQUIRE_INVALID(random_greedy(network, {}, unbounded), "trial_limit or a finite time_limit_s must bound the search");
+  REQUIRE_INVALID(random_greedy(network, {}, unbounded, Objective::flops), "trial_limit or a finite time_limit_s must bound the search");
   Rng rng(1);
   REQUIRE_INVALID(optimal_path(test::random_network(rng, 30, 0, 2)), "at most 16 tensors; this one has 30");
 }

@@ -196,7 +196,7 @@ TEST_CASE("kspin order: at the reference path the energy is its flops and decodi
                                                  static_cast<Index>(uniform_index(rng, 3)));
     KSpinOrderParameters p = parameters_for(KSpinWeights::reference_path, 1);
     p.cost_scale = KSpinCostScale::relative_flops;
-    const SsaPath reference = random_greedy(network, {}, SearchBudget{10, 1 + trial % 3, 1, 7}).path;
+    const SsaPath reference = random_greedy(network, {}, Budget{10, 1 + trial % 3, 1, 7}, Objective::flops).path;
     const KSpinOrderModel model = kspin_order_model(network, p, &reference);
     const Vector<double> x = kspin_encode_path(network, model, reference);
     CHECK(x.sum() == Approx(2.0 * static_cast<double>(n - 1)));
@@ -218,7 +218,8 @@ TEST_CASE("kspin order: original-graph decoding inverts encoding for every conne
     GreedyParameters noisy;
     noisy.temperature = 1.0;
     noisy.costmod = 0.5;
-    const SsaPath path = greedy_path(network, noisy, static_cast<std::uint64_t>(trial));
+    Rng noise(static_cast<std::uint64_t>(trial));
+    const SsaPath path = greedy_path(network, noisy, noise);
     CHECK(same_steps(kspin_decode(network, model, kspin_encode_path(network, model, path)), path));
   }
 }
@@ -256,14 +257,14 @@ TEST_CASE("kspin order: the search is valid, seeded, and the same on 1 or 2 thre
     p.warm_start = variant == 2;
     p.steps = 40;
     p.rounds = 2;
-    SearchBudget budget;
+    Budget budget;
     budget.time_limit_s = std::numeric_limits<double>::infinity();
     budget.trial_limit = 3;
     budget.seed = 5;
-    const SearchResult one = kspin_order_search(network, p, budget);
-    const SearchResult again = kspin_order_search(network, p, budget);
+    const SearchResult one = kspin_order_search(network, p, budget, Objective::flops);
+    const SearchResult again = kspin_order_search(network, p, budget, Objective::flops);
     budget.threads = 2;
-    const SearchResult two = kspin_order_search(network, p, budget);
+    const SearchResult two = kspin_order_search(network, p, budget, Objective::flops);
     CHECK_NOTHROW(validate_ssa_path(network.tensor_count(), one.path));
     CHECK(one.trials == 3);
     CHECK(one.status == Status::iteration_limit);
@@ -275,7 +276,7 @@ TEST_CASE("kspin order: the search is valid, seeded, and the same on 1 or 2 thre
   Network single;
   single.tensors = {{0}};
   single.dimensions = {3};
-  CHECK(kspin_order_search(single, {}, SearchBudget{1, 1}).path.steps.empty());
+  CHECK(kspin_order_search(single, {}, Budget{1, 1}, Objective::flops).path.steps.empty());
 }
 
 TEST_CASE("kspin order: bad parameters and inputs are rejected, naming the field", "[tnco][kspin]") {
@@ -307,7 +308,7 @@ TEST_CASE("kspin order: bad parameters and inputs are rejected, naming the field
   p.weights = KSpinWeights::reference_path;
   REQUIRE_INVALID(kspin_order_model(network, p), "kspin_order_model", "reference");
   p.max_tensors = 4;
-  REQUIRE_INVALID(kspin_order_search(network, p, SearchBudget{1, 1}), "max_tensors");
+  REQUIRE_INVALID(kspin_order_search(network, p, Budget{1, 1}, Objective::flops), "max_tensors");
   p.max_tensors = 100;
   SsaPath short_path;
   REQUIRE_INVALID(kspin_order_model(network, p, &short_path), "reference");

@@ -25,7 +25,7 @@ TEST_CASE("every optimizer's path contracts the network to the brute-force tenso
     const NetworkValues values = test::random_values(rng, network);
     const DenseTensor expected = contract_directly(network, values);
 
-    SearchBudget budget;
+    Budget budget;
     budget.trial_limit = 4;
     budget.time_limit_s = 1e9;
     budget.seed = static_cast<std::uint64_t>(trial);
@@ -34,11 +34,11 @@ TEST_CASE("every optimizer's path contracts the network to the brute-force tenso
     KSpinOrderParameters kspin;
     kspin.steps = 30;
     const std::vector<std::pair<std::string, SearchResult>> results{
-        {"greedy", single_result(network, greedy_path(network), std::chrono::steady_clock::now())},
-        {"optimal", single_result(network, optimal_path(network), std::chrono::steady_clock::now())},
-        {"random-greedy", random_greedy(network, {}, budget)},
-        {"partition", partition_search(network, partition, budget).search},
-        {"kspin", kspin_order_search(network, kspin, budget)},
+        {"greedy", find_path(network, Method::greedy, budget)},
+        {"optimal", find_path(network, Method::optimal, budget)},
+        {"random-greedy", random_greedy(network, {}, budget, Objective::flops)},
+        {"partition", partition_search(network, partition, budget, Objective::flops).search},
+        {"kspin", kspin_order_search(network, kspin, budget, Objective::flops)},
     };
     for (const auto& [name, result] : results) {
       INFO(name << " on network " << trial);

@@ -49,7 +49,7 @@ TEST_CASE("a contraction tree gives back its path and its cost", "[tnco][tree]")
     const Network network = test::random_network(rng, 12, 8, 4, 3);
     GreedyParameters noisy;
     noisy.temperature = 0.5;
-    const SsaPath path = greedy_path(network, noisy, rng());
+    const SsaPath path = greedy_path(network, noisy, rng);
     const ContractionTree tree(network, path);
     const SsaPath again = tree.ssa_path();
     REQUIRE_NOTHROW(validate_ssa_path(network.tensor_count(), again));
@@ -67,7 +67,7 @@ TEST_CASE("subtree reconfiguration never loses and reaches the optimum with a fu
     const Network network = test::random_network(rng, tensors, 5, 4, 2);
     GreedyParameters noisy;
     noisy.temperature = 1.0;
-    const SsaPath start = greedy_path(network, noisy, rng());
+    const SsaPath start = greedy_path(network, noisy, rng);
     ContractionTree tree(network, start);
     const double before = tree.log2_flops();
     tree.reconfigure(std::min<Index>(12, tensors), 3, Objective::flops, never);
@@ -164,7 +164,7 @@ TEST_CASE("the partition search is seeded, the same on 1 or 2 threads, and beats
   const Network network = test::random_network(rng, 70, 70, 2);
   PartitionSearchParameters parameters;
   parameters.generation = 4;
-  SearchBudget budget;
+  Budget budget;
   budget.trial_limit = 12;
   budget.time_limit_s = 1e9;
   budget.seed = 5;
@@ -187,9 +187,9 @@ TEST_CASE("the partition search is seeded, the same on 1 or 2 threads, and beats
   no_local.reanneal_fraction = 0;
   for (const PartitionSearchParameters& searched : {parameters, annealed, local, no_local}) {
     budget.threads = 1;
-    const PartitionSearchResult one = partition_search(network, searched, budget);
+    const PartitionSearchResult one = partition_search(network, searched, budget, Objective::flops);
     budget.threads = 2;
-    const PartitionSearchResult two = partition_search(network, searched, budget);
+    const PartitionSearchResult two = partition_search(network, searched, budget, Objective::flops);
     CHECK(one.search.path.steps == two.search.path.steps);
     CHECK(one.search.best_trial == two.search.best_trial);
     CHECK(one.search.trials == 12);
@@ -200,9 +200,9 @@ TEST_CASE("the partition search is seeded, the same on 1 or 2 threads, and beats
 
   struct Count {
     int improvements = 0;
-    bool on_step(const SearchImprovement&) { return ++improvements >= 2; }
+    bool on_step(const PathProgress&) { return ++improvements >= 2; }
   } stop_at_second;
-  const PartitionSearchResult stopped = partition_search(network, parameters, budget, stop_at_second);
+  const PartitionSearchResult stopped = partition_search(network, parameters, budget, Objective::flops, stop_at_second);
   CHECK(stopped.search.status == Status::stopped_by_callback);
   CHECK(stop_at_second.improvements == 2);
 }

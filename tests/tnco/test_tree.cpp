@@ -159,7 +159,8 @@ TEST_CASE("local annealing keeps a valid tree, with hyperedges and open legs, an
   for (int trial = 0; trial < 4; ++trial) {
     Network network = test::random_network(networks, 30, 20, trial % 2 == 0 ? 2 : 3, trial);
     test::add_shared_index(network, {0, 5, 9, 17}, 2);  // a hyperedge
-    ContractionTree tree(network, greedy_path(network, GreedyParameters{1.0, 1.0}, 3));
+    Rng noise(3);
+    ContractionTree tree(network, greedy_path(network, GreedyParameters{1.0, 1.0}, noise));
     const double width = tree.log2_width();
     LocalAnnealParameters limited = short_schedule();
     limited.max_log2_size = width;
@@ -179,7 +180,8 @@ TEST_CASE("local annealing on bit sets walks as the general path does, to the bi
     // Dimensions all 2 (the bit-count shortcut), 2..3 and 2..4 (weights summed), open legs on
     // some; 70 indices and more span two words.
     const Network network = test::random_network(networks, 40 + 10 * trial, 35, 2 + trial % 3, trial % 2 == 0 ? 0 : 3);
-    const SsaPath start = greedy_path(network, GreedyParameters{1.0, 1.0}, static_cast<std::uint64_t>(trial));
+    Rng noise(static_cast<std::uint64_t>(trial));
+    const SsaPath start = greedy_path(network, GreedyParameters{1.0, 1.0}, noise);
     auto run = [&](bool bit_sets, double max_log2_size) {
       ContractionTree tree(network, start);
       LocalAnnealParameters parameters = short_schedule();

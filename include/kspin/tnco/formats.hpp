@@ -15,7 +15,9 @@
 // failure (std::runtime_error, "kspin: <file>: cannot open ..."), as in kspin/core/error.hpp.
 #pragma once
 
+#include "kspin/core/json.hpp"
 #include "kspin/core/random.hpp"
+#include "kspin/core/text_io.hpp"
 #include "kspin/tnco/common.hpp"
 #include "kspin/tnco/network.hpp"
 #include "kspin/tnco/path.hpp"
@@ -38,36 +40,6 @@
 namespace kspin::tnco {
 
 namespace detail {
-
-// Throws std::invalid_argument "kspin: <source>:<line>: <parts...>".
-template <class... Parts> [[noreturn]] void fail_at(std::string_view source, std::size_t line, const Parts&... parts) {
-  std::string where(source);
-  where += ':';
-  where += std::to_string(line);
-  fail(where, parts...);
-}
-
-// The whole file as a string; std::runtime_error when it cannot be opened or read.
-inline std::string read_text_file(const std::filesystem::path& path) {
-  const std::string name = path.string();
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) fail_io(name, "cannot open the file for reading: it is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail_io(name, "cannot open the file for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) fail_io(name, "read error");
-  return text.str();
-}
-
-inline void write_text_file(const std::filesystem::path& path, std::string_view text) {
-  const std::string name = path.string();
-  std::ofstream out(path, std::ios::binary);
-  if (!out) fail_io(name, "cannot open the file for writing");
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  out.flush();
-  if (!out) fail_io(name, "write error");
-}
 
 inline std::string shortened(std::string_view text) {
   std::string out = "'";
@@ -443,30 +415,6 @@ inline JsonValue parse_json(std::string_view text, std::string_view source) {
   return JsonParser(text, source).parse_document();
 }
 
-// A JSON string literal (quotes, escapes; non-ASCII written as UTF-8).
-inline void append_json_string(std::string& out, std::string_view text) {
-  static constexpr char hex[] = "0123456789abcdef";
-  out += '"';
-  for (const char c : text) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          out += "\\u00";
-          out += hex[(static_cast<unsigned char>(c) >> 4) & 0xF];
-          out += hex[static_cast<unsigned char>(c) & 0xF];
-        } else {
-          out += c;
-        }
-    }
-  }
-  out += '"';
-}
-
 // The integer a JSON number or literal stands for, in [low, high]; `what` names it in errors.
 inline long long json_integer(const JsonValue& value, std::string_view source, std::string_view what, long long low,
                               long long high) {
@@ -518,38 +466,9 @@ inline std::string einsum_symbol(Index i) {
   return out;
 }
 
-// Reads an einsum equation with its shapes, as opt_einsum.contract_path(eq, *shapes,
-// shapes=True) takes them:
-//   line 1 (the first non-empty one): the equation, "ab,bc->ac"; spaces are ignored; without
-//       "->" the output is every index that appears once, sorted by code point (numpy's rule);
-//       an index is any one UTF-8 code point other than ',', '-', '>', '.' and white space;
-//   then the shapes, either one Python/JSON list on the following lines,
-//       [(2, 3), (3, 4)]   or   [[2, 3], [3, 4]]
-//   or one shape per line: "2 3", "2, 3", "(2, 3)" or "[2, 3]", "()" for a scalar term.
-// Index ids follow the first appearance in the inputs; index_names are the symbols. An index on
-// three or more terms is a hyperedge. Throws std::invalid_argument ("<source>:<line>: ...") for a
-// malformed equation, "...", a repeated index within one term (a trace), an output index that is
-// on no input or repeated, a shape count or rank that does not match, a dimension < 1, or one
-// index given two dimensions.
-inline Network parse_einsum(std::string_view text, std::string_view source = "einsum") {
-  // Split into lines; the equation is the first non-blank one.
-  std::size_t position = 0, line = 0, equation_line = 0;
-  std::string_view equation;
-  while (position < text.size() || line == 0) {
-    const std::size_t end = std::min(text.find('\n', position), text.size());
-    ++line;
-    const std::string_view current = text.substr(position, end - position);
-    position = end + 1;
-    if (current.find_first_not_of(" \t\r\f\v") != std::string_view::npos) {
-      equation = current;
-      equation_line = line;
-      break;
-    }
-    if (end >= text.size()) break;
-  }
-  if (equation_line == 0) detail::fail_at(source, std::max<std::size_t>(line, 1), "no einsum equation (the text is empty)");
-  const std::string_view rest = position < text.size() ? text.substr(position) : std::string_view{};
-
+namespace detail {
+// The network of an einsum equation (see parse_einsum), its dimensions still 0.
+inline Network einsum_network(std::string_view equation, std::string_view source, std::size_t equation_line) {
   // The equation: terms of code points.
   std::vector<std::vector<std::string>> terms(1);
   std::vector<std::string> output;
@@ -584,7 +503,6 @@ inline Network parse_einsum(std::string_view text, std::string_view source = "ei
 
   Network network;
   std::unordered_map<std::string, Index> id_of;
-  std::vector<Index> first_term;  // per index: the term that first carries it
   for (std::size_t t = 0; t < terms.size(); ++t) {
     std::vector<Index> tensor;
     for (const std::string& symbol : terms[t]) {
@@ -592,7 +510,6 @@ inline Network parse_einsum(std::string_view text, std::string_view source = "ei
       if (inserted) {
         network.index_names.push_back(symbol);
         network.dimensions.push_back(0);
-        first_term.push_back(static_cast<Index>(t));
       }
       if (std::find(tensor.begin(), tensor.end(), it->second) != tensor.end())
         detail::fail_at(source, equation_line, "term ", t, " repeats index '", symbol,
@@ -622,6 +539,77 @@ inline Network parse_einsum(std::string_view text, std::string_view source = "ei
     std::sort(once.begin(), once.end());
     for (const auto& [code, i] : once) network.output.push_back(i);
   }
+  return network;
+}
+
+// Gives `network` (from einsum_network) the dimensions of `shapes`, one per term; shape_lines[t]
+// is where shape t was read (for errors).
+inline void apply_einsum_shapes(Network& network, const std::vector<std::vector<long long>>& shapes,
+                                const std::vector<std::size_t>& shape_lines, std::size_t equation_line,
+                                std::string_view source) {
+  const std::size_t term_count = network.tensors.size();
+  std::vector<Index> first_term(network.dimensions.size(), -1);  // per index: the term that first carries it
+  for (std::size_t t = 0; t < term_count; ++t)
+    for (const Index i : network.tensors[t])
+      if (first_term[static_cast<std::size_t>(i)] < 0) first_term[static_cast<std::size_t>(i)] = static_cast<Index>(t);
+  if (shapes.size() != term_count)
+    detail::fail_at(source, shapes.size() > term_count ? shape_lines[term_count]
+                                                         : (shape_lines.empty() ? equation_line : shape_lines.back()),
+                    "the equation has ", term_count, " terms but ", shapes.size(), " shapes are given");
+  for (std::size_t t = 0; t < term_count; ++t) {
+    const std::vector<Index>& tensor = network.tensors[t];
+    if (shapes[t].size() != tensor.size())
+      detail::fail_at(source, shape_lines[t], "the shape of term ", t, " has ", shapes[t].size(),
+                      " dimensions, its subscripts ", tensor.size());
+    for (std::size_t k = 0; k < tensor.size(); ++k) {
+      const long long d = shapes[t][k];
+      const std::string& name = network.index_names[static_cast<std::size_t>(tensor[k])];
+      if (d < 1) detail::fail_at(source, shape_lines[t], "index '", name, "' of term ", t, " has dimension ", d, " (must be >= 1)");
+      std::int64_t& known = network.dimensions[static_cast<std::size_t>(tensor[k])];
+      if (known != 0 && known != d)
+        detail::fail_at(source, shape_lines[t], "index '", name, "' has dimension ", d, " in term ", t, " but ", known,
+                        " in term ", first_term[static_cast<std::size_t>(tensor[k])]);
+      known = d;
+    }
+  }
+  validate(network, source);
+}
+}  // namespace detail
+
+
+// Reads an einsum equation with its shapes, as opt_einsum.contract_path(eq, *shapes,
+// shapes=True) takes them:
+//   line 1 (the first non-empty one): the equation, "ab,bc->ac"; spaces are ignored; without
+//       "->" the output is every index that appears once, sorted by code point (numpy's rule);
+//       an index is any one UTF-8 code point other than ',', '-', '>', '.' and white space;
+//   then the shapes, either one Python/JSON list on the following lines,
+//       [(2, 3), (3, 4)]   or   [[2, 3], [3, 4]]
+//   or one shape per line: "2 3", "2, 3", "(2, 3)" or "[2, 3]", "()" for a scalar term.
+// Index ids follow the first appearance in the inputs; index_names are the symbols. An index on
+// three or more terms is a hyperedge. Throws std::invalid_argument ("<source>:<line>: ...") for a
+// malformed equation, "...", a repeated index within one term (a trace), an output index that is
+// on no input or repeated, a shape count or rank that does not match, a dimension < 1, or one
+// index given two dimensions.
+inline Network parse_einsum(std::string_view text, std::string_view source = "einsum") {
+  // Split into lines; the equation is the first non-blank one.
+  std::size_t position = 0, line = 0, equation_line = 0;
+  std::string_view equation;
+  while (position < text.size() || line == 0) {
+    const std::size_t end = std::min(text.find('\n', position), text.size());
+    ++line;
+    const std::string_view current = text.substr(position, end - position);
+    position = end + 1;
+    if (current.find_first_not_of(" \t\r\f\v") != std::string_view::npos) {
+      equation = current;
+      equation_line = line;
+      break;
+    }
+    if (end >= text.size()) break;
+  }
+  if (equation_line == 0) detail::fail_at(source, std::max<std::size_t>(line, 1), "no einsum equation (the text is empty)");
+  const std::string_view rest = position < text.size() ? text.substr(position) : std::string_view{};
+
+  Network network = detail::einsum_network(equation, source, equation_line);
 
   // The shapes.
   std::vector<std::vector<long long>> shapes;
@@ -677,27 +665,18 @@ inline Network parse_einsum(std::string_view text, std::string_view source = "ei
       }
     }
   }
-  if (shapes.size() != terms.size())
-    detail::fail_at(source, shapes.size() > terms.size() ? shape_lines[terms.size()]
-                                                         : (shape_lines.empty() ? equation_line : shape_lines.back()),
-                    "the equation has ", terms.size(), " terms but ", shapes.size(), " shapes are given");
-  for (std::size_t t = 0; t < terms.size(); ++t) {
-    const std::vector<Index>& tensor = network.tensors[t];
-    if (shapes[t].size() != tensor.size())
-      detail::fail_at(source, shape_lines[t], "the shape of term ", t, " has ", shapes[t].size(),
-                      " dimensions, its subscripts ", tensor.size());
-    for (std::size_t k = 0; k < tensor.size(); ++k) {
-      const long long d = shapes[t][k];
-      const std::string& name = network.index_names[static_cast<std::size_t>(tensor[k])];
-      if (d < 1) detail::fail_at(source, shape_lines[t], "index '", name, "' of term ", t, " has dimension ", d, " (must be >= 1)");
-      std::int64_t& known = network.dimensions[static_cast<std::size_t>(tensor[k])];
-      if (known != 0 && known != d)
-        detail::fail_at(source, shape_lines[t], "index '", name, "' has dimension ", d, " in term ", t, " but ", known,
-                        " in term ", first_term[static_cast<std::size_t>(tensor[k])]);
-      known = d;
-    }
-  }
-  validate(network, source);
+  detail::apply_einsum_shapes(network, shapes, shape_lines, equation_line, source);
+  return network;
+}
+
+// The same from the equation and the shapes apart, as opt_einsum.contract_path(eq, *shapes,
+// shapes=True) takes them: parse_einsum("ab,bc->ac", {{2, 3}, {3, 4}}). Errors name the source
+// "einsum" (line 1, the equation) and the term at fault.
+inline Network parse_einsum(std::string_view equation, const std::vector<std::vector<long long>>& shapes) {
+  constexpr std::string_view source = "einsum";
+  detail::require(equation.find('\n') == std::string_view::npos, source, "the equation is one line");
+  Network network = detail::einsum_network(equation, source, 1);
+  detail::apply_einsum_shapes(network, shapes, std::vector<std::size_t>(shapes.size(), 1), 1, source);
   return network;
 }
 
@@ -849,7 +828,7 @@ inline std::string format_cotengra_json(const Network& network) {
     std::string out = "[";
     for (std::size_t k = 0; k < indices.size(); ++k) {
       if (k > 0) out += ", ";
-      detail::append_json_string(out, detail::label_text(network, indices[k]));
+      json::append_string(out, detail::label_text(network, indices[k]));
     }
     out += ']';
     return out;
@@ -862,7 +841,7 @@ inline std::string format_cotengra_json(const Network& network) {
   out += "  ],\n  \"output\": " + name_list(network.output) + ",\n  \"size_dict\": {\n";
   for (Index i = 0; i < network.index_count(); ++i) {
     out += "    ";
-    detail::append_json_string(out, detail::label_text(network, i));
+    json::append_string(out, detail::label_text(network, i));
     out += ": " + std::to_string(network.dimensions[static_cast<std::size_t>(i)]);
     out += i + 1 < network.index_count() ? ",\n" : "\n";
   }

@@ -78,17 +78,14 @@ class CarrierLists {
   std::vector<std::vector<Index>> carriers_;
 };
 
-}  // namespace detail
 
-// A complete greedy SSA path for `network` (validated). With temperature > 0 the path depends on
-// `seed` and on nothing else.
-inline SsaPath greedy_path(const Network& network, const GreedyParameters& parameters = {}, std::uint64_t seed = 0) {
+// greedy_path with the Gumbel noise drawn from `rng` itself.
+inline SsaPath greedy_path_with_noise(const Network& network, const GreedyParameters& parameters, Rng& rng) {
   validate(network);
   parameters.validate();
   const Index n = network.tensor_count();
   detail::ContractionState state(network);
   detail::CarrierLists carriers(network);
-  Rng rng(seed);
   // (key, a, b) in a min-heap; entries of contracted tensors are skipped when popped.
   using Candidate = std::tuple<double, Index, Index>;
   std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> heap;
@@ -144,6 +141,21 @@ inline SsaPath greedy_path(const Network& network, const GreedyParameters& param
   }
   return path;
 }
+}  // namespace detail
+
+// A complete greedy SSA path for `network` (validated). With temperature > 0 the Gumbel noise of
+// the pair keys comes from a stream seeded by one draw of `rng` (so rng advances by exactly one
+// number, however many pairs greedy scores); the path depends on rng's state and nothing else.
+inline SsaPath greedy_path(const Network& network, const GreedyParameters& parameters, Rng& rng) {
+  Rng noise(rng());
+  return detail::greedy_path_with_noise(network, parameters, noise);
+}
+
+// The deterministic form: opt_einsum's rule by default; with temperature > 0 the noise of Rng(0).
+inline SsaPath greedy_path(const Network& network, const GreedyParameters& parameters = {}) {
+  Rng noise(0);
+  return detail::greedy_path_with_noise(network, parameters, noise);
+}
 
 // Randomized greedy (cotengra's random-greedy): every trial draws costmod uniformly from
 // [costmod_min, costmod_max] and the temperature log-uniformly from [temperature_min,
@@ -175,20 +187,25 @@ struct RandomGreedyParameters {
   }
 };
 
-// The anytime randomized greedy search; callbacks get on_step(const SearchImprovement&).
+// The anytime randomized greedy search under `objective`; callbacks as in search.hpp.
 template <class... Callbacks>
-SearchResult random_greedy(const Network& network, const RandomGreedyParameters& parameters, const SearchBudget& budget,
-                           Callbacks&&... callbacks) {
+SearchResult random_greedy(const Network& network, const RandomGreedyParameters& parameters, const Budget& budget,
+                           Objective objective, Callbacks&&... callbacks) {
+  static_assert(detail::check_path_callbacks<Callbacks...>());
   validate(network);
   parameters.validate();
-  return run_trials(
-      network, budget,
+  detail::begin_all(network, callbacks...);
+  SearchResult result = detail::run_trials(
+      network, budget, objective,
       [&](std::int64_t trial, Rng& rng, auto&&) {
         if (trial == 0) return greedy_path(network);
         const GreedyParameters drawn = parameters.draw(rng);
-        return greedy_path(network, drawn, rng());
+        return greedy_path(network, drawn, rng);
       },
       callbacks...);
+  result.method = Method::random_greedy;
+  detail::end_all(result, callbacks...);
+  return result;
 }
 
 }  // namespace kspin::tnco

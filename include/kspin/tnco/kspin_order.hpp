@@ -80,12 +80,14 @@
 #pragma once
 
 #include "kspin/core/domains.hpp"
+#include "kspin/core/entropy.hpp"
 #include "kspin/core/graph.hpp"
 #include "kspin/core/hamiltonian.hpp"
 #include "kspin/core/local_terms.hpp"
 #include "kspin/core/optimize.hpp"
 #include "kspin/core/problem.hpp"
 #include "kspin/core/random.hpp"
+#include "kspin/core/schedule.hpp"
 #include "kspin/core/tensor.hpp"
 #include "kspin/tnco/common.hpp"
 #include "kspin/tnco/cost.hpp"
@@ -96,7 +98,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -604,52 +605,54 @@ KSpinRelaxation kspin_relax(const Network& network, const KSpinOrderModel& model
       for (Index s = 0; s < m; ++s)
         theta(s, k) = (encoded[s] > 0.5 ? on : off) + parameters.initial_spread * (2 * uniform01(rng) - 1);
   }
-  struct Schedule {
-    double* temperature;
-    double initial, final;
-    Index steps;
-    std::remove_reference_t<ShouldStop>* stop;
-    bool on_step(const StepInfo<Matrix<double>>& step) {
-      if (initial > 0) {
-        const double progress = std::min(1.0, static_cast<double>(step.iteration + 1) / static_cast<double>(steps));
-        *temperature = initial * std::pow(final / initial, progress);
-      }
-      return (*stop)();
-    }
-  } schedule{temperature.get(), parameters.initial_temperature, parameters.final_temperature, parameters.steps,
-             &should_stop};
+  // Stops Adam when should_stop() says so (a deadline), after the schedule has set the step's temperature.
+  struct StopWhen {
+    std::remove_reference_t<ShouldStop>* should_stop;
+    bool on_step(const StepInfo<Matrix<double>>&) { return (*should_stop)(); }
+  };
+  TemperatureSchedule schedule{temperature.get(),
+                               GeometricSchedule{parameters.initial_temperature, parameters.final_temperature, parameters.steps}};
   AdamParameters adam;
   adam.learning_rate = parameters.learning_rate;
   adam.max_iterations = parameters.steps;
   KSpinRelaxation out;
-  out.status = Adam(adam).optimize(problem, theta, schedule).status;
+  out.status = Adam(adam).optimize(problem, theta, schedule, StopWhen{&should_stop}).status;
   out.spins = (0.5 * (1.0 + theta.array().tanh())).matrix();
   for (Index k = 0; k < k_count; ++k) out.paths.push_back(kspin_decode(network, model, out.spins.col(k)));
   return out;
 }
 
 // ---------------------------------------------------------------- the anytime search
-// Trials through run_trials (trial t seeded by mix_seed(budget.seed, t)): each runs `rounds`
+// Trials through detail::run_trials (trial t seeded by mix_seed(budget.seed, t)): each runs `rounds`
 // relaxations and returns its best decoded path. reference_path: the first model is built around
 // the greedy path (greedy_path, deterministic), and a decoded path better than the current
 // reference becomes the reference of the next round. original_graph: one model for all.
-// Networks of one tensor give the empty path. Callbacks get on_step(const SearchImprovement&).
+// Networks of one tensor give the empty path. The result is the formulation's own (it may be
+// worse than greedy's; find_path keeps the better of the two). Callbacks as in search.hpp.
 template <class... Callbacks>
-SearchResult kspin_order_search(const Network& network, const KSpinOrderParameters& parameters,
-                                const SearchBudget& budget, Callbacks&&... callbacks) {
+SearchResult kspin_order_search(const Network& network, const KSpinOrderParameters& parameters, const Budget& budget,
+                                Objective objective, Callbacks&&... callbacks) {
+  static_assert(detail::check_path_callbacks<Callbacks...>());
   validate(network);
   parameters.validate();
-  budget.validate();
+  detail::validate_search_budget(budget, "Budget");
   const Index n = network.tensor_count();
   detail::require(n <= parameters.max_tensors, "kspin_order_search", "the network has ", n,
                   " tensors, more than max_tensors = ", parameters.max_tensors);
-  if (n == 1) return single_result(network, SsaPath{}, std::chrono::steady_clock::now());
+  detail::begin_all(network, callbacks...);
+  if (n == 1) {
+    SearchResult single = detail::single_result(network, SsaPath{}, Stopwatch{});
+    single.method = Method::kspin;
+    detail::step_all(PathProgress{single.cost, single.time_s, 0}, callbacks...);
+    detail::end_all(single, callbacks...);
+    return single;
+  }
   const SsaPath greedy = greedy_path(network);
   std::optional<KSpinOrderModel> shared_model;
   if (parameters.weights == KSpinWeights::original_graph) shared_model = kspin_order_model(network, parameters);
   else shared_model = kspin_order_model(network, parameters, &greedy);
-  return run_trials(
-      network, budget,
+  SearchResult result = detail::run_trials(
+      network, budget, objective,
       [&](std::int64_t, Rng& rng, auto&& deadline_reached) {
         std::optional<KSpinOrderModel> own;
         const KSpinOrderModel* model = &*shared_model;
@@ -661,12 +664,12 @@ SearchResult kspin_order_search(const Network& network, const KSpinOrderParamete
           bool improved_reference = false;
           for (SsaPath& path : relaxed.paths) {
             const ContractionCost cost = contraction_cost(network, path);
-            if (!best || better(cost, best_cost, budget.minimize)) {
+            if (!best || better(cost, best_cost, objective)) {
               best = path;
               best_cost = cost;
             }
           }
-          if (parameters.weights == KSpinWeights::reference_path && better(best_cost, reference_cost, budget.minimize)) {
+          if (parameters.weights == KSpinWeights::reference_path && better(best_cost, reference_cost, objective)) {
             reference_cost = best_cost;
             improved_reference = true;
           }
@@ -679,6 +682,9 @@ SearchResult kspin_order_search(const Network& network, const KSpinOrderParamete
         return std::move(*best);
       },
       callbacks...);
+  result.method = Method::kspin;
+  detail::end_all(result, callbacks...);
+  return result;
 }
 
 }  // namespace kspin::tnco

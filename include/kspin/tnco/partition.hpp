@@ -38,6 +38,7 @@
 #include "kspin/core/optimize.hpp"
 #include "kspin/core/problem.hpp"
 #include "kspin/core/random.hpp"
+#include "kspin/core/schedule.hpp"
 #include "kspin/core/tensor.hpp"
 #include "kspin/tnco/common.hpp"
 #include "kspin/tnco/cost.hpp"
@@ -50,7 +51,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -313,15 +313,7 @@ inline std::vector<char> balanced_bisection(const BisectionGraph& graph, const B
     Matrix<double> theta(n, k_count);
     for (Index k = 0; k < k_count; ++k)
       for (Index v = 0; v < n; ++v) theta(v, k) = 0.05 * (2 * uniform01(rng) - 1);
-    struct Schedule {
-      double* temperature;
-      double initial, final;
-      Index steps;
-      void on_step(const StepInfo<Matrix<double>>& step) {
-        const double progress = std::min(1.0, static_cast<double>(step.iteration + 1) / static_cast<double>(steps));
-        *temperature = initial * std::pow(final / initial, progress);
-      }
-    } schedule{temperature.get(), mean_degree, 0.01 * mean_degree, parameters.kspin_steps};
+    TemperatureSchedule schedule{temperature.get(), GeometricSchedule{mean_degree, 0.01 * mean_degree, parameters.kspin_steps}};
     *temperature = mean_degree;
     AdamParameters adam;
     adam.learning_rate = 0.1;
@@ -582,7 +574,7 @@ SsaPath partition_trial(const Network& network, const PartitionTrialParameters& 
   parameters.validate();
   if (network.tensor_count() == 1) return SsaPath{};
   SsaPath path = parameters.builder == TreeBuilder::bisection ? detail::PartitionBuilder(network, parameters, rng).build()
-                                                              : greedy_path(network, parameters.greedy, rng());
+                                                              : greedy_path(network, parameters.greedy, rng);
   return refine_path(network, std::move(path), parameters, rng, objective, stop);
 }
 
@@ -731,22 +723,24 @@ inline PartitionTrialParameters knob_parameters(const PartitionSearchParameters&
   return p;
 }
 
-// What on_step(const SearchImprovement&) receives is the same as for random_greedy; the knobs of
-// the best trial are in the result of partition_search_knobs.
+// The result of partition_search: the path search's result, and the knobs of its best trial.
 struct PartitionSearchResult {
   SearchResult search;
   PartitionKnobs best_knobs{};
   PartitionTrialParameters best_parameters{};
 };
 
-// The anytime hyper-optimized partition search.
+// The anytime hyper-optimized partition search under `objective`. Callbacks as in search.hpp;
+// on_end gets result.search.
 template <class... Callbacks>
 PartitionSearchResult partition_search(const Network& network, const PartitionSearchParameters& parameters,
-                                       const SearchBudget& budget, Callbacks&&... callbacks) {
+                                       const Budget& budget, Objective objective, Callbacks&&... callbacks) {
+  static_assert(detail::check_path_callbacks<Callbacks...>());
   validate(network);
   parameters.validate();
-  budget.validate();
-  const auto start = std::chrono::steady_clock::now();
+  detail::validate_search_budget(budget, "Budget");
+  detail::begin_all(network, callbacks...);
+  const Stopwatch clock;
   struct Done {
     double score;
     std::int64_t trial;
@@ -765,9 +759,9 @@ PartitionSearchResult partition_search(const Network& network, const PartitionSe
     double time_offset = 0;
     bool stopped = false;
     std::tuple<Callbacks&...> targets;
-    bool on_step(const SearchImprovement& info) {
+    bool on_step(const PathProgress& info) {
       if (best != nullptr && !better(info.cost, *best, objective)) return false;
-      const SearchImprovement shifted{info.cost, info.time_s + time_offset, info.trial + offset};
+      const PathProgress shifted{info.cost, info.elapsed_s + time_offset, info.trial + offset};
       bool asked = false;
       std::apply([&](auto&... c) { ((asked = hooks::step(c, shifted) || asked), ...); }, targets);
       stopped = stopped || asked;
@@ -775,7 +769,7 @@ PartitionSearchResult partition_search(const Network& network, const PartitionSe
     }
   };
   for (std::int64_t g = 0;; ++g) {
-    const double elapsed = detail::seconds_since(start);
+    const double elapsed = clock.elapsed_s();
     if (elapsed >= budget.time_limit_s && g > 0) break;
     std::int64_t count = parameters.generation;
     if (budget.trial_limit > 0) count = std::min<std::int64_t>(count, budget.trial_limit - trials);
@@ -816,41 +810,41 @@ PartitionSearchResult partition_search(const Network& network, const PartitionSe
         have && exploiting && network.tensor_count() >= 3
             ? static_cast<std::int64_t>(std::floor(parameters.perturb_fraction * static_cast<double>(count - 1)))
             : 0;
-    SearchBudget part = budget;
+    Budget part = budget;
     part.trial_limit = count;
     part.time_limit_s = std::max(1e-3, budget.time_limit_s - elapsed);
     part.seed = mix_seed(budget.seed, static_cast<std::uint64_t>(g) + 1);
     std::vector<double> scores(static_cast<std::size_t>(count), std::numeric_limits<double>::infinity());
-    Forward forward{have ? &result.search.cost : nullptr, budget.minimize, trials, elapsed, false, std::tie(callbacks...)};
-    SearchResult generation_result = run_trials(
-        network, part,
+    Forward forward{have ? &result.search.cost : nullptr, objective, trials, elapsed, false, std::tie(callbacks...)};
+    SearchResult generation_result = detail::run_trials(
+        network, part, objective,
         [&](std::int64_t t, Rng& rng, auto&& deadline) {
           const PartitionTrialParameters p = knob_parameters(parameters, knobs[static_cast<std::size_t>(t)]);
           SsaPath path;
           if (t == 0 && polish) {
-            path = refine_path(network, result.search.path, polish_parameters, rng, budget.minimize, deadline);
+            path = refine_path(network, result.search.path, polish_parameters, rng, objective, deadline);
           } else if (t >= 1 && t <= perturbed && uniform01(rng) < parameters.reanneal_fraction) {
             PartitionTrialParameters warm = p;
             warm.local_anneal = parameters.local_anneal;
             warm.local_anneal.beta_start = parameters.reanneal_beta_start;
             warm.local_anneal.levels = parameters.reanneal_levels;
-            path = refine_path(network, result.search.path, warm, rng, budget.minimize, deadline);
+            path = refine_path(network, result.search.path, warm, rng, objective, deadline);
           } else if (t >= 1 && t <= perturbed) {
             ContractionTree tree(network, result.search.path);
-            tree.neighbourhood_search(rng, knob_neighbourhood(parameters, knobs[static_cast<std::size_t>(t)], p), budget.minimize,
+            tree.neighbourhood_search(rng, knob_neighbourhood(parameters, knobs[static_cast<std::size_t>(t)], p), objective,
                                       deadline);
             path = tree.ssa_path();
           } else {
-            path = partition_trial(network, p, rng, budget.minimize, deadline);
+            path = partition_trial(network, p, rng, objective, deadline);
           }
           const ContractionCost cost = contraction_cost(network, path);
-          scores[static_cast<std::size_t>(t)] = budget.minimize == Objective::flops ? cost.flops.log2() : cost.log2_width * 1e6 + cost.flops.log2();
+          scores[static_cast<std::size_t>(t)] = objective == Objective::flops ? cost.flops.log2() : cost.log2_width * 1e6 + cost.flops.log2();
           return path;
         },
         forward);
     for (std::int64_t t = 0; t < count; ++t)  // the trials that finished (all of them, unless time ran out)
       if (std::isfinite(scores[static_cast<std::size_t>(t)])) done.push_back({scores[static_cast<std::size_t>(t)], trials + t, knobs[static_cast<std::size_t>(t)]});
-    if (generation_result.best_trial >= 0 && (!have || better(generation_result.cost, result.search.cost, budget.minimize))) {
+    if (generation_result.best_trial >= 0 && (!have || better(generation_result.cost, result.search.cost, objective))) {
       have = true;
       result.search.path = std::move(generation_result.path);
       result.search.cost = generation_result.cost;
@@ -866,8 +860,10 @@ PartitionSearchResult partition_search(const Network& network, const PartitionSe
     }
   }
   result.search.trials = trials;
-  result.search.time_s = detail::seconds_since(start);
+  result.search.time_s = clock.elapsed_s();
   result.search.status = status;
+  result.search.method = Method::partition;
+  detail::end_all(result.search, callbacks...);
   return result;
 }
 

@@ -16,3 +16,4 @@
 #include "kspin/tnco/tree.hpp"
 #include "kspin/tnco/partition.hpp"
 #include "kspin/tnco/kspin_order.hpp"
+#include "kspin/tnco/find_path.hpp"

@@ -379,7 +379,7 @@ class ContractionTree {
         local_network.tensors.push_back(std::move(tensor));
       }
       for (const Index i : node(id).indices) local_network.output.push_back(local_index(i));
-      const SsaPath local = greedy_path(local_network, parameters.greedy, rng());
+      const SsaPath local = greedy_path(local_network, parameters.greedy, rng);
       journal_.start(nodes_.size());
       std::vector<Index> ids(frontier.begin(), frontier.end());
       std::vector<Index> reuse(internal.begin() + 1, internal.end());
