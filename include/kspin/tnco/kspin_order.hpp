@@ -10,13 +10,13 @@
 // not a fixed Hamiltonian. The graph of Eq. 19 is built from one given sequence G_1..G_{n-1};
 // we make that sequence explicit and offer two choices (KSpinWeights):
 //
-//   original_graph  every step j = 0..N-2 has the N original tensors as labels (N(N-1) spins, the
-//                   count of the paper's text) and w_j(u, v) = w(u, v) = the cost of contracting
+//   original_graph  (the default) every step j = 0..N-2 has the N original tensors as labels
+//                   (N(N-1) spins, the count of the paper's text) and w_j(u, v) = w(u, v) = the cost of contracting
 //                   the original tensors u and v, the same for every j. The energy is then
 //                   invariant under permuting the steps: it prefers cheap pairs and a covering of
 //                   every tensor, but it cannot express *when* a pair is contracted nor the cost of
 //                   contracting intermediates. The order comes from the decoder alone.
-//   reference_path  (default) the sequence G_0..G_{N-2} of a reference path P: the labels of step j
+//   reference_path  the sequence G_0..G_{N-2} of a reference path P: the labels of step j
 //                   are the N - j live tensors of G_j (as in Eq. 20's example, 4 + 3 + 2 spins for
 //                   N = 4; N(N+1)/2 - 1 spins in all) and w_j(a, b) is the cost of contracting the
 //                   live tensors a and b of G_j. The encoding of P itself has zero penalty and cost
@@ -128,8 +128,7 @@ inline std::string_view to_string(KSpinCostScale s) {
 }
 
 struct KSpinOrderParameters {
-  // original_graph since the first measurements (bench/README.md): it beat reference_path from
-  // N >= 20 and on Sycamore m12; reference_path was the default chosen before measuring.
+  // original_graph beat reference_path from N >= 20 and on Sycamore m12 (bench/README.md).
   KSpinWeights weights = KSpinWeights::original_graph;
   KSpinCostScale cost_scale = KSpinCostScale::log2_flops;
   Index replicas = 4;              // K (>= 1; K = 1 has no coupling), at most 256

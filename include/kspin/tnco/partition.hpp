@@ -611,8 +611,8 @@ struct PartitionSearchParameters {
   double perturb_fraction = 0.75;
   // The share of those trials that instead re-anneal the best tree locally, warm: the schedule
   // `local_anneal` from beta reanneal_beta_start (> 0, <= local_anneal.beta_end) with
-  // `reanneal_levels` levels (>= 1), then refined with the trial's window. In [0, 1]. (0.5: set
-  // after development runs on m20 at 64 trials, 18.027 against 18.054 on one seed, equal on two.)
+  // `reanneal_levels` levels (>= 1), then refined with the trial's window. In [0, 1]; 0.5 did best
+  // on Sycamore m20 at 64 trials (log10 F 18.027 against 18.054 on one seed of three, equal on two).
   double reanneal_fraction = 0.5;
   double reanneal_beta_start = 1.0;
   Index reanneal_levels = 200;
