@@ -79,6 +79,20 @@ TEST_CASE("einsum: equations with shapes in both layouts", "[tnco][formats][eins
   CHECK(index_multiplicity(parse_einsum("ab,bc,bd->acd\n[(2,3),(3,4),(3,5)]"))[1] == 3);
 }
 
+TEST_CASE("einsum: the equation and the shapes apart", "[tnco][formats][einsum]") {
+  const Network apart = parse_einsum("ab,bc->ac", {{2, 3}, {3, 4}});
+  const Network together = parse_einsum("ab,bc->ac\n[(2, 3), (3, 4)]\n");
+  CHECK(apart.tensors == together.tensors);
+  CHECK(apart.dimensions == together.dimensions);
+  CHECK(apart.output == together.output);
+  CHECK(apart.index_names == together.index_names);
+  CHECK(parse_einsum("ab,bc", {{2, 3}, {3, 4}}).output == std::vector<Index>{0, 2});
+  REQUIRE_INVALID(parse_einsum("ab,bc->ac", {{2, 3}}), "einsum:1: the equation has 2 terms but 1 shapes are given");
+  REQUIRE_INVALID(parse_einsum("ab,bc->ac", {{2, 3}, {4, 4}}), "index 'b' has dimension 4 in term 1 but 3 in term 0");
+  REQUIRE_INVALID(parse_einsum("ab,bc->ac", {{2, 3}, {3}}), "the shape of term 1 has 1 dimensions, its subscripts 2");
+  REQUIRE_INVALID(parse_einsum("ab\n->a", {{2, 3}}), "the equation is one line");
+}
+
 TEST_CASE("einsum: opt_einsum's symbols, Unicode, and the writer round-trips", "[tnco][formats][einsum]") {
   CHECK(einsum_symbol(0) == "a");
   CHECK(einsum_symbol(25) == "z");

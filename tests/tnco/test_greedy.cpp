@@ -147,7 +147,9 @@ TEST_CASE("greedy reaches the train's optimum far past double's range", "[tnco][
         contraction_cost(small, optimal_path(small)).flops.to_double());
 }
 
-TEST_CASE("random greedy is seeded, never worse than greedy, and the same on 1 or 2 threads", "[tnco][greedy]") {
+TEST_CASE("random greedy is seeded, strictly better than greedy here, and the same on 1 or 2 threads", "[tnco][greedy]") {
+  // Trial 0 is greedy itself, so <= would hold by construction; on this network the drawn
+  // costmods and temperatures find a cheaper path.
   Rng rng(9);
   const Network network = test::random_network(rng, 40, 40, 3);
   Budget budget;
@@ -161,7 +163,8 @@ TEST_CASE("random greedy is seeded, never worse than greedy, and the same on 1 o
   CHECK(one.best_trial == two.best_trial);
   CHECK(one.trials == 24);
   CHECK(one.status == Status::iteration_limit);
-  CHECK(one.cost.flops <= contraction_cost(network, greedy_path(network)).flops);
+  CHECK(one.cost.flops < contraction_cost(network, greedy_path(network)).flops);
+  CHECK(one.best_trial > 0);
   budget.seed = 18;
   CHECK(random_greedy(network, {}, budget, Objective::flops).trials == 24);
 

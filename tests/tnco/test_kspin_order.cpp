@@ -11,7 +11,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -277,6 +279,40 @@ TEST_CASE("kspin order: the search is valid, seeded, and the same on 1 or 2 thre
   single.tensors = {{0}};
   single.dimensions = {3};
   CHECK(kspin_order_search(single, {}, Budget{1, 1}, Objective::flops).path.steps.empty());
+}
+
+TEST_CASE("kspin order: Adam takes the Hamiltonian far below random binary spins", "[tnco][kspin]") {
+  // A relaxation that did not minimize would end near its start; here the rounded end of every
+  // run must lie below half the best energy of 64 binary draws with the start's per-step density.
+  // (On 6 tensors the decoded paths are not better than decoding random spins: the optimizer
+  // works, the formulation's minimum is not the cheapest path.)
+  Rng rng(2024);
+  for (int run = 0; run < 4; ++run) {
+    const Network network = test::random_network(rng, 6, 3, 4);
+    const KSpinOrderParameters p;
+    const KSpinOrderModel model = kspin_order_model(network, p);
+    auto temperature = std::make_shared<double>(0.0);
+    const auto hamiltonian = kspin_order_hamiltonian(model, p, temperature);
+    Rng start(static_cast<std::uint64_t>(run));
+    const KSpinRelaxation relaxed = kspin_relax(network, model, p, start, [] { return false; });
+    const Index m = model.spin_count(), replicas = p.replicas;
+    const Matrix<double> rounded = (relaxed.spins.array() > 0.5).cast<double>().matrix();
+    double best_random = std::numeric_limits<double>::infinity();
+    Rng noise(99);
+    for (int draw = 0; draw < 64; ++draw) {
+      Matrix<double> x(m, replicas);
+      for (Index j = 0; j < model.step_count(); ++j) {
+        const Index begin = model.step_offset[static_cast<std::size_t>(j)];
+        const Index count = model.step_offset[static_cast<std::size_t>(j) + 1] - begin;
+        const double density = std::clamp(2.0 / static_cast<double>(count), 0.02, 0.75);
+        for (Index s = begin; s < begin + count; ++s)
+          for (Index k = 0; k < replicas; ++k) x(s, k) = uniform01(noise) < density ? 1.0 : 0.0;
+      }
+      best_random = std::min(best_random, energy(hamiltonian, x));
+    }
+    INFO("run " << run << ": rounded " << energy(hamiltonian, rounded) << ", best random " << best_random);
+    CHECK(energy(hamiltonian, rounded) < 0.5 * best_random);
+  }
 }
 
 TEST_CASE("kspin order: bad parameters and inputs are rejected, naming the field", "[tnco][kspin]") {

@@ -159,7 +159,8 @@ TEST_CASE("partition trials return valid paths on networks with hyperedges and o
   }
 }
 
-TEST_CASE("the partition search is seeded, the same on 1 or 2 threads, and beats greedy", "[tnco][partition]") {
+TEST_CASE("the partition search is seeded, the same on 1 or 2 threads, and strictly beats greedy", "[tnco][partition]") {
+  // On this network of 70 tensors greedy is far from the best (every variant below beats it).
   Rng rng(24);
   const Network network = test::random_network(rng, 70, 70, 2);
   PartitionSearchParameters parameters;
@@ -194,7 +195,7 @@ TEST_CASE("the partition search is seeded, the same on 1 or 2 threads, and beats
     CHECK(one.search.best_trial == two.search.best_trial);
     CHECK(one.search.trials == 12);
     CHECK(one.search.status == Status::iteration_limit);
-    CHECK(one.search.cost.flops <= contraction_cost(network, greedy_path(network)).flops);
+    CHECK(one.search.cost.flops < contraction_cost(network, greedy_path(network)).flops);
     CHECK(contraction_cost(network, one.search.path).flops == one.search.cost.flops);
   }
 
