@@ -8,6 +8,7 @@
 #include <kspin/tnco/tnco.hpp>
 #include <kspin/tnco/formats.hpp>
 #include <kspin/tnco/qsim.hpp>
+#include <kspin/tnco/simplify.hpp>
 
 #include <cmath>
 #include <cstdint>

@@ -10,7 +10,8 @@ kspin_test_executable(kspin_tnco_tests PREFIX tnco BATCH 8 SOURCES
   test_qsim.cpp
   test_kspin_order.cpp
   test_optimizer_paths.cpp
-  test_find_path.cpp)
+  test_find_path.cpp
+  test_simplify.cpp)
 
 # The contraction-ordering command line on small embedded networks.
 if(KSPIN_BUILD_EXAMPLES)

@@ -10,6 +10,7 @@
 #include "kspin/tnco/contract.hpp"
 #include "kspin/tnco/formats.hpp"
 #include "kspin/tnco/qsim.hpp"
+#include "kspin/tnco/simplify.hpp"
 #include "kspin/tnco/search.hpp"
 #include "kspin/tnco/greedy.hpp"
 #include "kspin/tnco/optimal.hpp"
