@@ -10,6 +10,8 @@
 #include <kspin/core/cli.hpp>
 #include <kspin/tnco/tnco.hpp>
 
+#include "../tests/tnco/support.hpp"  // random_network
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -63,8 +65,8 @@ int kspin_formulation_table(const std::filesystem::path& data) {
   kspin::Rng rng(2026);
   for (const Index tensors : {6, 8, 10, 12})
     for (int copy = 0; copy < 3; ++copy)
-      row("random " + std::to_string(tensors) + "." + std::to_string(copy), tn::random_network(rng, tensors, tensors / 2, 4, 1), 4);
-  for (const Index tensors : {20, 35, 50}) row("random " + std::to_string(tensors), tn::random_network(rng, tensors, tensors / 2, 4, 1), 4);
+      row("random " + std::to_string(tensors) + "." + std::to_string(copy), tn::test::random_network(rng, tensors, tensors / 2, 4, 1), 4);
+  for (const Index tensors : {20, 35, 50}) row("random " + std::to_string(tensors), tn::test::random_network(rng, tensors, tensors / 2, 4, 1), 4);
   row("Sycamore n53_m12", tn::read_rlsolver_file(data / "rlsolver" / "n53_m12.txt"), 2);
   return 0;
 }
@@ -89,7 +91,7 @@ int run(int argc, char** argv) {
   std::vector<std::pair<std::string, tn::Network>> networks;
   if (synthetic) {
     kspin::Rng rng(7);
-    for (const Index tensors : {100, 200}) networks.emplace_back("random " + std::to_string(tensors), tn::random_network(rng, tensors, tensors, 2));
+    for (const Index tensors : {100, 200}) networks.emplace_back("random " + std::to_string(tensors), tn::test::random_network(rng, tensors, tensors, 2));
   } else {
     for (const char* name : {"n53_m12", "n53_m14", "n53_m16", "n53_m18", "n53_m20"})
       networks.emplace_back(name, tn::read_rlsolver_file(data / "rlsolver" / (std::string(name) + ".txt")));

@@ -26,8 +26,44 @@ inline double relative_difference(const DenseTensor& x, const DenseTensor& y) {
   return error / std::max(scale, 1e-300);
 }
 
-// The library's random network generator (kspin/tnco/formats.hpp), under the name the tests use.
-using ::kspin::tnco::random_network;
+// A connected random network of `tensors` tensors: a random spanning tree plus `extra_edges`
+// more edges (no pair twice; fewer when the pairs run out), every index of a dimension drawn from [2, max_dimension], and
+// `open_legs` of the tensors with one output leg each.
+// Throws std::invalid_argument for tensors < 1, extra_edges < 0, max_dimension < 2 or open_legs
+// outside [0, tensors]. For the tests and bench/tnco_speed.cpp.
+inline Network random_network(Rng& rng, Index tensors, Index extra_edges, int max_dimension, Index open_legs = 0) {
+  constexpr const char* where = "random_network";
+  detail::require(tensors >= 1, where, "tensors must be >= 1");
+  detail::require(extra_edges >= 0, where, "extra_edges must be >= 0");
+  detail::require(max_dimension >= 2, where, "max_dimension must be >= 2");
+  detail::require(open_legs >= 0 && open_legs <= tensors, where, "open_legs must lie in [0, tensors]");
+  Network network;
+  network.tensors.assign(static_cast<std::size_t>(tensors), {});
+  std::vector<std::pair<Index, Index>> pairs;
+  auto add_index = [&](std::vector<Index> carriers) {
+    const Index id = network.index_count();
+    network.dimensions.push_back(2 + static_cast<std::int64_t>(uniform_index(rng, max_dimension - 1)));
+    for (const Index t : carriers) network.tensors[static_cast<std::size_t>(t)].push_back(id);
+    return id;
+  };
+  for (Index t = 1; t < tensors; ++t) {
+    const Index parent = static_cast<Index>(uniform_index(rng, static_cast<std::uint64_t>(t)));
+    pairs.emplace_back(parent, t);
+    add_index({parent, t});
+  }
+  for (Index e = 0, attempts = 0; e < extra_edges && attempts < 100 * (extra_edges + 1); ++attempts) {
+    Index a = static_cast<Index>(uniform_index(rng, static_cast<std::uint64_t>(tensors)));
+    Index b = static_cast<Index>(uniform_index(rng, static_cast<std::uint64_t>(tensors)));
+    if (a == b) continue;
+    if (a > b) std::swap(a, b);
+    if (std::find(pairs.begin(), pairs.end(), std::make_pair(a, b)) != pairs.end()) continue;
+    pairs.emplace_back(a, b);
+    add_index({a, b});
+    ++e;
+  }
+  for (Index o = 0; o < open_legs && o < tensors; ++o) network.output.push_back(add_index({o}));
+  return network;
+}
 
 // Adds one index of dimension `dimension` carried by every tensor of `carriers` (3 or more: a
 // hyperedge) and returns its id.

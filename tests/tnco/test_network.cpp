@@ -48,15 +48,15 @@ TEST_CASE("a network is validated with a message naming the fault", "[tnco][netw
 
 TEST_CASE("random networks are connected, seeded and validated", "[tnco][network]") {
   Rng rng(8), again(8);
-  const Network network = random_network(rng, 12, 6, 3, 2);
+  const Network network = test::random_network(rng, 12, 6, 3, 2);
   REQUIRE_NOTHROW(validate(network));
   CHECK(network.tensor_count() == 12);
   CHECK(network.index_count() == 11 + 6 + 2);
   CHECK(network.output.size() == 2);
-  CHECK(random_network(again, 12, 6, 3, 2).tensors == network.tensors);
-  REQUIRE_INVALID(random_network(rng, 0, 0, 2), "random_network: tensors must be >= 1");
-  REQUIRE_INVALID(random_network(rng, 3, 0, 1), "max_dimension must be >= 2");
-  REQUIRE_INVALID(random_network(rng, 3, 0, 2, 4), "open_legs must lie in [0, tensors]");
+  CHECK(test::random_network(again, 12, 6, 3, 2).tensors == network.tensors);
+  REQUIRE_INVALID(test::random_network(rng, 0, 0, 2), "random_network: tensors must be >= 1");
+  REQUIRE_INVALID(test::random_network(rng, 3, 0, 1), "max_dimension must be >= 2");
+  REQUIRE_INVALID(test::random_network(rng, 3, 0, 2, 4), "open_legs must lie in [0, tensors]");
 }
 
 TEST_CASE("scaled numbers add and multiply far beyond double's range", "[tnco][network]") {
