@@ -10,6 +10,8 @@
 #include <kspin/core/cli.hpp>
 #include <kspin/tnco/tnco.hpp>
 
+#include "../tests/tnco/support.hpp"  // random_network
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -47,13 +49,13 @@ int kspin_formulation_table(const std::filesystem::path& data) {
   std::printf("|---|---|---|---|---|---|---|\n");
   auto row = [](const std::string& name, const tn::Network& network, std::int64_t kspin_trials) {
     const double optimum = network.tensor_count() <= 12 ? log10_flops(network, tn::optimal_path(network)) : NAN;
-    tn::SearchBudget budget;
+    kspin::Budget budget;
     budget.time_limit_s = 1e9;
     budget.seed = 1;
     budget.trial_limit = 64;
-    const double random_greedy = tn::random_greedy(network, {}, budget).cost.log10_flops();
+    const double random_greedy = tn::random_greedy(network, {}, budget, tn::Objective::flops).cost.log10_flops();
     budget.trial_limit = kspin_trials;
-    const tn::SearchResult kspin = tn::kspin_order_search(network, {}, budget);
+    const tn::SearchResult kspin = tn::kspin_order_search(network, {}, budget, tn::Objective::flops);
     const std::string optimum_text = std::isnan(optimum) ? std::string("-") : std::to_string(optimum).substr(0, 6);
     std::printf("| %s | %ld | %s | %.3f | %.3f | %.3f | %.2f |\n", name.c_str(), static_cast<long>(network.tensor_count()),
                 optimum_text.c_str(), log10_flops(network, tn::greedy_path(network)), random_greedy,
@@ -63,8 +65,8 @@ int kspin_formulation_table(const std::filesystem::path& data) {
   kspin::Rng rng(2026);
   for (const Index tensors : {6, 8, 10, 12})
     for (int copy = 0; copy < 3; ++copy)
-      row("random " + std::to_string(tensors) + "." + std::to_string(copy), tn::random_network(rng, tensors, tensors / 2, 4, 1), 4);
-  for (const Index tensors : {20, 35, 50}) row("random " + std::to_string(tensors), tn::random_network(rng, tensors, tensors / 2, 4, 1), 4);
+      row("random " + std::to_string(tensors) + "." + std::to_string(copy), tn::test::random_network(rng, tensors, tensors / 2, 4, 1), 4);
+  for (const Index tensors : {20, 35, 50}) row("random " + std::to_string(tensors), tn::test::random_network(rng, tensors, tensors / 2, 4, 1), 4);
   row("Sycamore n53_m12", tn::read_rlsolver_file(data / "rlsolver" / "n53_m12.txt"), 2);
   return 0;
 }
@@ -89,7 +91,7 @@ int run(int argc, char** argv) {
   std::vector<std::pair<std::string, tn::Network>> networks;
   if (synthetic) {
     kspin::Rng rng(7);
-    for (const Index tensors : {100, 200}) networks.emplace_back("random " + std::to_string(tensors), tn::random_network(rng, tensors, tensors, 2));
+    for (const Index tensors : {100, 200}) networks.emplace_back("random " + std::to_string(tensors), tn::test::random_network(rng, tensors, tensors, 2));
   } else {
     for (const char* name : {"n53_m12", "n53_m14", "n53_m16", "n53_m18", "n53_m20"})
       networks.emplace_back(name, tn::read_rlsolver_file(data / "rlsolver" / (std::string(name) + ".txt")));
@@ -103,7 +105,7 @@ int run(int argc, char** argv) {
     const tn::RandomGreedyParameters draws;
     const double random_greedy = median_seconds(repeats * 5, [&](int r) {
       kspin::Rng rng(kspin::mix_seed(1, static_cast<std::uint64_t>(r)));
-      (void)tn::greedy_path(network, draws.draw(rng), rng());
+      (void)tn::greedy_path(network, draws.draw(rng), rng);
     });
     tn::PartitionTrialParameters bisection;
     bisection.subtree_size = 0;
