@@ -3,6 +3,7 @@ kspin_test_executable(kspin_tnco_tests PREFIX tnco BATCH 8 SOURCES
   test_network.cpp
   test_cost.cpp
   test_greedy.cpp
+  test_bisection.cpp
   test_partition.cpp
   test_tree.cpp
   test_contract.cpp

@@ -1,5 +1,6 @@
 // Tests for kspin/tnco/tree.hpp and partition.hpp: trees round-trip, refinements never lose,
-// bisections respect the balance bound, and every trial returns a valid path, seed by seed.
+// the knobs are drawn in their documented order and mapped onto their ranges, and every trial
+// returns a valid path, seed by seed.
 #include "support/helpers.hpp"
 #include "tnco/support.hpp"
 
@@ -15,32 +16,6 @@ using namespace kspin::tnco;
 
 namespace {
 const auto never = [] { return false; };
-
-// Two cliques of `size` tensors joined by one index: the balanced min-cut is that index.
-Network two_cliques(Index size) {
-  Network network;
-  network.tensors.resize(static_cast<std::size_t>(2 * size));
-  auto join = [&](Index a, Index b) {
-    network.tensors[static_cast<std::size_t>(a)].push_back(network.index_count());
-    network.tensors[static_cast<std::size_t>(b)].push_back(network.index_count());
-    network.dimensions.push_back(2);
-  };
-  for (Index side = 0; side < 2; ++side)
-    for (Index a = 0; a < size; ++a)
-      for (Index b = a + 1; b < size; ++b) join(side * size + a, side * size + b);
-  join(0, size);
-  return network;
-}
-
-BisectionGraph tensor_graph(const Network& network) {
-  std::vector<WeightedEdge> edges;
-  std::vector<std::vector<Index>> carriers(network.dimensions.size());
-  for (Index t = 0; t < network.tensor_count(); ++t)
-    for (const Index i : network.tensors[static_cast<std::size_t>(t)]) carriers[static_cast<std::size_t>(i)].push_back(t);
-  for (const std::vector<Index>& c : carriers)
-    if (c.size() == 2) edges.push_back({c[0], c[1], 1.0});
-  return make_bisection_graph(network.tensor_count(), edges);
-}
 }  // namespace
 
 TEST_CASE("a contraction tree gives back its path and its cost", "[tnco][tree]") {
@@ -98,42 +73,6 @@ TEST_CASE("subtree reconfiguration never loses and reaches the optimum with a fu
   tree.anneal(rng, 0.5, 0.01, 20, Objective::flops, never);
   CHECK(tree.log2_flops() <= reconfigured + 1e-9);
   CHECK(contraction_cost(large, tree.ssa_path()).flops.log2() == Approx(tree.log2_flops()).epsilon(1e-12));
-}
-
-TEST_CASE("balanced bisection finds the bridge between two cliques and respects the bound", "[tnco][partition]") {
-  const Network network = two_cliques(8);
-  const BisectionGraph graph = tensor_graph(network);
-  for (const Index replicas : {Index{0}, Index{4}}) {
-    BisectionParameters parameters;
-    parameters.kspin_replicas = replicas;
-    parameters.imbalance = 0;
-    Rng rng(3);
-    const std::vector<char> side = balanced_bisection(graph, parameters, rng);
-    CHECK(cut_weight(graph, side) == 1.0);
-    CHECK(std::count(side.begin(), side.end(), 1) == 8);
-  }
-  Rng rng(4);
-  const Network random = test::random_network(rng, 41, 40, 2);
-  const BisectionGraph random_graph = tensor_graph(random);
-  for (const double imbalance : {0.0, 0.2, 0.5}) {
-    BisectionParameters parameters;
-    parameters.imbalance = imbalance;
-    const std::vector<char> side = balanced_bisection(random_graph, parameters, rng);
-    const auto ones = std::count(side.begin(), side.end(), 1);
-    const auto bound = std::max<Index>(21, static_cast<Index>(std::ceil((1 + imbalance) * 41 / 2 - 1e-9)));
-    CHECK(ones <= bound);
-    CHECK(41 - ones <= bound);
-  }
-  // A pull on vertex 0 (outside legs) moves the bridge's side: side 1 avoids the pulled vertex.
-  BisectionGraph pulled = graph;
-  pulled.pull.assign(16, 0.0);
-  pulled.pull[0] = 3.0;
-  BisectionParameters plain;
-  plain.imbalance = 0;
-  const std::vector<char> side = balanced_bisection(pulled, plain, rng);
-  CHECK(side[0] == 0);
-  CHECK(cut_weight(pulled, side) == 1.0);
-  REQUIRE_INVALID(balanced_bisection(make_bisection_graph(1, {}), plain, rng), "needs at least 2 vertices");
 }
 
 TEST_CASE("partition trials return valid paths on networks with hyperedges and open legs", "[tnco][partition]") {
@@ -206,6 +145,46 @@ TEST_CASE("the partition search is seeded, the same on 1 or 2 threads, and stric
   const PartitionSearchResult stopped = partition_search(network, parameters, budget, Objective::flops, stop_at_second);
   CHECK(stopped.search.status == Status::stopped_by_callback);
   CHECK(stop_at_second.improvements == 2);
+}
+
+TEST_CASE("partition knobs are drawn in their order and mapped onto their ranges", "[tnco][partition]") {
+  Rng rng(5), same(5);
+  const PartitionKnobs knobs = uniform_knobs(rng);
+  for (const double knob : {knobs.builder, knobs.imbalance, knobs.leaf_size, knobs.balance_weight, knobs.kspin_starts,
+                            knobs.costmod, knobs.temperature, knobs.subtree_size, knobs.neighbourhood_t_start,
+                            knobs.local_anneal})
+    CHECK(knob == uniform01(same));
+  // Perturbed knobs stay in [0, 1); the categorical ones are mostly the parent's.
+  int kept = 0;
+  for (int draw = 0; draw < 200; ++draw) {
+    PartitionKnobs child = perturbed_knobs(knobs, rng);
+    child.for_each([](double& knob) { CHECK((knob >= 0 && knob < 1)); });
+    kept += child.builder == knobs.builder;
+    CHECK(child.costmod != knobs.costmod);
+  }
+  CHECK(kept >= 160);
+  CHECK(kept < 200);
+
+  const PartitionSearchParameters search;
+  PartitionKnobs low;  // every knob 0: the bottom of each range, and the categorical "below" choices
+  PartitionTrialParameters p = knob_parameters(search, low);
+  CHECK(p.builder == TreeBuilder::bisection);
+  CHECK(p.bisection.imbalance == Approx(search.imbalance_min));
+  CHECK(p.leaf_size == search.leaf_size_min);
+  CHECK(p.bisection.kspin_replicas > 0);
+  CHECK(p.greedy.costmod == Approx(search.costmod_min));
+  CHECK(p.subtree_size == search.subtree_size_min);
+  CHECK(p.local_anneal.sweeps == search.local_anneal.sweeps);
+  PartitionKnobs high;
+  high.for_each([](double& knob) { knob = 1.0 - 1e-12; });
+  p = knob_parameters(search, high);
+  CHECK(p.builder == TreeBuilder::greedy);
+  CHECK(p.bisection.imbalance == Approx(search.imbalance_max));
+  CHECK(p.leaf_size == search.leaf_size_max);
+  CHECK(p.bisection.kspin_replicas == 0);
+  CHECK(p.greedy.temperature == Approx(search.temperature_max));
+  CHECK(p.subtree_size == search.subtree_size_max);
+  CHECK(p.local_anneal.sweeps == 0);
 }
 
 TEST_CASE("partition parameters are validated with the field's name", "[tnco][partition]") {

@@ -3,43 +3,29 @@
 //
 // One trial:
 //   1. Bisect the tensors recursively until a part has at most `leaf_size` tensors. Each
-//      bisection is a balanced min-cut of the graph whose vertices are the part's tensors and
-//      whose edges are their shared indices, weighted by log2 of the dimension (an index on k
-//      tensors adds w/(k-1) to each pair). It is solved as the Ising problem
-//          min  -1/2 sum_ij w_ij x_i x_j  +  beta [(sum_i x_i)^2 - sum_i x_i^2]
-//      (the cut up to a constant, plus a balance term) with K relaxed replicas on the engine:
-//      x = tanh(theta), the replica coupling of Eq. 22 on the negated weights, entropy
-//      annealing, Adam; each replica is rounded, made feasible (each side at most
-//      (1 + imbalance) / 2 of the tensors) and polished by Fiduccia-Mattheyses passes, which
-//      move one tensor at a time under the balance bound. Random starts replace the replicas
-//      when kspin_replicas = 0 (the ablation).
+//      bisection is a balanced min-cut (bisection.hpp) of the graph whose vertices are the
+//      part's tensors and whose edges are their shared indices, weighted by log2 of the
+//      dimension (an index on k tensors adds w/(k-1) to each pair).
 //   2. Contract each final part optimally (subset DP) when it is small, greedily otherwise; the
 //      tree joins the parts as the bisection nested them.
 //   3. Optionally anneal the tree locally over rotations (TreeSA's schedule, tree.hpp), then
 //      re-contract every subtree of up to `subtree_size` nodes optimally.
 // A trial may instead start from a randomized greedy path (TreeBuilder::greedy) and refine that.
-// The knobs (builder, imbalance, leaf size, balance weight, start kind, greedy costmod and
-// temperature, reconfiguration window, local annealing or not) are drawn per trial: uniformly
-// at first, then mostly
-// around the best trials so far, in generations of trials whose draws depend only on earlier
-// generations, so that a trial limit gives the same result for every thread count. Every
-// generation after the first also polishes the best tree so far with a wider window; in the
-// second half of the budget most trials start from the best tree instead: half of them anneal
-// it locally again from a warm temperature, the others search its large neighbourhoods
-// (re-contract a random region along a randomized greedy path, refine it, keep it when cheaper;
-// optionally with regions drawn where F is and Metropolis acceptance, both off by default).
+// The knobs (PartitionKnobs: builder, imbalance, leaf size, balance weight, start kind, greedy
+// costmod and temperature, reconfiguration window, local annealing or not) are drawn per trial:
+// uniformly at first, then mostly around the best trials so far, in generations of trials whose
+// draws depend only on earlier generations, so that a trial limit gives the same result for
+// every thread count. Every generation after the first also polishes the best tree so far with
+// a wider window; in the second half of the budget most trials start from the best tree
+// instead: half of them anneal it locally again from a warm temperature, the others search its
+// large neighbourhoods (re-contract a random region along a randomized greedy path, refine it,
+// keep it when cheaper; optionally with regions drawn where F is and Metropolis acceptance, both
+// off by default).
 #pragma once
 
-#include "kspin/core/domains.hpp"
-#include "kspin/core/entropy.hpp"
 #include "kspin/core/graph.hpp"
-#include "kspin/core/hamiltonian.hpp"
-#include "kspin/core/local_terms.hpp"
-#include "kspin/core/optimize.hpp"
-#include "kspin/core/problem.hpp"
 #include "kspin/core/random.hpp"
-#include "kspin/core/schedule.hpp"
-#include "kspin/core/tensor.hpp"
+#include "kspin/tnco/bisection.hpp"
 #include "kspin/tnco/common.hpp"
 #include "kspin/tnco/cost.hpp"
 #include "kspin/tnco/greedy.hpp"
@@ -50,308 +36,20 @@
 #include "kspin/tnco/tree.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
-#include <memory>
-#include <queue>
 #include <string_view>
 #include <tuple>
 #include <vector>
 
 namespace kspin::tnco {
 
-// ---------------------------------------------------------------- one bisection
-struct BisectionParameters {
-  double imbalance = 0.1;       // each side holds at most ceil((1 + imbalance) n / 2) tensors, in [0, 1]
-  Index kspin_replicas = 4;     // K of the replica relaxation; 0 = random balanced starts instead
-  Index kspin_steps = 40;       // Adam steps of the relaxation (>= 1)
-  double gamma = 0.9;           // gamma of the replica coupling (Eq. 22), in (0, 1]
-  double balance_weight = 2.0;  // beta in units of (mean weighted degree) / n (> 0)
-  Index random_starts = 2;      // balanced random starts when kspin_replicas = 0 (>= 1)
-  Index fm_passes = 6;          // Fiduccia-Mattheyses passes per start (>= 0)
-
-  void validate() const {
-    constexpr const char* where = "BisectionParameters";
-    detail::require(imbalance >= 0 && imbalance <= 1, where, "imbalance must lie in [0, 1]");
-    detail::require(kspin_replicas >= 0 && kspin_replicas <= 64, where, "kspin_replicas must lie in [0, 64]");
-    detail::require(kspin_steps >= 1, where, "kspin_steps must be >= 1");
-    detail::require(std::isfinite(gamma) && gamma > 0 && gamma <= 1, where, "gamma must lie in (0, 1]");
-    detail::require(std::isfinite(balance_weight) && balance_weight > 0, where, "balance_weight must be finite and > 0");
-    detail::require(random_starts >= 1, where, "random_starts must be >= 1");
-    detail::require(fm_passes >= 0, where, "fm_passes must be >= 0");
-  }
-};
-
-// A weighted graph in compressed rows (both directions stored).
-struct BisectionGraph {
-  Index vertex_count = 0;
-  std::vector<Index> offsets{0};  // row v is [offsets[v], offsets[v+1])
-  std::vector<Index> targets;
-  std::vector<double> weights;
-  std::vector<WeightedEdge> edges;  // each once, u < v
-  // pull[v] >= 0: what putting v on side 1 adds to the objective. The partition search sets it to
-  // (a weight times) v's legs that leave the part being bisected, as if they were edges to a
-  // terminal fixed on side 0, so that side 1 becomes the piece with few outside legs. Empty = 0.
-  std::vector<double> pull;
-};
-
-// The graph of a bisection from its undirected edges (parallel edges are summed).
-inline BisectionGraph make_bisection_graph(Index vertex_count, std::vector<WeightedEdge> edges) {
-  BisectionGraph graph;
-  graph.vertex_count = vertex_count;
-  for (WeightedEdge& e : edges)
-    if (e.u > e.v) std::swap(e.u, e.v);
-  std::sort(edges.begin(), edges.end(), [](const WeightedEdge& a, const WeightedEdge& b) {
-    return a.u != b.u ? a.u < b.u : a.v < b.v;
-  });
-  for (const WeightedEdge& e : edges) {
-    if (!graph.edges.empty() && graph.edges.back().u == e.u && graph.edges.back().v == e.v) graph.edges.back().weight += e.weight;
-    else graph.edges.push_back(e);
-  }
-  std::vector<Index> degree(static_cast<std::size_t>(vertex_count), 0);
-  for (const WeightedEdge& e : graph.edges) {
-    ++degree[static_cast<std::size_t>(e.u)];
-    ++degree[static_cast<std::size_t>(e.v)];
-  }
-  graph.offsets.assign(static_cast<std::size_t>(vertex_count) + 1, 0);
-  for (Index v = 0; v < vertex_count; ++v) graph.offsets[static_cast<std::size_t>(v) + 1] = graph.offsets[static_cast<std::size_t>(v)] + degree[static_cast<std::size_t>(v)];
-  graph.targets.resize(static_cast<std::size_t>(graph.offsets.back()));
-  graph.weights.resize(graph.targets.size());
-  std::vector<Index> fill(graph.offsets.begin(), graph.offsets.end() - 1);
-  for (const WeightedEdge& e : graph.edges) {
-    graph.targets[static_cast<std::size_t>(fill[static_cast<std::size_t>(e.u)])] = e.v;
-    graph.weights[static_cast<std::size_t>(fill[static_cast<std::size_t>(e.u)]++)] = e.weight;
-    graph.targets[static_cast<std::size_t>(fill[static_cast<std::size_t>(e.v)])] = e.u;
-    graph.weights[static_cast<std::size_t>(fill[static_cast<std::size_t>(e.v)]++)] = e.weight;
-  }
-  return graph;
-}
-
-// The weight of the edges between the sides, plus the pull of the vertices on side 1.
-inline double cut_weight(const BisectionGraph& graph, const std::vector<char>& side) {
-  double cut = 0;
-  for (const WeightedEdge& e : graph.edges)
-    if (side[static_cast<std::size_t>(e.u)] != side[static_cast<std::size_t>(e.v)]) cut += e.weight;
-  for (std::size_t v = 0; v < graph.pull.size(); ++v)
-    if (side[v]) cut += graph.pull[v];
-  return cut;
-}
-
-namespace detail {
-// What moving v to the other side removes from the objective.
-inline double move_gain(const BisectionGraph& graph, const std::vector<char>& side, Index v) {
-  double g = 0;
-  const char own = side[static_cast<std::size_t>(v)];
-  for (Index p = graph.offsets[static_cast<std::size_t>(v)]; p < graph.offsets[static_cast<std::size_t>(v) + 1]; ++p)
-    g += side[static_cast<std::size_t>(graph.targets[static_cast<std::size_t>(p)])] != own ? graph.weights[static_cast<std::size_t>(p)]
-                                                                                          : -graph.weights[static_cast<std::size_t>(p)];
-  if (!graph.pull.empty()) g += own ? graph.pull[static_cast<std::size_t>(v)] : -graph.pull[static_cast<std::size_t>(v)];
-  return g;
-}
-}  // namespace detail
-
-namespace detail {
-
-// beta [(sum x)^2 - sum x^2]: the balance penalty, multilinear (no x_i^2 terms), so that it is
-// exact on +-1 spins up to the constant beta n.
-class BalanceTerm {
- public:
-  using Scalar = double;
-  static constexpr bool multilinear = true;
-  explicit BalanceTerm(double beta) : beta_(beta) {}
-  double energy(ConstVectorRef<double> x) const {
-    const double sum = x.sum();
-    return beta_ * (sum * sum - x.squaredNorm());
-  }
-  void add_gradient(ConstVectorRef<double> x, double weight, VectorRef<double> g) const {
-    const double sum = x.sum();
-    g.array() += weight * 2 * beta_ * (sum - x.array());
-  }
-
- private:
-  double beta_;
-};
-
-inline Index max_side_size(Index n, double imbalance) {
-  return std::max<Index>((n + 1) / 2, static_cast<Index>(std::ceil((1 + imbalance) * static_cast<double>(n) / 2 - 1e-9)));
-}
-
-// Fiduccia-Mattheyses: passes that move every tensor once (the best allowed move first, under
-// the balance bound) and keep the best prefix; stop when a pass does not improve. `side` must
-// already satisfy the bound.
-inline void fm_refine(const BisectionGraph& graph, std::vector<char>& side, Index max_side, Index passes) {
-  const Index n = graph.vertex_count;
-  std::vector<double> gain(static_cast<std::size_t>(n));
-  std::vector<std::uint32_t> stamp(static_cast<std::size_t>(n), 0);
-  std::vector<char> locked(static_cast<std::size_t>(n));
-  using Entry = std::tuple<double, Index, std::uint32_t>;  // gain, -vertex (lowest first on ties), stamp
-  for (Index pass = 0; pass < passes; ++pass) {
-    Index sizes[2] = {0, 0};
-    for (Index v = 0; v < n; ++v) ++sizes[static_cast<int>(side[static_cast<std::size_t>(v)])];
-    std::priority_queue<Entry> heap[2];
-    for (Index v = 0; v < n; ++v) {
-      const double g = move_gain(graph, side, v);
-      gain[static_cast<std::size_t>(v)] = g;
-      locked[static_cast<std::size_t>(v)] = 0;
-      heap[static_cast<int>(side[static_cast<std::size_t>(v)])].emplace(g, -v, ++stamp[static_cast<std::size_t>(v)]);
-    }
-    std::vector<Index> moves;
-    double total = 0, best_total = 0;
-    std::size_t best_prefix = 0;
-    while (true) {
-      // The best move from either side that keeps the other side within the bound.
-      int from = -1;
-      Entry pick{};
-      for (int s = 0; s < 2; ++s) {
-        auto& h = heap[s];
-        while (!h.empty()) {
-          const auto [g, neg_v, st] = h.top();
-          const Index v = -neg_v;
-          if (locked[static_cast<std::size_t>(v)] || st != stamp[static_cast<std::size_t>(v)] || side[static_cast<std::size_t>(v)] != s) {
-            h.pop();
-            continue;
-          }
-          break;
-        }
-        // One tensor of slack during a pass, so that a balanced state can move at all; only
-        // states within the bound count as the pass's best.
-        if (h.empty() || sizes[1 - s] + 1 > max_side + 1) continue;
-        if (from < 0 || std::get<0>(h.top()) > std::get<0>(pick)) {
-          from = s;
-          pick = h.top();
-        }
-      }
-      if (from < 0) break;
-      const Index v = -std::get<1>(pick);
-      heap[from].pop();
-      locked[static_cast<std::size_t>(v)] = 1;
-      total += gain[static_cast<std::size_t>(v)];
-      side[static_cast<std::size_t>(v)] = static_cast<char>(1 - from);
-      --sizes[from];
-      ++sizes[1 - from];
-      moves.push_back(v);
-      for (Index p = graph.offsets[static_cast<std::size_t>(v)]; p < graph.offsets[static_cast<std::size_t>(v) + 1]; ++p) {
-        const Index u = graph.targets[static_cast<std::size_t>(p)];
-        if (locked[static_cast<std::size_t>(u)]) continue;
-        const double w = graph.weights[static_cast<std::size_t>(p)];
-        // v joined u's side: u's edge to v is no longer cut (gain -2w), or v left it (+2w).
-        gain[static_cast<std::size_t>(u)] += side[static_cast<std::size_t>(u)] == side[static_cast<std::size_t>(v)] ? -2 * w : 2 * w;
-        heap[static_cast<int>(side[static_cast<std::size_t>(u)])].emplace(gain[static_cast<std::size_t>(u)], -u, ++stamp[static_cast<std::size_t>(u)]);
-      }
-      if (total > best_total + 1e-12 && sizes[0] <= max_side && sizes[1] <= max_side) {
-        best_total = total;
-        best_prefix = moves.size();
-      }
-    }
-    for (std::size_t m = moves.size(); m > best_prefix; --m) {
-      const Index v = moves[m - 1];
-      side[static_cast<std::size_t>(v)] = static_cast<char>(1 - side[static_cast<std::size_t>(v)]);
-    }
-    if (best_prefix == 0) break;
-  }
-}
-
-// Moves tensors from the larger side (the best cut change first) until it meets the bound.
-inline void rebalance(const BisectionGraph& graph, std::vector<char>& side, Index max_side) {
-  const Index n = graph.vertex_count;
-  Index sizes[2] = {0, 0};
-  for (Index v = 0; v < n; ++v) ++sizes[static_cast<int>(side[static_cast<std::size_t>(v)])];
-  while (sizes[0] > max_side || sizes[1] > max_side) {
-    const int big = sizes[0] > max_side ? 0 : 1;
-    Index best = -1;
-    double best_gain = -std::numeric_limits<double>::infinity();
-    for (Index v = 0; v < n; ++v) {
-      if (side[static_cast<std::size_t>(v)] != big) continue;
-      const double g = move_gain(graph, side, v);
-      if (g > best_gain) {
-        best_gain = g;
-        best = v;
-      }
-    }
-    side[static_cast<std::size_t>(best)] = static_cast<char>(1 - big);
-    --sizes[big];
-    ++sizes[1 - big];
-  }
-}
-
-}  // namespace detail
-
-// A balanced bisection of `graph` (side[v] in {0, 1}, each side at most
-// max(ceil(n/2), ceil((1 + imbalance) n / 2)) vertices) with a small cut: K-spin replicas (or
-// random starts), each made feasible and polished by FM; the smallest cut wins. n >= 2.
-inline std::vector<char> balanced_bisection(const BisectionGraph& graph, const BisectionParameters& parameters, Rng& rng) {
-  parameters.validate();
-  const Index n = graph.vertex_count;
-  detail::require(n >= 2, "balanced_bisection", "needs at least 2 vertices, got ", n);
-  const Index max_side = detail::max_side_size(n, parameters.imbalance);
-  std::vector<std::vector<char>> starts;
-  if (parameters.kspin_replicas > 0 && !graph.edges.empty()) {
-    // The Ising form of the balanced min-cut on K relaxed replicas (see the top of the file).
-    const Index k_count = parameters.kspin_replicas;
-    std::vector<WeightedEdge> negated = graph.edges;
-    double degree_sum = 0;
-    for (WeightedEdge& e : negated) {
-      degree_sum += 2 * e.weight;
-      e.weight = -e.weight;
-    }
-    const double mean_degree = std::max(degree_sum / static_cast<double>(n), 1e-12);
-    GraphCouplingParameters coupling;
-    coupling.gamma = parameters.gamma;
-    coupling.normalization = CouplingNormalization::max_degree;
-    auto tensor = graph_replica_tensor<double>(n, negated, coupling);
-    IsingQuadratic<double> cut_term(tensor.adjacency(), 0.5);  // -1/2 sum w x x: the couplings are -w
-    auto temperature = std::make_shared<double>(0.0);
-    // The pull as a field: side 1 is x = +1, so pull_v (1 + x_v) / 2 is pull_v/2 x_v + const.
-    Vector<double> field = Vector<double>::Zero(n);
-    for (std::size_t v = 0; v < graph.pull.size(); ++v) field[static_cast<Index>(v)] = 0.5 * graph.pull[v];
-    auto problem = make_problem(make_hamiltonian(std::move(tensor), std::move(cut_term),
-                                                 detail::BalanceTerm(parameters.balance_weight * mean_degree / static_cast<double>(n)),
-                                                 LinearField<double>(std::move(field)), EntropyAnnealingTerm(temperature)),
-                                Box<double>{});
-    Matrix<double> theta(n, k_count);
-    for (Index k = 0; k < k_count; ++k)
-      for (Index v = 0; v < n; ++v) theta(v, k) = 0.05 * (2 * uniform01(rng) - 1);
-    TemperatureSchedule schedule{temperature.get(), GeometricSchedule{mean_degree, 0.01 * mean_degree, parameters.kspin_steps}};
-    *temperature = mean_degree;
-    AdamParameters adam;
-    adam.learning_rate = 0.1;
-    adam.max_iterations = parameters.kspin_steps;
-    Adam(adam).optimize(problem, theta, schedule);
-    for (Index k = 0; k < k_count; ++k) {
-      std::vector<char> side(static_cast<std::size_t>(n));
-      for (Index v = 0; v < n; ++v) side[static_cast<std::size_t>(v)] = theta(v, k) >= 0 ? 1 : 0;
-      starts.push_back(std::move(side));
-    }
-  } else {
-    for (Index s = 0; s < parameters.random_starts; ++s) {
-      std::vector<Index> order(static_cast<std::size_t>(n));
-      for (Index v = 0; v < n; ++v) order[static_cast<std::size_t>(v)] = v;
-      for (Index v = n - 1; v > 0; --v) std::swap(order[static_cast<std::size_t>(v)], order[uniform_index(rng, static_cast<std::uint64_t>(v + 1))]);
-      std::vector<char> side(static_cast<std::size_t>(n), 0);
-      for (Index v = 0; v < n / 2; ++v) side[static_cast<std::size_t>(order[static_cast<std::size_t>(v)])] = 1;
-      starts.push_back(std::move(side));
-    }
-  }
-  std::vector<char> best;
-  double best_cut = std::numeric_limits<double>::infinity();
-  for (std::vector<char>& side : starts) {
-    detail::rebalance(graph, side, max_side);
-    detail::fm_refine(graph, side, max_side, parameters.fm_passes);
-    const double cut = cut_weight(graph, side);
-    if (cut < best_cut) {
-      best_cut = cut;
-      best = side;
-    }
-  }
-  return best;
-}
-
 // ---------------------------------------------------------------- one partition tree
 // Where a trial's first tree comes from.
 enum class TreeBuilder {
-  bisection,  // the recursive balanced bisection above
+  bisection,  // the recursive balanced bisection (bisection.hpp)
   greedy,     // a randomized greedy path (greedy.hpp) with the trial's costmod and temperature
 };
 
@@ -681,13 +379,52 @@ struct PartitionSearchParameters {
   }
 };
 
-// A trial's knobs as a point of the unit cube: builder, imbalance, leaf size, balance weight,
-// K-spin or random starts, costmod, temperature, reconfiguration window, the neighbourhood
-// search's start temperature, and local annealing or not.
-using PartitionKnobs = std::array<double, 10>;
+// A trial's knobs: each a coordinate in [0, 1) that knob_parameters maps onto its range in
+// PartitionSearchParameters (log-uniform or uniform integer as marked there); the categorical
+// ones choose by a threshold.
+struct PartitionKnobs {
+  double builder = 0;         // below bisection_fraction: TreeBuilder::bisection, else greedy
+  double imbalance = 0;       // BisectionParameters::imbalance in [imbalance_min, imbalance_max]
+  double leaf_size = 0;       // leaf_size in [leaf_size_min, leaf_size_max]
+  double balance_weight = 0;  // BisectionParameters::balance_weight in [balance_weight_min, balance_weight_max]
+  double kspin_starts = 0;    // below kspin_fraction: K-spin replicas, else random balanced starts
+  double costmod = 0;         // the greedy builder's costmod in [costmod_min, costmod_max]
+  double temperature = 0;     // the greedy temperature in [temperature_min, temperature_max] (also the neighbourhood search's)
+  double subtree_size = 0;    // the reconfiguration window in [subtree_size_min, subtree_size_max]
+  double neighbourhood_t_start = 0;  // the neighbourhood search's Metropolis start temperature
+  double local_anneal = 0;    // below local_anneal_fraction: anneal the first tree locally
 
-// The neighbourhood search of a trial with knobs `u` (its drawn greedy temperature and window).
-inline NeighbourhoodParameters knob_neighbourhood(const PartitionSearchParameters& search, const PartitionKnobs& u,
+  // visit(knob) on every knob in the order above, the order in which they are drawn.
+  template <class Visit>
+  void for_each(Visit&& visit) {
+    for (double* knob : {&builder, &imbalance, &leaf_size, &balance_weight, &kspin_starts, &costmod, &temperature,
+                         &subtree_size, &neighbourhood_t_start, &local_anneal})
+      visit(*knob);
+  }
+  bool operator==(const PartitionKnobs&) const = default;
+};
+
+// Knobs drawn uniformly from the unit cube.
+inline PartitionKnobs uniform_knobs(Rng& rng) {
+  PartitionKnobs knobs;
+  knobs.for_each([&](double& knob) { knob = uniform01(rng); });
+  return knobs;
+}
+
+// Knobs near `parent`: every knob moved by a normal step of 0.1 (clamped to [0, 1)), then each
+// categorical knob (builder, start kind, local annealing) redrawn with probability 0.1, else
+// kept as the parent's.
+inline PartitionKnobs perturbed_knobs(const PartitionKnobs& parent, Rng& rng) {
+  PartitionKnobs knobs = parent;
+  knobs.for_each([&](double& knob) { knob = std::clamp(knob + 0.1 * standard_normal(rng), 0.0, 1.0 - 1e-12); });
+  knobs.builder = uniform01(rng) < 0.1 ? uniform01(rng) : parent.builder;
+  knobs.kspin_starts = uniform01(rng) < 0.1 ? uniform01(rng) : parent.kspin_starts;
+  knobs.local_anneal = uniform01(rng) < 0.1 ? uniform01(rng) : parent.local_anneal;
+  return knobs;
+}
+
+// The neighbourhood search of a trial with `knobs` (its drawn greedy temperature and window).
+inline NeighbourhoodParameters knob_neighbourhood(const PartitionSearchParameters& search, const PartitionKnobs& knobs,
                                                   const PartitionTrialParameters& trial) {
   NeighbourhoodParameters n;
   n.steps = search.neighbourhood_steps;
@@ -696,30 +433,32 @@ inline NeighbourhoodParameters knob_neighbourhood(const PartitionSearchParameter
   n.window = std::max<Index>(3, trial.subtree_size);
   n.focus = search.neighbourhood_focus;
   if (search.neighbourhood_t_start_max > 0) {
-    n.t_start = search.neighbourhood_t_start_min * std::pow(search.neighbourhood_t_start_max / search.neighbourhood_t_start_min, u[8]);
+    n.t_start = search.neighbourhood_t_start_min *
+                std::pow(search.neighbourhood_t_start_max / search.neighbourhood_t_start_min, knobs.neighbourhood_t_start);
     n.t_end = n.t_start * search.neighbourhood_cooling;
   }
   return n;
 }
 
-inline PartitionTrialParameters knob_parameters(const PartitionSearchParameters& search, const PartitionKnobs& u) {
+// The trial parameters of `knobs`: search.base with the drawn fields set.
+inline PartitionTrialParameters knob_parameters(const PartitionSearchParameters& search, const PartitionKnobs& knobs) {
   auto log_range = [](double low, double high, double t) { return low * std::pow(high / low, t); };
   auto int_range = [](Index low, Index high, double t) {
     return std::min(high, low + static_cast<Index>(t * static_cast<double>(high - low + 1)));
   };
   PartitionTrialParameters p = search.base;
-  p.builder = u[0] < search.bisection_fraction ? TreeBuilder::bisection : TreeBuilder::greedy;
-  p.bisection.imbalance = log_range(search.imbalance_min, search.imbalance_max, u[1]);
-  p.leaf_size = int_range(search.leaf_size_min, search.leaf_size_max, u[2]);
+  p.builder = knobs.builder < search.bisection_fraction ? TreeBuilder::bisection : TreeBuilder::greedy;
+  p.bisection.imbalance = log_range(search.imbalance_min, search.imbalance_max, knobs.imbalance);
+  p.leaf_size = int_range(search.leaf_size_min, search.leaf_size_max, knobs.leaf_size);
   p.optimal_leaf_size = std::min<Index>(p.leaf_size, 12);
-  p.bisection.balance_weight = log_range(search.balance_weight_min, search.balance_weight_max, u[3]);
-  if (u[4] >= search.kspin_fraction) p.bisection.kspin_replicas = 0;
+  p.bisection.balance_weight = log_range(search.balance_weight_min, search.balance_weight_max, knobs.balance_weight);
+  if (knobs.kspin_starts >= search.kspin_fraction) p.bisection.kspin_replicas = 0;
   else if (p.bisection.kspin_replicas == 0) p.bisection.kspin_replicas = 4;
-  p.greedy.costmod = log_range(search.costmod_min, search.costmod_max, u[5]);
-  p.greedy.temperature = log_range(search.temperature_min, search.temperature_max, u[6]);
-  p.subtree_size = int_range(search.subtree_size_min, search.subtree_size_max, u[7]);
+  p.greedy.costmod = log_range(search.costmod_min, search.costmod_max, knobs.costmod);
+  p.greedy.temperature = log_range(search.temperature_min, search.temperature_max, knobs.temperature);
+  p.subtree_size = int_range(search.subtree_size_min, search.subtree_size_max, knobs.subtree_size);
   p.local_anneal = search.local_anneal;
-  if (u[9] >= search.local_anneal_fraction) p.local_anneal.sweeps = 0;
+  if (knobs.local_anneal >= search.local_anneal_fraction) p.local_anneal.sweeps = 0;
   return p;
 }
 
@@ -783,16 +522,10 @@ PartitionSearchResult partition_search(const Network& network, const PartitionSe
     std::vector<PartitionKnobs> knobs(static_cast<std::size_t>(count));
     for (PartitionKnobs& k : knobs) {
       if (done.empty() || uniform01(draw) < parameters.explore) {
-        for (double& x : k) x = uniform01(draw);
+        k = uniform_knobs(draw);
       } else {
         const std::size_t pick = uniform_index(draw, std::min<std::size_t>(done.size(), static_cast<std::size_t>(parameters.elite)));
-        k = done[pick].knobs;
-        for (double& x : k) x = std::clamp(x + 0.1 * standard_normal(draw), 0.0, 1.0 - 1e-12);
-        // The categorical knobs (builder, start kind) change only now and then.
-        const PartitionKnobs& parent = done[pick].knobs;
-        k[0] = uniform01(draw) < 0.1 ? uniform01(draw) : parent[0];
-        k[4] = uniform01(draw) < 0.1 ? uniform01(draw) : parent[4];
-        k[9] = uniform01(draw) < 0.1 ? uniform01(draw) : parent[9];
+        k = perturbed_knobs(done[pick].knobs, draw);
       }
     }
     // Trial 0 of a later generation polishes the best tree so far with a wider window.
