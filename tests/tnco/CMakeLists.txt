@@ -1,5 +1,5 @@
 # Tests of include/kspin/tnco/ and of kspin-tnco.
-kspin_test_executable(kspin_tnco_tests PREFIX tnco BATCH 8 SOURCES
+kspin_test_executable(kspin_tnco_tests PREFIX tnco BATCH 9 SOURCES
   test_network.cpp
   test_cost.cpp
   test_greedy.cpp
@@ -7,7 +7,11 @@ kspin_test_executable(kspin_tnco_tests PREFIX tnco BATCH 8 SOURCES
   test_partition.cpp
   test_tree.cpp
   test_contract.cpp
-  test_formats.cpp
+  test_einsum.cpp
+  test_cotengra_json.cpp
+  test_rlsolver.cpp
+  test_generators.cpp
+  test_path_io.cpp
   test_qsim.cpp
   test_kspin_order.cpp
   test_optimizer_paths.cpp

@@ -9,7 +9,12 @@
 
 #include <algorithm>
 #include <complex>
+#include <filesystem>
+#include <functional>
 #include <limits>
+#include <map>
+#include <string>
+#include <system_error>
 #include <vector>
 
 namespace kspin::tnco::test {
@@ -103,6 +108,39 @@ inline SsaPath random_ssa_path(Rng& rng, Index tensors) {
     alive.push_back(tensors + t);
   }
   return path;
+}
+
+// A scratch file under the system's temporary folder, removed at the end of the scope.
+struct ScratchFile {
+  std::filesystem::path path;
+  explicit ScratchFile(const std::string& name)
+      : path(std::filesystem::temp_directory_path() / ("kspin_tnco_formats_" + name)) {}
+  ~ScratchFile() {
+    std::error_code error;
+    std::filesystem::remove(path, error);
+  }
+};
+
+// Whether b is a with its indices renumbered by name: b's index named `label(i)` stands for a's i.
+inline bool same_network_by_label(const Network& a, const Network& b, const std::function<std::string(Index)>& label) {
+  if (a.tensors.size() != b.tensors.size() || a.dimensions.size() != b.dimensions.size()) return false;
+  std::map<std::string, Index> id_in_b;
+  for (Index i = 0; i < b.index_count(); ++i) id_in_b[tnco::detail::label_text(b, i)] = i;
+  std::vector<Index> to_b(a.dimensions.size());
+  for (Index i = 0; i < a.index_count(); ++i) {
+    const auto it = id_in_b.find(label(i));
+    if (it == id_in_b.end()) return false;
+    to_b[static_cast<std::size_t>(i)] = it->second;
+    if (a.dimensions[static_cast<std::size_t>(i)] != b.dimensions[static_cast<std::size_t>(it->second)]) return false;
+  }
+  const auto mapped = [&](const std::vector<Index>& list) {
+    std::vector<Index> out;
+    for (const Index i : list) out.push_back(to_b[static_cast<std::size_t>(i)]);
+    return out;
+  };
+  for (std::size_t t = 0; t < a.tensors.size(); ++t)
+    if (mapped(a.tensors[t]) != b.tensors[t]) return false;
+  return mapped(a.output) == b.output;
 }
 
 }  // namespace kspin::tnco::test
