@@ -1,6 +1,6 @@
-// Tests for kspin/tnco/tree.hpp and partition.hpp: trees round-trip, refinements never lose,
-// the knobs are drawn in their documented order and mapped onto their ranges, and every trial
-// returns a valid path, seed by seed.
+// Tests for kspin/tnco/partition.hpp: the knobs are drawn in their documented order and mapped
+// onto their ranges, every trial returns a valid path, and the search is seeded, the same on any
+// thread count, and better than greedy.
 #include "support/helpers.hpp"
 #include "tnco/support.hpp"
 
@@ -13,67 +13,6 @@
 
 using namespace kspin;
 using namespace kspin::tnco;
-
-namespace {
-const auto never = [] { return false; };
-}  // namespace
-
-TEST_CASE("a contraction tree gives back its path and its cost", "[tnco][tree]") {
-  Rng rng(21);
-  for (int trial = 0; trial < 10; ++trial) {
-    const Network network = test::random_network(rng, 12, 8, 4, 3);
-    GreedyParameters noisy;
-    noisy.temperature = 0.5;
-    const SsaPath path = greedy_path(network, noisy, rng);
-    const ContractionTree tree(network, path);
-    const SsaPath again = tree.ssa_path();
-    REQUIRE_NOTHROW(validate_ssa_path(network.tensor_count(), again));
-    const ContractionCost cost = contraction_cost(network, path);
-    CHECK(contraction_cost(network, again).flops.to_double() == Approx(cost.flops.to_double()).epsilon(1e-12));
-    CHECK(tree.log2_flops() == Approx(cost.flops.log2()).epsilon(1e-12));
-    CHECK(tree.log2_width() == Approx(cost.log2_width));
-  }
-}
-
-TEST_CASE("subtree reconfiguration never loses and reaches the optimum with a full window", "[tnco][tree]") {
-  Rng rng(22);
-  for (int trial = 0; trial < 12; ++trial) {
-    const Index tensors = 5 + static_cast<Index>(uniform_index(rng, 5));  // 5..9
-    const Network network = test::random_network(rng, tensors, 5, 4, 2);
-    GreedyParameters noisy;
-    noisy.temperature = 1.0;
-    const SsaPath start = greedy_path(network, noisy, rng);
-    ContractionTree tree(network, start);
-    const double before = tree.log2_flops();
-    tree.reconfigure(std::min<Index>(12, tensors), 3, Objective::flops, never);
-    const SsaPath after = tree.ssa_path();
-    REQUIRE_NOTHROW(validate_ssa_path(network.tensor_count(), after));
-    const double optimum = contraction_cost(network, optimal_path(network)).flops.log2();
-    CHECK(tree.log2_flops() <= before + 1e-12);
-    CHECK(contraction_cost(network, after).flops.log2() == Approx(optimum).epsilon(1e-12));
-  }
-  // A small window on a larger network: valid, and no worse.
-  const Network large = test::random_network(rng, 60, 50, 3, 4);
-  ContractionTree tree(large, greedy_path(large));
-  const double before = tree.log2_flops();
-  tree.reconfigure(6, 2, Objective::flops, never);
-  CHECK(tree.log2_flops() <= before + 1e-12);
-  CHECK(contraction_cost(large, tree.ssa_path()).flops.log2() == Approx(tree.log2_flops()).epsilon(1e-12));
-  // The large-neighbourhood search keeps only improvements, and its tree stays valid.
-  ContractionTree searched(large, greedy_path(large));
-  const double start = searched.log2_flops();
-  searched.neighbourhood_search(rng, 30, 12, GreedyParameters{1.0, 0.1}, 6, Objective::flops, never);
-  CHECK(searched.log2_flops() <= start + 1e-12);
-  REQUIRE_NOTHROW(validate_ssa_path(large.tensor_count(), searched.ssa_path()));
-  CHECK(contraction_cost(large, searched.ssa_path()).flops.log2() == Approx(searched.log2_flops()).epsilon(1e-12));
-  REQUIRE_INVALID(searched.neighbourhood_search(rng, 1, 2, GreedyParameters{}, 6, Objective::flops, never),
-                  "frontier_size must be >= 3");
-  // Annealing returns the best tree it saw: never worse than its start.
-  const double reconfigured = tree.log2_flops();
-  tree.anneal(rng, 0.5, 0.01, 20, Objective::flops, never);
-  CHECK(tree.log2_flops() <= reconfigured + 1e-9);
-  CHECK(contraction_cost(large, tree.ssa_path()).flops.log2() == Approx(tree.log2_flops()).epsilon(1e-12));
-}
 
 TEST_CASE("partition trials return valid paths on networks with hyperedges and open legs", "[tnco][partition]") {
   Rng rng(23);

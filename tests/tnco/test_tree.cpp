@@ -1,16 +1,17 @@
-// Tests for kspin/tnco/tree.hpp's large-neighbourhood search in its focused and Metropolis
-// forms and its local (TreeSA) annealing: the tree stays valid and recounts to the cost it
-// reports, the neighbourhood search ends no worse than it started, the annealing (then
-// reconfiguration) finds the tensor train's optimum from a random tree and never widens a tree
-// past its size limit, the
-// same seed gives the same tree, and bad parameters are refused by name. (The other tree
-// tests are in test_partition.cpp.)
+// Tests for kspin/tnco/tree.hpp: a tree gives back its path and cost; subtree reconfiguration
+// never loses and reaches the optimum with a full window; simulated annealing keeps its best
+// tree; the large-neighbourhood search in its focused and Metropolis forms and the local
+// (TreeSA) annealing keep the tree valid and recounting to the cost it reports, the
+// neighbourhood search ends no worse than it started, the annealing (then reconfiguration) finds
+// the tensor train's optimum from a random tree and never widens a tree past its size limit,
+// the same seed gives the same tree, and bad parameters are refused by name.
 #include "support/helpers.hpp"
 #include "tnco/support.hpp"
 
 #include "kspin/tnco/cost.hpp"
-#include "kspin/tnco/formats.hpp"
+#include "kspin/tnco/generators.hpp"
 #include "kspin/tnco/greedy.hpp"
+#include "kspin/tnco/optimal.hpp"
 #include "kspin/tnco/tree.hpp"
 
 #include <catch2/catch.hpp>
@@ -66,7 +67,7 @@ TEST_CASE("the focused, annealed neighbourhood search keeps a valid tree that re
   CHECK(contraction_cost(network, tree.ssa_path()).flops.log2() == Approx(tree.log2_flops()).epsilon(1e-12));
 }
 
-TEST_CASE("the neighbourhood search is deterministic for a seed and the default form matches the positional one", "[tnco][tree]") {
+TEST_CASE("the neighbourhood search is deterministic for a seed", "[tnco][tree]") {
   Rng networks(32);
   const Network network = test::random_network(networks, 50, 40, 2, 1);
   auto run = [&](const NeighbourhoodParameters& parameters, std::uint64_t seed) {
@@ -77,16 +78,85 @@ TEST_CASE("the neighbourhood search is deterministic for a seed and the default 
   };
   const NeighbourhoodParameters focused = annealed_search(0.7);
   CHECK(run(focused, 5) == run(focused, 5));
-  // Improvements only, uniform regions: the positional overload is the same search.
-  NeighbourhoodParameters plain;
-  plain.steps = 40;
-  plain.frontier_size = 12;
-  plain.greedy = GreedyParameters{1.0, 0.1};
-  plain.window = 6;
+  CHECK(run(focused, 5) != run(focused, 6));
+}
+
+TEST_CASE("a contraction tree gives back its path and its cost", "[tnco][tree]") {
+  Rng rng(21);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Network network = test::random_network(rng, 12, 8, 4, 3);
+    GreedyParameters noisy;
+    noisy.temperature = 0.5;
+    const SsaPath path = greedy_path(network, noisy, rng);
+    const ContractionTree tree(network, path);
+    const SsaPath again = tree.ssa_path();
+    REQUIRE_NOTHROW(validate_ssa_path(network.tensor_count(), again));
+    const ContractionCost cost = contraction_cost(network, path);
+    CHECK(contraction_cost(network, again).flops.to_double() == Approx(cost.flops.to_double()).epsilon(1e-12));
+    CHECK(tree.log2_flops() == Approx(cost.flops.log2()).epsilon(1e-12));
+    CHECK(tree.log2_width() == Approx(cost.log2_width));
+  }
+}
+
+TEST_CASE("subtree reconfiguration never loses and reaches the optimum with a full window", "[tnco][tree]") {
+  Rng rng(22);
+  for (int trial = 0; trial < 12; ++trial) {
+    const Index tensors = 5 + static_cast<Index>(uniform_index(rng, 5));  // 5..9
+    const Network network = test::random_network(rng, tensors, 5, 4, 2);
+    GreedyParameters noisy;
+    noisy.temperature = 1.0;
+    const SsaPath start = greedy_path(network, noisy, rng);
+    ContractionTree tree(network, start);
+    const double before = tree.log2_flops();
+    tree.reconfigure({std::min<Index>(12, tensors), 3}, Objective::flops, no_stop);
+    const SsaPath after = tree.ssa_path();
+    REQUIRE_NOTHROW(validate_ssa_path(network.tensor_count(), after));
+    const double optimum = contraction_cost(network, optimal_path(network)).flops.log2();
+    CHECK(tree.log2_flops() <= before + 1e-12);
+    CHECK(contraction_cost(network, after).flops.log2() == Approx(optimum).epsilon(1e-12));
+  }
+  // A small window on a larger network: valid, and no worse.
+  const Network large = test::random_network(rng, 60, 50, 3, 4);
+  ContractionTree tree(large, greedy_path(large));
+  const double before = tree.log2_flops();
+  tree.reconfigure({6, 2}, Objective::flops, no_stop);
+  CHECK(tree.log2_flops() <= before + 1e-12);
+  CHECK(contraction_cost(large, tree.ssa_path()).flops.log2() == Approx(tree.log2_flops()).epsilon(1e-12));
+  // The large-neighbourhood search keeps only improvements, and its tree stays valid.
+  ContractionTree searched(large, greedy_path(large));
+  const double start = searched.log2_flops();
+  NeighbourhoodParameters improving;
+  improving.steps = 30;
+  improving.frontier_size = 12;
+  improving.window = 6;
+  searched.neighbourhood_search(rng, improving, Objective::flops, no_stop);
+  CHECK(searched.log2_flops() <= start + 1e-12);
+  REQUIRE_NOTHROW(validate_ssa_path(large.tensor_count(), searched.ssa_path()));
+  CHECK(contraction_cost(large, searched.ssa_path()).flops.log2() == Approx(searched.log2_flops()).epsilon(1e-12));
+  improving.frontier_size = 2;
+  REQUIRE_INVALID(searched.neighbourhood_search(rng, improving, Objective::flops, no_stop), "frontier_size must be >= 3");
+  // Annealing returns the best tree it saw: never worse than its start.
+  const double reconfigured = tree.log2_flops();
+  tree.anneal(rng, {.t_start = 0.5, .t_end = 0.01, .sweeps = 20}, Objective::flops, no_stop);
+  CHECK(tree.log2_flops() <= reconfigured + 1e-9);
+  CHECK(contraction_cost(large, tree.ssa_path()).flops.log2() == Approx(tree.log2_flops()).epsilon(1e-12));
+}
+
+TEST_CASE("reconfiguration and annealing parameters are validated with the field's name", "[tnco][tree]") {
+  REQUIRE_NOTHROW(ReconfigureParameters{}.validate());
+  REQUIRE_INVALID((ReconfigureParameters{.subtree_size = 17}.validate()), "ReconfigureParameters: subtree_size must lie in [2, 16]");
+  REQUIRE_INVALID((ReconfigureParameters{.max_passes = -1}.validate()), "ReconfigureParameters: max_passes must be >= 0");
+  REQUIRE_NOTHROW(AnnealParameters{}.validate());
+  REQUIRE_INVALID((AnnealParameters{.t_start = 0.1, .t_end = 0.2}.validate()),
+                  "AnnealParameters: t_start and t_end must satisfy 0 < t_end <= t_start (finite)");
+  REQUIRE_INVALID((AnnealParameters{.sweeps = -1}.validate()), "AnnealParameters: sweeps must be >= 0");
+  Rng rng(3);
+  const Network network = test::random_network(rng, 8, 4, 3);
   ContractionTree tree(network, greedy_path(network));
-  Rng rng(9);
-  const Index improvements = tree.neighbourhood_search(rng, 40, 12, GreedyParameters{1.0, 0.1}, 6, Objective::flops, no_stop);
-  CHECK(run(plain, 9) == std::make_pair(tree.ssa_path().steps, improvements));
+  REQUIRE_INVALID(tree.reconfigure({1, 1}, Objective::flops, no_stop),
+                  "ContractionTree::reconfigure: parameters: ReconfigureParameters: subtree_size must lie in [2, 16]");
+  REQUIRE_INVALID(tree.anneal(rng, {.t_end = 0}, Objective::flops, no_stop),
+                  "ContractionTree::anneal: parameters: AnnealParameters: t_start and t_end");
 }
 
 TEST_CASE("neighbourhood parameters are validated with the field's name", "[tnco][tree]") {
@@ -148,7 +218,7 @@ TEST_CASE("local annealing ends near the tensor train's optimum from random tree
     // ... and the reconfiguration that follows it in a partition trial reaches it: F is at
     // least the last step's 2^25, and absorbing cores one by one from both ends costs
     // 2^25 + 2^16 (log2 25.0028), so the optimum lies between.
-    tree.reconfigure(10, 4, Objective::flops, no_stop);
+    tree.reconfigure({10, 4}, Objective::flops, no_stop);
     CHECK(tree.log2_flops() >= static_cast<double>(cores + 1));
     CHECK(tree.log2_flops() <= static_cast<double>(cores + 1) + std::log2(1 + std::exp2(-9.0)) + 1e-9);
   }

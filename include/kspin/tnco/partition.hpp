@@ -256,10 +256,10 @@ SsaPath refine_path(const Network& network, SsaPath path, const PartitionTrialPa
     if (objective == Objective::width) local.max_log2_size = std::min(local.max_log2_size, tree.log2_width());
     tree.local_anneal(rng, local, stop);
   }
-  if (parameters.subtree_size > 0) tree.reconfigure(parameters.subtree_size, parameters.reconfigure_passes, objective, stop);
+  if (parameters.subtree_size > 0) tree.reconfigure({parameters.subtree_size, parameters.reconfigure_passes}, objective, stop);
   if (parameters.anneal_sweeps > 0 && !stop()) {
-    tree.anneal(rng, parameters.anneal_t_start, parameters.anneal_t_end, parameters.anneal_sweeps, objective, stop);
-    if (parameters.subtree_size > 0) tree.reconfigure(parameters.subtree_size, 1, objective, stop);
+    tree.anneal(rng, {parameters.anneal_t_start, parameters.anneal_t_end, parameters.anneal_sweeps}, objective, stop);
+    if (parameters.subtree_size > 0) tree.reconfigure({parameters.subtree_size, 1}, objective, stop);
   }
   return tree.ssa_path();
 }

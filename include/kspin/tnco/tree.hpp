@@ -63,6 +63,36 @@ struct NeighbourhoodParameters {
   }
 };
 
+// What ContractionTree::reconfigure does: passes over the internal nodes that re-contract the
+// top `subtree_size` nodes of each subtree optimally, at most `max_passes` of them.
+struct ReconfigureParameters {
+  Index subtree_size = 8;  // in [2, 16] (the subset DP of optimal.hpp is exponential in it)
+  int max_passes = 4;      // (>= 0)
+
+  void validate() const {
+    constexpr const char* where = "ReconfigureParameters";
+    detail::require(subtree_size >= 2 && subtree_size <= 16, where, "subtree_size must lie in [2, 16]");
+    detail::require(max_passes >= 0, where, "max_passes must be >= 0");
+  }
+};
+
+// What ContractionTree::anneal does: `sweeps` x (internal nodes) rotation proposals with
+// Metropolis acceptance on log2 F, the temperature falling geometrically from t_start to t_end
+// (log2 F units); keep_best = false ends where the walk ends (a perturbation, to refine after).
+struct AnnealParameters {
+  double t_start = 0.3;  // 0 < t_end <= t_start, finite
+  double t_end = 0.01;
+  Index sweeps = 1;      // (>= 0; 0 = no annealing)
+  bool keep_best = true;
+
+  void validate() const {
+    constexpr const char* where = "AnnealParameters";
+    detail::require(std::isfinite(t_start) && std::isfinite(t_end) && t_start > 0 && t_end > 0 && t_end <= t_start, where,
+                    "t_start and t_end must satisfy 0 < t_end <= t_start (finite)");
+    detail::require(sweeps >= 0, where, "sweeps must be >= 0");
+  }
+};
+
 // What ContractionTree::local_anneal does: `levels` inverse temperatures rising linearly from
 // beta_start to beta_end (per log2 unit of a step's cost), `sweeps` sweeps over the tree at
 // each. The defaults are TreeSA's (Kalachev, Panteleev and Yung 2021, as in Liu et al.'s
@@ -188,15 +218,16 @@ class ContractionTree {
     return path;
   }
 
-  // Re-contracts, for every internal node (largest step cost first), the top `subtree_size`
-  // nodes of its subtree optimally; repeats passes while log2 F improves by more than 1e-9 and
-  // at most `max_passes` times, or until `stop()` is true. Returns the passes run.
-  template <class Stop> int reconfigure(Index subtree_size, int max_passes, Objective objective, Stop&& stop) {
-    detail::require(subtree_size >= 2 && subtree_size <= 16, "ContractionTree::reconfigure",
-                    "subtree_size must lie in [2, 16]");
+  // Subtree reconfiguration (ReconfigureParameters, above the class): re-contracts, for every
+  // internal node (largest step cost first), the top `subtree_size` nodes of its subtree
+  // optimally; repeats passes while the objective improves by more than 1e-9 and at most
+  // `max_passes` times, or until `stop()` is true. Returns the passes run.
+  template <class Stop> int reconfigure(const ReconfigureParameters& parameters, Objective objective, Stop&& stop) {
+    detail::validate_nested(parameters, "ContractionTree::reconfigure", "parameters");
+    const Index subtree_size = parameters.subtree_size;
     int passes = 0;
     double before = objective_value(objective);
-    for (; passes < max_passes; ++passes) {
+    for (; passes < parameters.max_passes; ++passes) {
       std::vector<Index> order;
       for (Index id = leaf_count_; id < static_cast<Index>(nodes_.size()); ++id) order.push_back(id);
       std::sort(order.begin(), order.end(), [&](Index a, Index b) { return log2_step_cost(a) > log2_step_cost(b); });
@@ -214,14 +245,12 @@ class ContractionTree {
     return passes;
   }
 
-  // Simulated annealing over rotations: `sweeps` x (internal nodes) proposals, the temperature
-  // falling geometrically from t_start to t_end (in log2 F units); keeps the best tree seen, or
-  // with keep_best = false ends where the walk ends (a perturbation, to be refined after).
-  template <class Stop>
-  void anneal(Rng& rng, double t_start, double t_end, Index sweeps, Objective objective, Stop&& stop,
-              bool keep_best = true) {
-    detail::require(t_start > 0 && t_end > 0 && t_end <= t_start, "ContractionTree::anneal",
-                    "temperatures must satisfy 0 < t_end <= t_start");
+  // Simulated annealing over rotations (AnnealParameters, above the class): `sweeps` x (internal
+  // nodes) proposals, the temperature falling geometrically from t_start to t_end (in log2 F
+  // units); keeps the best tree seen, or with keep_best = false ends where the walk ends.
+  template <class Stop> void anneal(Rng& rng, const AnnealParameters& parameters, Objective objective, Stop&& stop) {
+    detail::validate_nested(parameters, "ContractionTree::anneal", "parameters");
+    const auto [t_start, t_end, sweeps, keep_best] = parameters;
     const Index internal = leaf_count_ - 1;
     if (internal < 2 || sweeps < 1) return;
     const std::int64_t proposals = static_cast<std::int64_t>(sweeps) * internal;
@@ -417,18 +446,6 @@ class ContractionTree {
     }
     if (away) nodes_ = std::move(best_nodes);
     return improvements;
-  }
-
-  // The same with the region drawn uniformly and only improvements kept.
-  template <class Stop>
-  Index neighbourhood_search(Rng& rng, Index steps, Index frontier_size, const GreedyParameters& greedy, Index window,
-                             Objective objective, Stop&& stop) {
-    NeighbourhoodParameters parameters;
-    parameters.steps = steps;
-    parameters.frontier_size = frontier_size;
-    parameters.greedy = greedy;
-    parameters.window = window;
-    return neighbourhood_search(rng, parameters, objective, stop);
   }
 
  private:
