@@ -117,14 +117,11 @@ struct TrainOptions {
 
 TrainOptions parse_train(int argc, char** argv) {
   TrainOptions o;
-  kspin::cli::ArgumentCursor arguments(argc, argv, 2);
-  while (!arguments.done()) {
-    const std::string flag = arguments.next();
-    if (o.choice.parse(flag, arguments) || kspin::rl::program::parse_train_option(flag, arguments, o.common)) continue;
-    bad_argument("unknown option: " + flag);
-  }
+  kspin::rl::program::parse_train_arguments(argc, argv, 2, o.common,
+                                            [&](const std::string& flag, kspin::cli::ArgumentCursor& arguments) {
+                                              return o.choice.parse(flag, arguments);
+                                            });
   o.choice.check();
-  kspin::rl::program::require_train_options(o.common);
   return o;
 }
 
@@ -138,12 +135,12 @@ int run_train(const TrainOptions& o) {
   kspin::rl::program::TrainContext context;
   context.program = "kspin-mujoco";
   const std::string task = o.choice.task.empty() ? "custom" : o.choice.task;
-  context.json_fields = "\"env\": " + kspin::cli::json_string(env.name) + ", \"task\": " + kspin::cli::json_string(task);
+  context.json_fields.add("env", env.name).add("task", task);
   context.config_lines = o.choice.config_lines() + rl::format_config(env);
   context.other_key = mj::is_environment_key;
   context.json_after = [&] {
     const std::int64_t failures = warnings.empty() ? env.log->total() : mj::count_logged_events(warnings);
-    return ", \"simulation_failures\": " + std::to_string(failures);
+    return kspin::json::JsonObject().add("simulation_failures", failures);
   };
   return kspin::rl::program::train_on(o.common, context, env, file);
 }
@@ -341,10 +338,10 @@ int run_evaluate(const EvaluateOptions& o) {
     }
     kspin::detail::fail(config_path.string(), "unknown algo '", algo, "'");
   };
-  std::ostringstream json;
-  json << std::setprecision(10) << "{\"env\": " << kspin::cli::json_string(env.name)
-       << ", \"task\": " << kspin::cli::json_string(o.choice.task.empty() ? "custom" : o.choice.task)
-       << ", \"algo\": " << kspin::cli::json_string(algo) << ", \"episodes\": " << o.episodes << ", \"seeds\": [";
+  kspin::json::JsonObject json(kspin::rl::program::json_digits);
+  json.add("env", env.name).add("task", o.choice.task.empty() ? "custom" : o.choice.task).add("algo", algo)
+      .add("episodes", o.episodes);
+  std::vector<kspin::json::JsonObject> seed_lines;
   std::vector<double> means;
   std::map<std::string, int> gait_counts;  // seeds per mode
   for (std::size_t i = 0; i < seeds.size(); ++i) {
@@ -368,43 +365,38 @@ int run_evaluate(const EvaluateOptions& o) {
                   static_cast<long long>(std::count(modes.begin(), modes.end(), label)), modes.size());
     std::printf("\n");
     ++gait_counts[label];
-    json << (i ? ", " : "") << "{\"seed\": " << seeds[i] << ", \"mean_return\": " << mean << ", \"std_return\": " << std
-         << ", \"mean_length\": " << length / n;
-    if (o.gait) {
-      json << ", \"gait\": " << kspin::cli::json_string(label) << ", \"episode_gaits\": [";
-      for (std::size_t e = 0; e < modes.size(); ++e) json << (e ? ", " : "") << kspin::cli::json_string(modes[e]);
-      json << "]";
+    kspin::json::JsonObject seed_line(kspin::rl::program::json_digits);
+    seed_line.add("seed", seeds[i]).add("mean_return", mean).add("std_return", std).add("mean_length", length / n);
+    if (o.gait) seed_line.add("gait", label).add_array("episode_gaits", modes);
+    std::vector<double> returns;
+    std::vector<Index> lengths;
+    for (const EpisodeOutcome& e : outcomes) {
+      returns.push_back(e.episode_return);
+      lengths.push_back(e.length);
     }
-    json << ", \"returns\": [";
-    for (std::size_t e = 0; e < outcomes.size(); ++e) json << (e ? ", " : "") << outcomes[e].episode_return;
-    json << "], \"lengths\": [";
-    for (std::size_t e = 0; e < outcomes.size(); ++e) json << (e ? ", " : "") << outcomes[e].length;
-    json << "]}";
+    seed_line.add_array("returns", returns).add_array("lengths", lengths);
+    seed_lines.push_back(seed_line);
   }
+  json.add_array("seeds", seed_lines);
   const rl::SampleSummary s = rl::summarize(means, 12345);
   std::printf("%s on %s: mean return over %zu seeds %.2f, std %.2f\n", algo.c_str(), env.name.c_str(), seeds.size(), s.mean,
               s.std);
-  json << "], \"mean\": " << kspin::rl::program::json_number(s.mean) << ", \"std\": " << kspin::rl::program::json_number(s.std);
+  json.add("mean", s.mean).add("std", s.std);
   if (o.gait) {
     const std::string wanted = mj::wanted_gait(env.task);
     std::printf("gaits over %zu seeds:", seeds.size());
-    json << ", \"wanted_gait\": " << kspin::cli::json_string(wanted) << ", \"gait_counts\": {";
-    bool first = true;
+    kspin::json::JsonObject counts;
     for (const auto& [mode, count] : gait_counts) {
       std::printf(" %s %d;", mode.c_str(), count);
-      json << (first ? "" : ", ") << kspin::cli::json_string(mode) << ": " << count;
-      first = false;
+      counts.add(mode, count);
     }
     std::printf(" wanted (%s): %d\n", wanted.c_str(), gait_counts.count(wanted) ? gait_counts[wanted] : 0);
-    json << "}, \"seeds_with_wanted_gait\": " << (gait_counts.count(wanted) ? gait_counts[wanted] : 0);
+    json.add("wanted_gait", wanted).add("gait_counts", counts)
+        .add("seeds_with_wanted_gait", gait_counts.count(wanted) ? gait_counts[wanted] : 0);
   }
-  json << "}";
   if (o.gait) {  // the seeds' labels beside the run's summary
     const fs::path labels = run / "gait.json";
-    std::ofstream out(labels, std::ios::trunc);
-    out << json.str() << '\n';
-    out.close();
-    if (!out) kspin::detail::fail_io(labels.string(), "cannot write the gait labels");
+    kspin::detail::write_text_file(labels, json.str() + "\n", "cannot write the gait labels");
   }
   if (trajectory.is_open()) {
     trajectory.close();
@@ -457,16 +449,13 @@ int run_info(const InfoOptions& o) {
     std::printf("  body %d %s: %.6f kg\n", b, name ? name : "(unnamed)", m->body_mass[b]);
   }
   if (o.json) {
-    std::ostringstream json;
-    json << std::setprecision(10) << "{\"env\": " << kspin::cli::json_string(env.name)
-         << ", \"task\": " << kspin::cli::json_string(o.choice.task.empty() ? "custom" : o.choice.task)
-         << ", \"observation_size\": " << s.observation_size << ", \"action_size\": " << s.action_size
-         << ", \"nq\": " << m->nq << ", \"nv\": " << m->nv << ", \"nu\": " << m->nu << ", \"nbody\": " << m->nbody
-         << ", \"total_mass\": " << total_mass << ", \"timestep\": " << m->opt.timestep
-         << ", \"frame_skip\": " << env.frame_skip << ", \"dt\": " << env.dt()
-         << ", \"forward_reward_weight\": " << env.forward_reward_weight
-         << ", \"ctrl_cost_weight\": " << env.ctrl_cost_weight << ", \"healthy_reward\": " << env.healthy_reward
-         << ", \"max_episode_steps\": " << env.max_episode_steps << "}";
+    kspin::json::JsonObject json(kspin::rl::program::json_digits);
+    json.add("env", env.name).add("task", o.choice.task.empty() ? "custom" : o.choice.task)
+        .add("observation_size", s.observation_size).add("action_size", s.action_size).add("nq", m->nq)
+        .add("nv", m->nv).add("nu", m->nu).add("nbody", m->nbody).add("total_mass", total_mass)
+        .add("timestep", m->opt.timestep).add("frame_skip", env.frame_skip).add("dt", env.dt())
+        .add("forward_reward_weight", env.forward_reward_weight).add("ctrl_cost_weight", env.ctrl_cost_weight)
+        .add("healthy_reward", env.healthy_reward).add("max_episode_steps", env.max_episode_steps);
     std::printf("%s\n", json.str().c_str());
   }
   return 0;

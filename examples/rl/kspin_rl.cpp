@@ -111,9 +111,12 @@ int run_toy(const ToyOptions& options) {
     std::printf("%10g  %10.3f  %10.3f  %12.3f\n", v0, fractions[0], fractions[1], fractions[2]);
   }
   if (options.json) {
-    std::printf("{\"problem\": \"%s\", \"gamma\": %.10g, \"initial_values\": %zu, \"without_h\": {\"terminal_fraction\": %.6f}, "
-                "\"with_h\": {\"terminal_fraction\": %.6f}, \"with_paper_h\": {\"terminal_fraction\": %.6f}}\n",
-                options.problem.c_str(), options.gamma, sweep.size(), totals[0], totals[1], totals[2]);
+    kspin::json::JsonObject line(10);
+    line.add("problem", options.problem).add("gamma", options.gamma).add("initial_values", sweep.size())
+        .add("without_h", kspin::json::JsonObject().add_fixed("terminal_fraction", totals[0], 6))
+        .add("with_h", kspin::json::JsonObject().add_fixed("terminal_fraction", totals[1], 6))
+        .add("with_paper_h", kspin::json::JsonObject().add_fixed("terminal_fraction", totals[2], 6));
+    std::printf("%s\n", line.str().c_str());
   }
   return 0;
 }
@@ -126,18 +129,16 @@ struct TrainOptions {
 
 TrainOptions parse_train(int argc, char** argv) {
   TrainOptions o;
-  kspin::cli::ArgumentCursor arguments(argc, argv, 2);
-  while (!arguments.done()) {
-    const std::string flag = arguments.next();
-    if (kspin::rl::program::parse_train_option(flag, arguments, o.common)) continue;
-    if (flag != "--env") bad_argument("unknown option: " + flag);
-    const std::string value = arguments.value_of(flag);
-    if (value != "pendulum" && value != "mountaincar")
-      bad_argument("--env must be pendulum or mountaincar, got '" + value + "'");
-    o.env = value;
-  }
+  kspin::rl::program::parse_train_arguments(argc, argv, 2, o.common,
+                                            [&](const std::string& flag, kspin::cli::ArgumentCursor& arguments) {
+                                              if (flag != "--env") return false;
+                                              const std::string value = arguments.value_of(flag);
+                                              if (value != "pendulum" && value != "mountaincar")
+                                                bad_argument("--env must be pendulum or mountaincar, got '" + value + "'");
+                                              o.env = value;
+                                              return true;
+                                            });
   if (o.env.empty()) bad_argument("train needs --env");
-  kspin::rl::program::require_train_options(o.common);
   return o;
 }
 
@@ -146,7 +147,7 @@ int run_train(const TrainOptions& o) {
   if (!o.common.config.empty()) file = rl::read_config(o.common.config);
   kspin::rl::program::TrainContext context;
   context.program = "kspin-rl";
-  context.json_fields = "\"env\": \"" + o.env + "\"";
+  context.json_fields.add("env", o.env);
   if (o.env == "pendulum") {
     context.config_lines = "env = " + rl::spec(rl::PendulumParameters{}).name + "\n";
     return kspin::rl::program::train_on(o.common, context, rl::PendulumParameters{}, file);

@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -48,4 +49,22 @@ TEST_CASE("json: an object keeps the order of its fields", "[core][json]") {
         "{\"instance\": \"G1\", \"cut\": 11624, \"ok\": true, \"inner\": {\"n\": 3}, \"cuts\": [1.5, 2], "
         "\"none\": null, \"raw\": [1, 2]}");
   CHECK(json::JsonObject().str() == "{}");
+}
+
+TEST_CASE("json: a digit count for the object, fixed decimals, arrays of strings and objects, merging",
+          "[core][json]") {
+  json::JsonObject ten(10);
+  ten.add("x", 1.0 / 3.0).add("y", 2.0 / 3.0, 3).add_fixed("z", 301.33104, 6).add_array("v", std::vector<double>{0.1, 1e-7});
+  CHECK(ten.str() == "{\"x\": 0.3333333333, \"y\": 0.667, \"z\": 301.331040, \"v\": [0.1, 1e-07]}");
+  json::JsonObject first, second;
+  first.add("a", 1);
+  second.add("b", "two").add_array("names", std::vector<std::string>{"x\"", "y"});
+  first.merge(second).merge(json::JsonObject());
+  CHECK(first.str() == "{\"a\": 1, \"b\": \"two\", \"names\": [\"x\\\"\", \"y\"]}");
+  json::JsonObject list;
+  list.add_array("seeds", std::vector<json::JsonObject>{first, json::JsonObject()});
+  CHECK(list.str() == "{\"seeds\": [" + first.str() + ", {}]}");
+  json::JsonObject bad;
+  bad.add_fixed("nan", std::nan(""), 2);
+  CHECK(bad.str() == "{\"nan\": null}");
 }

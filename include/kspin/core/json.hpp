@@ -14,6 +14,7 @@
 #include <string_view>
 #include <system_error>
 #include <type_traits>
+#include <vector>
 
 namespace kspin::json {
 
@@ -71,12 +72,28 @@ void append_number(std::string& out, Integer value) {
   out.append(buffer, written.ptr);
 }
 
+// Appends `value` with `decimals` digits after the point (%.*f style); null when not finite.
+inline void append_fixed(std::string& out, double value, int decimals) {
+  if (!std::isfinite(value)) {
+    out += "null";
+    return;
+  }
+  char buffer[400];  // |value| < 1.8e308: at most 309 digits before the point
+  const std::to_chars_result written =
+      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed, decimals < 0 ? 0 : (decimals > 60 ? 60 : decimals));
+  out.append(buffer, written.ptr);
+}
+
 // A JSON object built field by field, in the order added:
 //     JsonObject line;
 //     line.add("instance", name).add("cut", result.cut).add("status", to_string(result.status));
 //     std::cout << line.str() << '\n';   // {"instance": "G14", "cut": 3064, "status": "time_limit"}
+// Doubles use the shortest round-trip form, or `significant_digits` of them when the object is
+// made with a count (for a program whose lines have always shown, say, 10).
 class JsonObject {
  public:
+  explicit JsonObject(int significant_digits = 0) : digits_(significant_digits) {}
+
   JsonObject& add(std::string_view key, std::string_view text) {
     append_string(key_(key), text);
     return *this;
@@ -93,15 +110,23 @@ class JsonObject {
     append_number(key_(key), value);
     return *this;
   }
-  JsonObject& add(std::string_view key, double value, int significant_digits = 0) {
+  JsonObject& add(std::string_view key, double value) {
+    append_number(key_(key), value, digits_);
+    return *this;
+  }
+  JsonObject& add(std::string_view key, double value, int significant_digits) {
     append_number(key_(key), value, significant_digits);
+    return *this;
+  }
+  JsonObject& add_fixed(std::string_view key, double value, int decimals) {
+    append_fixed(key_(key), value, decimals);
     return *this;
   }
   JsonObject& add(std::string_view key, const JsonObject& object) {
     key_(key) += object.str();
     return *this;
   }
-  // An array of numbers (shortest round-trip doubles, or integers).
+  // An array of numbers (doubles as add() writes them, or integers).
   template <class Number>
     requires std::is_arithmetic_v<Number>
   JsonObject& add_array(std::string_view key, std::span<const Number> values) {
@@ -109,9 +134,45 @@ class JsonObject {
     out += '[';
     for (std::size_t k = 0; k < values.size(); ++k) {
       if (k > 0) out += ", ";
-      append_number(out, values[k]);
+      if constexpr (std::is_floating_point_v<Number>) {
+        append_number(out, static_cast<double>(values[k]), digits_);
+      } else {
+        append_number(out, values[k]);
+      }
     }
     out += ']';
+    return *this;
+  }
+  template <class Number>
+    requires std::is_arithmetic_v<Number>
+  JsonObject& add_array(std::string_view key, const std::vector<Number>& values) {
+    return add_array(key, std::span<const Number>(values));
+  }
+  JsonObject& add_array(std::string_view key, const std::vector<std::string>& texts) {
+    std::string& out = key_(key);
+    out += '[';
+    for (std::size_t k = 0; k < texts.size(); ++k) {
+      if (k > 0) out += ", ";
+      append_string(out, texts[k]);
+    }
+    out += ']';
+    return *this;
+  }
+  JsonObject& add_array(std::string_view key, const std::vector<JsonObject>& objects) {
+    std::string& out = key_(key);
+    out += '[';
+    for (std::size_t k = 0; k < objects.size(); ++k) {
+      if (k > 0) out += ", ";
+      out += objects[k].str();
+    }
+    out += ']';
+    return *this;
+  }
+  // Appends `other`'s fields after this object's own.
+  JsonObject& merge(const JsonObject& other) {
+    if (other.body_.empty()) return *this;
+    if (!body_.empty()) body_ += ", ";
+    body_ += other.body_;
     return *this;
   }
   // `json` must already be a JSON value (an array or object written elsewhere); it is not checked.
@@ -134,6 +195,7 @@ class JsonObject {
     body_ += ": ";
     return body_;
   }
+  int digits_ = 0;
   std::string body_;
 };
 

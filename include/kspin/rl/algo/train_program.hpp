@@ -17,8 +17,10 @@
 // (MPI_Abort with the exit code). Started without a launcher, the program runs as one process.
 #pragma once
 
-#include <kspin/core/cli.hpp>
-#include <kspin/rl/rl.hpp>
+#include "kspin/core/cli.hpp"
+#include "kspin/core/json.hpp"
+#include "kspin/core/text_io.hpp"
+#include "kspin/rl/rl.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -222,25 +224,34 @@ inline void require_train_options(const TrainOptions& o) {
   if (o.seeds == 0) kspin::cli::bad_argument("train needs --seeds");
 }
 
+// A program's `train` arguments from argv[first]: each flag goes first to
+// parse_own(flag, arguments) (the program's own options: true when it took the flag), then to
+// parse_train_option; any other flag is unknown. Ends with require_train_options.
+template <class ParseOwn>
+void parse_train_arguments(int argc, char** argv, int first, TrainOptions& o, ParseOwn&& parse_own) {
+  kspin::cli::ArgumentCursor arguments(argc, argv, first);
+  while (!arguments.done()) {
+    const std::string flag = arguments.next();
+    if (parse_own(flag, arguments) || parse_train_option(flag, arguments, o)) continue;
+    kspin::cli::bad_argument("unknown option: " + flag);
+  }
+  require_train_options(o);
+}
+
 // What a program adds to the command: its name, the JSON fields that name the environment
 // (`"env": "pendulum"`, or `"env": ..., "task": ...`), lines naming it in <out>/config.cfg, keys
 // of the config file that are not the run's or the algorithm's (the environment's own), and
 // extra JSON fields written after the run (e.g. kspin-mujoco's simulation failures).
 struct TrainContext {
   std::string program;
-  std::string json_fields;
+  json::JsonObject json_fields;
   std::string config_lines;
   std::function<bool(std::string_view)> other_key = [](std::string_view) { return false; };
-  std::function<std::string()> json_after = [] { return std::string(); };
+  std::function<json::JsonObject()> json_after = [] { return json::JsonObject(); };
 };
 
-inline std::string json_number(double value) {
-  if (!std::isfinite(value)) return "null";
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
+// The programs' JSON lines show 10 significant digits.
+constexpr int json_digits = 10;
 
 // make(parameters, seed) builds one seed's trainer from the final parameters.
 template <class Env, class Parameters, class Make>
@@ -302,14 +313,14 @@ int train_with(const TrainOptions& o, const TrainContext& c, const Env& env, Par
   std::vector<double> finals;
   double seconds = 0, goal = 0;
   Index reaching = 0;  // seeds whose deterministic policy ends by termination in >= half the episodes
-  std::ostringstream diverged;  // the seeds whose training diverged (kept in the statistics)
+  std::vector<json::JsonObject> diverged;  // the seeds whose training diverged (kept in the statistics)
   for (const rl::SeedResult& r : results) {
     if (r.resumed) std::fprintf(stderr, "seed %llu: continued from %s\n", static_cast<unsigned long long>(r.seed), o.out.c_str());
     if (r.status == Status::non_finite) {
       std::fprintf(stderr, "seed %llu: training diverged at %lld steps%s%s; its final return is the last finite policy's\n",
                    static_cast<unsigned long long>(r.seed), static_cast<long long>(r.environment_steps),
                    r.divergence.empty() ? "" : ": ", r.divergence.c_str());
-      diverged << (diverged.tellp() > 0 ? ", " : "") << "{\"seed\": " << r.seed << ", \"at_steps\": " << r.environment_steps << "}";
+      diverged.push_back(json::JsonObject().add("seed", r.seed).add("at_steps", r.environment_steps));
     }
     finals.push_back(r.final_evaluation.mean_return);
     seconds += r.seconds;
@@ -321,25 +332,18 @@ int train_with(const TrainOptions& o, const TrainContext& c, const Env& env, Par
   std::printf("%s on %s: final return over %zu seeds: mean %.2f, std %.2f, IQM %.2f, 95%% CI [%.2f, %.2f]; "
               "%.2f s per seed\n",
               o.algo.c_str(), env_name.c_str(), results.size(), s.mean, s.std, s.iqm, s.ci95_low, s.ci95_high, seconds / n);
-  std::ostringstream json;
-  json << "{" << c.json_fields << ", \"algo\": \"" << o.algo << "\", \"steps\": " << run.steps
-       << ", \"seeds\": " << results.size() << ", \"first_seed\": " << run.first_seed << ", \"final_returns\": [";
-  for (std::size_t i = 0; i < finals.size(); ++i) json << (i ? ", " : "") << json_number(finals[i]);
-  json << "], \"mean\": " << json_number(s.mean) << ", \"std\": " << json_number(s.std)
-       << ", \"variance\": " << json_number(s.variance) << ", \"iqm\": " << json_number(s.iqm) << ", \"ci95\": ["
-       << json_number(s.ci95_low) << ", " << json_number(s.ci95_high) << "], \"goal_fraction\": " << json_number(goal / n)
-       << ", \"seeds_reaching_goal\": " << reaching << ", \"diverged_seeds\": [" << diverged.str() << "]"
-       << ", \"evaluation_episodes\": " << run.evaluation_episodes
-       << c.json_after() << ", \"seconds_per_seed\": " << json_number(seconds / n) << "}";
+  json::JsonObject line(json_digits);
+  line.merge(c.json_fields).add("algo", o.algo).add("steps", run.steps).add("seeds", results.size())
+      .add("first_seed", run.first_seed).add_array("final_returns", finals).add("mean", s.mean).add("std", s.std)
+      .add("variance", s.variance).add("iqm", s.iqm).add_array("ci95", std::vector<double>{s.ci95_low, s.ci95_high})
+      .add("goal_fraction", goal / n).add("seeds_reaching_goal", reaching).add_array("diverged_seeds", diverged)
+      .add("evaluation_episodes", run.evaluation_episodes).merge(c.json_after()).add("seconds_per_seed", seconds / n);
   if (!o.out.empty()) {
     rl::write_curve_csv(results, std::filesystem::path(o.out) / "curve.csv");
     const std::filesystem::path summary = std::filesystem::path(o.out) / "summary.json";
-    std::ofstream out(summary, std::ios::trunc);
-    out << json.str() << '\n';
-    out.close();
-    if (!out) kspin::detail::fail_io(summary.string(), "cannot write the summary");
+    kspin::detail::write_text_file(summary, line.str() + "\n", "cannot write the summary");
   }
-  if (o.json) std::printf("%s\n", json.str().c_str());
+  if (o.json) std::printf("%s\n", line.str().c_str());
   return 0;
 }
 
