@@ -41,10 +41,7 @@ Options parse(int argc, char** argv) {
   kspin::cli::ArgumentCursor arguments(argc, argv);
   while (!arguments.done()) {
     const std::string flag = arguments.next();
-    if (flag == "--help" || flag == "-h") {
-      std::cout << usage;
-      std::exit(0);
-    }
+    kspin::cli::exit_with_usage_on_help(flag, usage);
     if (flag == "--seed") {
       options.seed = kspin::cli::parse_seed(flag, arguments.value_of(flag));
     } else if (flag == "--replicas") {

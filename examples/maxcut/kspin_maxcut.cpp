@@ -75,10 +75,7 @@ Options parse(int argc, char** argv) {
   kspin::cli::ArgumentCursor arguments(argc, argv);
   while (!arguments.done()) {
     const std::string flag = arguments.next();
-    if (flag == "--help" || flag == "-h") {
-      std::cout << usage;
-      std::exit(0);
-    }
+    kspin::cli::exit_with_usage_on_help(flag, usage);
     if (flag == "--json") { o.json = true; continue; }
     if (flag == "--quiet") { o.quiet = true; continue; }
     if (flag == "--bls-paper") { o.solver.breakout = mc::BreakoutParameters::benlic_hao_2013(); continue; }

@@ -78,10 +78,7 @@ Options parse(int argc, char** argv) {
   o.budget.seed = 1;
   for (kspin::cli::ArgumentCursor arguments(argc, argv); !arguments.done();) {
     const std::string flag = arguments.next();
-    if (flag == "--help" || flag == "-h") {
-      std::cout << usage;
-      std::exit(0);
-    }
+    kspin::cli::exit_with_usage_on_help(flag, usage);
     if (flag == "--json") { o.json = true; continue; }
     if (flag == "--quiet") { o.quiet = true; continue; }
     if (flag.rfind("--", 0) != 0) {

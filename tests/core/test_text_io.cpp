@@ -35,6 +35,13 @@ TEST_CASE("text io: missing files and directories raise runtime_error naming the
   CHECK_THROWS_AS(detail::write_text_file(missing, "x"), std::runtime_error);
 }
 
+TEST_CASE("text io: an excerpt of a bad token is quoted and cut after 40 characters", "[core][io]") {
+  CHECK(detail::quoted_excerpt("x1") == "'x1'");
+  CHECK(detail::quoted_excerpt(std::string(41, 'a')) == "'" + std::string(40, 'a') + "...'");
+  // a two-byte character across the 40th byte is left out whole
+  CHECK(detail::quoted_excerpt(std::string(39, 'a') + "\xc3\xa9xyz") == "'" + std::string(39, 'a') + "...'");
+}
+
 TEST_CASE("text io: fail_at names the source and the line", "[core][io]") {
   REQUIRE_INVALID(detail::fail_at("g.txt", 7, "edge ", 3, " repeats"), "kspin: g.txt:7: edge 3 repeats");
 }

@@ -19,6 +19,12 @@ concept HasOnStep = requires(C& callback, const Args&... args) { callback.on_ste
 template <class C, class... Args>
 concept HasOnEnd = requires(C& callback, const Args&... args) { callback.on_end(args...); };
 
+// A callback of a run whose hooks take (Begin), (Step) and (End) has at least one of them; each
+// run static_asserts it with a message listing its three hooks, so that a callback whose hooks
+// take the wrong arguments is an error rather than silently never called.
+template <class C, class Begin, class Step, class End>
+concept HasAnyHook = HasOnBegin<C, Begin> || HasOnStep<C, Step> || HasOnEnd<C, End>;
+
 template <class C, class... Args> void begin(C& callback, const Args&... args) {
   if constexpr (HasOnBegin<C, Args...>) callback.on_begin(args...);
 }

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <exception>
 #include <functional>
 #include <iostream>
@@ -94,6 +95,15 @@ class ArgumentCursor {
   char** argv_;
   int next_;
 };
+
+// When `flag` asks for help (--help or -h): prints `usage` on stdout and ends the program with
+// exit code 0.
+inline void exit_with_usage_on_help(std::string_view flag, std::string_view usage) {
+  if (flag != "--help" && flag != "-h") return;
+  std::cout << usage;
+  std::cout.flush();
+  std::exit(0);
+}
 
 // Runs `body` (returning the exit code) and maps exceptions to the convention above, printing
 // "<program>: <message>" on stderr; `usage` follows a bad-argument message when it is non-empty.

@@ -25,6 +25,18 @@ template <class... Parts> [[noreturn]] void fail_at(std::string_view source, std
   fail(where, parts...);
 }
 
+// `token` in single quotes for an error message, cut after 40 bytes ("'abc...'"), never inside
+// a UTF-8 character.
+inline std::string quoted_excerpt(std::string_view token) {
+  std::size_t cut = token.size() > 40 ? 40 : token.size();
+  while (cut > 0 && cut < token.size() && (static_cast<unsigned char>(token[cut]) & 0xC0) == 0x80) --cut;
+  std::string text = "'";
+  text.append(token.substr(0, cut));
+  if (token.size() > cut) text += "...";
+  text += "'";
+  return text;
+}
+
 // The whole file, byte for byte. std::runtime_error "<path>: <what>" when it cannot be opened
 // (a directory cannot) or read.
 inline std::string read_text_file(const std::filesystem::path& path,

@@ -95,13 +95,6 @@ inline bool parse_real_token(std::string_view token, double& value) {
   return error == std::errc() && end == last && std::isfinite(value);
 }
 
-inline std::string quoted(std::string_view token) {
-  std::string text = "'";
-  text.append(token.substr(0, 40));
-  if (token.size() > 40) text += "...";
-  text += "'";
-  return text;
-}
 
 // Rejects the second and later copies of an edge (in either orientation), naming both lines.
 inline void reject_duplicate_edges(std::string_view source, const std::vector<WeightedEdge>& edges,
@@ -148,9 +141,9 @@ inline Graph parse_graph(std::istream& in, std::string_view source, const GraphR
       if (count != 2) detail::fail_at(source, line_number, "the header must be \"n m\" (2 numbers), found ", count, " tokens");
       if (!detail::parse_integer_token(tokens[0], 1, detail::max_vertex_count, n))
         detail::fail_at(source, line_number, "the vertex count n must be an integer in [1, ",
-                        detail::max_vertex_count, "], got ", detail::quoted(tokens[0]));
+                        detail::max_vertex_count, "], got ", detail::quoted_excerpt(tokens[0]));
       if (!detail::parse_integer_token(tokens[1], 0, std::numeric_limits<long long>::max(), m))
-        detail::fail_at(source, line_number, "the edge count m must be an integer >= 0, got ", detail::quoted(tokens[1]));
+        detail::fail_at(source, line_number, "the edge count m must be an integer >= 0, got ", detail::quoted_excerpt(tokens[1]));
       if (n < 2 ? m > 0 : m > n * (n - 1) / 2)
         detail::fail_at(source, line_number, "m = ", m, " edges cannot fit a simple graph on n = ", n, " vertices");
       graph.vertex_count = static_cast<Index>(n);
@@ -171,13 +164,13 @@ inline Graph parse_graph(std::istream& in, std::string_view source, const GraphR
     for (int t = 0; t < 2; ++t) {
       if (!detail::parse_integer_token(tokens[t], std::numeric_limits<long long>::min(),
                                        std::numeric_limits<long long>::max(), ids[t]))
-        detail::fail_at(source, line_number, "vertex id ", detail::quoted(tokens[t]), " is not an integer");
+        detail::fail_at(source, line_number, "vertex id ", detail::quoted_excerpt(tokens[t]), " is not an integer");
       if (ids[t] < base || ids[t] > id_limit)
         detail::fail_at(source, line_number, "vertex id ", ids[t], " is outside [", base, ", ", id_limit, "]");
     }
     double weight = 1.0;
     if (count == 3 && !detail::parse_real_token(tokens[2], weight))
-      detail::fail_at(source, line_number, "weight ", detail::quoted(tokens[2]), " is not a finite number");
+      detail::fail_at(source, line_number, "weight ", detail::quoted_excerpt(tokens[2]), " is not a finite number");
     if (ids[0] == ids[1]) detail::fail_at(source, line_number, "self-loop on vertex ", ids[0]);
     largest_id = std::max({largest_id, ids[0] - base, ids[1] - base});
     graph.edges.push_back({static_cast<Index>(ids[0] - base), static_cast<Index>(ids[1] - base), weight});
@@ -244,7 +237,7 @@ inline Spins parse_partition(std::istream& in, std::string_view source, Index ve
     for (std::size_t t = 0; t < tokens.size(); ++t) {
       long long value = 0;
       if (!detail::parse_integer_token(tokens[t], -1, 1, value) || value == 0)
-        detail::fail_at(source, line_number, "a spin must be -1 or +1, got ", detail::quoted(tokens[t]));
+        detail::fail_at(source, line_number, "a spin must be -1 or +1, got ", detail::quoted_excerpt(tokens[t]));
       if (static_cast<Index>(spins.size()) == vertex_count)
         detail::fail_at(source, line_number, "more than the ", vertex_count, " spins of the graph");
       spins.push_back(static_cast<std::int8_t>(value));

@@ -136,7 +136,7 @@ struct MaxCutProgress {
 
 namespace detail {
 template <class C> constexpr bool check_max_cut_callback() {
-  static_assert(hooks::HasOnBegin<C, Graph> || hooks::HasOnStep<C, MaxCutProgress> || hooks::HasOnEnd<C, MaxCutResult>,
+  static_assert(hooks::HasAnyHook<C, Graph, MaxCutProgress, MaxCutResult>,
                 "kspin: a solve_max_cut callback needs at least one of `void on_begin(const Graph&)`, "
                 "`bool on_step(const MaxCutProgress&)` (or void) and `void on_end(const MaxCutResult&)`");
   return true;

@@ -231,7 +231,7 @@ inline Network parse_einsum(std::string_view text, std::string_view source = "ei
         std::string token;
         while (tokens >> token) {
           detail::LiteralNode d = detail::parse_literal(token, source, shape_line);
-          if (d.is_sequence) detail::fail_at(source, shape_line, "a malformed shape ", detail::shortened(current));
+          if (d.is_sequence) detail::fail_at(source, shape_line, "a malformed shape ", detail::quoted_excerpt(current));
           node.items.push_back(d);
         }
         add_shape(node);

@@ -58,7 +58,7 @@ class JsonParser {
     skip_space();
     JsonValue value = parse_value(0);
     skip_space();
-    if (position_ < text_.size()) fail_here("unexpected ", shortened(text_.substr(position_, 20)), " after the JSON value");
+    if (position_ < text_.size()) fail_here("unexpected ", quoted_excerpt(text_.substr(position_, 20)), " after the JSON value");
     return value;
   }
 
@@ -140,7 +140,7 @@ class JsonParser {
       value.text = parse_number();
       return value;
     }
-    fail_here("expected a JSON value, found ", shortened(text_.substr(position_, 20)));
+    fail_here("expected a JSON value, found ", quoted_excerpt(text_.substr(position_, 20)));
   }
 
   // -?(0|[1-9][0-9]*)(.[0-9]+)?([eE][+-]?[0-9]+)?

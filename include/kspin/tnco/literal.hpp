@@ -37,7 +37,7 @@ class LiteralParser {
     LiteralNode node = parse_value(0);
     skip_space();
     if (position_ < text_.size())
-      fail_at(source_, line_, "unexpected ", shortened(text_.substr(position_, 20)), " after the list");
+      fail_at(source_, line_, "unexpected ", quoted_excerpt(text_.substr(position_, 20)), " after the list");
     return node;
   }
 
@@ -81,7 +81,7 @@ class LiteralParser {
           ++position_;
         } else if (text_[position_] != close) {
           fail_at(source_, line_, "expected ',' or '", std::string(1, close), "', found ",
-                  shortened(text_.substr(position_, 20)));
+                  quoted_excerpt(text_.substr(position_, 20)));
         }
       }
     }
@@ -97,7 +97,7 @@ class LiteralParser {
              text_[word] != ' ' && text_[word] != '\n')
         ++word;
       fail_at(source_, line_, "expected an integer or a list, found ",
-              shortened(text_.substr(position_, std::max(word, position_ + 1) - position_)),
+              quoted_excerpt(text_.substr(position_, std::max(word, position_ + 1) - position_)),
               error == std::errc::result_out_of_range ? " (out of range)" : "");
     }
     position_ = end;

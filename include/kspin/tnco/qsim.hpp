@@ -164,7 +164,7 @@ inline QsimCircuit parse_qsim(std::string_view text, std::string_view source = "
       long long qubits = 0;
       if (tokens.size() != 1 || !integer(tokens[0], 1, 1 << 20, qubits))
         detail::fail_at(source, line, "the first line must be the number of qubits (an integer in [1, 2^20]), found ",
-                        detail::shortened(current));
+                        detail::quoted_excerpt(current));
       circuit.qubit_count = static_cast<Index>(qubits);
       last_moment.assign(static_cast<std::size_t>(qubits), -1);
       last_line.assign(static_cast<std::size_t>(qubits), 0);
@@ -175,7 +175,7 @@ inline QsimCircuit parse_qsim(std::string_view text, std::string_view source = "
     gate.line = line;
     long long moment = 0;
     if (!integer(tokens[0], 0, std::numeric_limits<std::int32_t>::max(), moment))
-      detail::fail_at(source, line, "the moment must be a non-negative integer, found ", detail::shortened(tokens[0]));
+      detail::fail_at(source, line, "the moment must be a non-negative integer, found ", detail::quoted_excerpt(tokens[0]));
     gate.moment = static_cast<Index>(moment);
     if (gate.moment < moment_so_far)
       detail::fail_at(source, line, "moment ", gate.moment, " comes after moment ", moment_so_far,
@@ -184,7 +184,7 @@ inline QsimCircuit parse_qsim(std::string_view text, std::string_view source = "
     if (tokens.size() < 2) detail::fail_at(source, line, "no gate after the moment");
     gate.name = std::string(tokens[1]);
     const detail::QsimGateKind* kind = detail::find_qsim_gate(gate.name);
-    if (kind == nullptr) detail::fail_at(source, line, "unknown gate ", detail::shortened(tokens[1]));
+    if (kind == nullptr) detail::fail_at(source, line, "unknown gate ", detail::quoted_excerpt(tokens[1]));
     const std::size_t expected = 2 + static_cast<std::size_t>(kind->qubits + kind->parameters);
     if (tokens.size() != expected)
       detail::fail_at(source, line, "gate '", gate.name, "' takes ", kind->qubits, kind->qubits == 1 ? " qubit" : " qubits",
@@ -197,7 +197,7 @@ inline QsimCircuit parse_qsim(std::string_view text, std::string_view source = "
       const std::string_view token = tokens[2 + static_cast<std::size_t>(k)];
       long long qubit = 0;
       if (!integer(token, 0, circuit.qubit_count - 1, qubit))
-        detail::fail_at(source, line, "qubit ", detail::shortened(token), " is not an id in [0, ", circuit.qubit_count,
+        detail::fail_at(source, line, "qubit ", detail::quoted_excerpt(token), " is not an id in [0, ", circuit.qubit_count,
                         ")");
       if (std::find(gate.qubits.begin(), gate.qubits.end(), static_cast<Index>(qubit)) != gate.qubits.end())
         detail::fail_at(source, line, "gate '", gate.name, "' names qubit ", qubit, " twice");
@@ -215,7 +215,7 @@ inline QsimCircuit parse_qsim(std::string_view text, std::string_view source = "
       const char* first = token.data() + (token.starts_with('+') ? 1 : 0);
       const auto [stop, error] = std::from_chars(first, token.data() + token.size(), value);
       if (error != std::errc() || stop != token.data() + token.size() || !std::isfinite(value))
-        detail::fail_at(source, line, "parameter ", detail::shortened(token), " of gate '", gate.name,
+        detail::fail_at(source, line, "parameter ", detail::quoted_excerpt(token), " of gate '", gate.name,
                         "' is not a finite number");
       gate.parameters.push_back(value);
     }

@@ -119,7 +119,7 @@ struct PathProgress {
 // under the search's lock, so calls never overlap and a callback needs no locking of its own.
 namespace detail {
 template <class C> constexpr bool check_path_callback() {
-  static_assert(hooks::HasOnBegin<C, Network> || hooks::HasOnStep<C, PathProgress> || hooks::HasOnEnd<C, SearchResult>,
+  static_assert(hooks::HasAnyHook<C, Network, PathProgress, SearchResult>,
                 "kspin: a TNCO search callback needs at least one of `void on_begin(const Network&)`, "
                 "`bool on_step(const PathProgress&)` (or void) and `void on_end(const SearchResult&)`");
   return true;

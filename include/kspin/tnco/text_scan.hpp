@@ -2,6 +2,7 @@
 // decoded and encoded (einsum symbols, JSON strings), and a short quote of the text for errors.
 #pragma once
 
+#include "kspin/core/text_io.hpp"
 #include "kspin/tnco/common.hpp"
 
 #include <string>
@@ -10,14 +11,6 @@
 namespace kspin::tnco {
 
 namespace detail {
-
-inline std::string shortened(std::string_view text) {
-  std::string out = "'";
-  out.append(text.substr(0, 40));
-  if (text.size() > 40) out += "...";
-  out += "'";
-  return out;
-}
 
 inline void append_utf8(std::string& out, char32_t c) {
   if (c < 0x80) {
