@@ -7,7 +7,7 @@
 //   actor:  min_theta -(1 / B) sum_b Q_phi(s_b, mu_theta(s_b)) [+ lambda H^(theta)]
 // (Eq. 6's constant 1 - gamma only rescales the actor's step and is dropped). w_b are PER's
 // importance weights (1 with uniform replay). The targets follow with theta' <- (1 - tau) theta' +
-// tau theta after every update. With use_h_term, lambda grad H^ (Eq. 5) is added to the actor's
+// tau theta after every update. With the H-term enabled, lambda grad H^ (Eq. 5) is added to the actor's
 // gradient on N' segments of the segment buffer D2, with the log-probabilities of Eq. 29's
 // Gaussian N(mu_theta(s), delta^2 I) around the deterministic action (kspin/rl/hterm/h_gradient.hpp);
 // every collected step is recorded into D2 with its behaviour log-probability under that Gaussian.

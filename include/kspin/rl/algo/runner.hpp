@@ -208,6 +208,84 @@ inline std::vector<EvaluationRecord> read_evaluations(const std::filesystem::pat
 }  // namespace detail
 
 namespace detail {
+// The files of one seed's directory.
+struct SeedFiles {
+  std::filesystem::path checkpoint, done, episodes_csv, evaluations_csv, iterations_csv;
+  explicit SeedFiles(const std::filesystem::path& directory)
+      : checkpoint(directory / "checkpoint.bin"), done(directory / "result.cfg"),
+        episodes_csv(directory / "episodes.csv"), evaluations_csv(directory / "evaluations.csv"),
+        iterations_csv(directory / "iterations.csv") {}
+};
+
+inline constexpr const char* episodes_header = "environment_steps,episode_return,length,terminated\n";
+inline constexpr const char* evaluations_header = "environment_steps,mean_return,std_return,goal_fraction,episodes\n";
+inline constexpr const char* iterations_header =
+    "environment_steps,actor_loss,critic_loss,entropy,h_energy,learning_rate\n";
+
+// A seed that finished in an earlier run, read back from its result.cfg and evaluation log.
+inline SeedResult read_finished_seed(const SeedFiles& files, std::uint64_t seed) {
+  SeedResult result;
+  result.seed = seed;
+  const ConfigFile finished = read_config(files.done.string());
+  result.evaluations = read_evaluations(files.evaluations_csv);
+  require(!result.evaluations.empty(), files.evaluations_csv.string(), "a finished seed has no evaluations");
+  result.final_evaluation = result.evaluations.back();
+  for (const ConfigEntry& e : finished.entries) {
+    if (e.key == "seconds") parse_config_value(e.value, result.seconds);
+    if (e.key == "episodes") parse_config_value(e.value, result.episodes);
+    if (e.key == "environment_steps") parse_config_value(e.value, result.environment_steps);
+    if (e.key == "status" && e.value == to_string(Status::non_finite)) result.status = Status::non_finite;
+    if (e.key == "divergence") result.divergence = e.value;
+  }
+  result.resumed = true;
+  return result;
+}
+
+// Writes result.cfg (atomically: a killed run leaves the old file or none), what
+// read_finished_seed reads back.
+inline void write_finished_seed(const SeedFiles& files, const SeedResult& result) {
+  std::ostringstream text;
+  text << std::setprecision(10) << "seed = " << result.seed << "\nfinal_return = " << result.final_evaluation.mean_return
+       << "\nenvironment_steps = " << result.environment_steps << "\nepisodes = " << result.episodes
+       << "\nseconds = " << result.seconds << "\n";
+  if (result.status == Status::non_finite) {
+    std::string message = result.divergence;  // one line, no comment character (config.hpp)
+    for (char& c : message)
+      if (c == '\n' || c == '\r' || c == '#') c = ' ';
+    text << "status = " << to_string(result.status) << "\ndiverged_at_steps = " << result.environment_steps
+         << "\ndivergence = " << message << "\n";
+  }
+  write_text_file_atomically(files.done, text.str(), "cannot write the seed's result");
+}
+
+// Continues a seed from its checkpoint: loads the trainer, the time and episodes of the earlier
+// sessions, drops the CSV rows written after the checkpoint (so the run goes on exactly as an
+// uninterrupted one) and reads back the evaluations made; returns the next evaluation's index.
+template <class T>
+Index resume_from_checkpoint(const SeedFiles& files, const RunParameters& p, const std::string& kind, T& trainer,
+                             double& previous_seconds, SeedResult& result) {
+  CheckpointReader in(files.checkpoint.string(), kind);
+  load_state(in, trainer);
+  std::int64_t episodes = 0;
+  in.read("runner.seconds", previous_seconds);
+  in.read("runner.episodes", episodes);
+  result.episodes = episodes;
+  in.finish();
+  result.resumed = true;
+  const std::int64_t at = environment_steps(trainer);
+  truncate_csv(files.episodes_csv, at);
+  truncate_csv(files.evaluations_csv, at);
+  truncate_csv(files.iterations_csv, at);
+  if (!std::filesystem::exists(files.iterations_csv))  // a run started before this log existed
+    write_text_file(files.iterations_csv, iterations_header, "cannot write the CSV log");
+  result.evaluations = read_evaluations(files.evaluations_csv);
+  Index next_evaluation = 1;
+  while (next_evaluation <= p.evaluations && evaluation_target(p, next_evaluation) <= at) ++next_evaluation;
+  require(static_cast<Index>(result.evaluations.size()) == next_evaluation - 1, files.evaluations_csv.string(),
+          "does not match the checkpoint (expected ", next_evaluation - 1, " evaluations)");
+  return next_evaluation;
+}
+
 // One seed (run_seed's work). report(progress) is called after every evaluation and returns true
 // to stop; `stop` (may be null) is polled after every iteration: another seed asked to stop.
 template <class MakeTrainer, class Env, class Report>
@@ -222,62 +300,26 @@ SeedResult run_one_seed(MakeTrainer& make_trainer, const Env& env, const RunPara
   SeedResult result;
   result.seed = seed;
   const bool writing = !directory.empty();
-  const fs::path checkpoint = directory / "checkpoint.bin", done = directory / "result.cfg";
-  const fs::path episodes_csv = directory / "episodes.csv", evaluations_csv = directory / "evaluations.csv";
-  const fs::path iterations_csv = directory / "iterations.csv";
-  if (writing && fs::exists(done)) {
-    const ConfigFile finished = read_config(done.string());
-    result.evaluations = read_evaluations(evaluations_csv);
-    require(!result.evaluations.empty(), evaluations_csv.string(), "a finished seed has no evaluations");
-    result.final_evaluation = result.evaluations.back();
-    for (const ConfigEntry& e : finished.entries) {
-      if (e.key == "seconds") parse_config_value(e.value, result.seconds);
-      if (e.key == "episodes") parse_config_value(e.value, result.episodes);
-      if (e.key == "environment_steps") parse_config_value(e.value, result.environment_steps);
-      if (e.key == "status" && e.value == to_string(Status::non_finite)) result.status = Status::non_finite;
-      if (e.key == "divergence") result.divergence = e.value;
-    }
-    result.resumed = true;
-    return result;
-  }
+  const SeedFiles files(directory);
+  if (writing && fs::exists(files.done)) return read_finished_seed(files, seed);
   T trainer = make_trainer(seed);
   double previous_seconds = 0;
   Index next_evaluation = 1;
-  const char* const episodes_header = "environment_steps,episode_return,length,terminated\n";
-  const char* const evaluations_header = "environment_steps,mean_return,std_return,goal_fraction,episodes\n";
-  const char* const iterations_header = "environment_steps,actor_loss,critic_loss,entropy,h_energy,learning_rate\n";
   if (writing) {
     create_output_directory(directory);
-    if (fs::exists(checkpoint)) {
-      CheckpointReader in(checkpoint.string(), kind);
-      load_state(in, trainer);
-      std::int64_t episodes = 0;
-      in.read("runner.seconds", previous_seconds);
-      in.read("runner.episodes", episodes);
-      result.episodes = episodes;
-      in.finish();
-      result.resumed = true;
-      const std::int64_t at = environment_steps(trainer);
-      truncate_csv(episodes_csv, at);
-      truncate_csv(evaluations_csv, at);
-      truncate_csv(iterations_csv, at);
-      if (!fs::exists(iterations_csv))  // a run started before this log existed
-        write_text_file(iterations_csv, iterations_header, "cannot write the CSV log");
-      result.evaluations = read_evaluations(evaluations_csv);
-      while (next_evaluation <= p.evaluations && evaluation_target(p, next_evaluation) <= at) ++next_evaluation;
-      require(static_cast<Index>(result.evaluations.size()) == next_evaluation - 1, evaluations_csv.string(),
-              "does not match the checkpoint (expected ", next_evaluation - 1, " evaluations)");
+    if (fs::exists(files.checkpoint)) {
+      next_evaluation = resume_from_checkpoint(files, p, kind, trainer, previous_seconds, result);
     } else {
-      write_text_file(episodes_csv, episodes_header, "cannot write the CSV log");
-      write_text_file(evaluations_csv, evaluations_header, "cannot write the CSV log");
-      write_text_file(iterations_csv, iterations_header, "cannot write the CSV log");
+      write_text_file(files.episodes_csv, episodes_header, "cannot write the CSV log");
+      write_text_file(files.evaluations_csv, evaluations_header, "cannot write the CSV log");
+      write_text_file(files.iterations_csv, iterations_header, "cannot write the CSV log");
     }
   }
   std::ofstream episodes_out, evaluations_out, iterations_out;
   if (writing) {
-    episodes_out.open(episodes_csv, std::ios::app);
-    evaluations_out.open(evaluations_csv, std::ios::app);
-    iterations_out.open(iterations_csv, std::ios::app);
+    episodes_out.open(files.episodes_csv, std::ios::app);
+    evaluations_out.open(files.evaluations_csv, std::ios::app);
+    iterations_out.open(files.iterations_csv, std::ios::app);
     episodes_out << std::setprecision(10);
     iterations_out << std::setprecision(10);
     if (!episodes_out || !evaluations_out || !iterations_out) fail_io(directory.string(), "cannot write the CSV logs");
@@ -289,7 +331,7 @@ SeedResult run_one_seed(MakeTrainer& make_trainer, const Env& env, const RunPara
     evaluations_out.flush();
     iterations_out.flush();
     if (!episodes_out || !evaluations_out || !iterations_out) fail_io(directory.string(), "cannot write the CSV logs");
-    CheckpointWriter out(checkpoint.string(), kind);
+    CheckpointWriter out(files.checkpoint.string(), kind);
     save_state(out, static_cast<const T&>(trainer));
     out.write("runner.seconds", elapsed());
     out.write("runner.episodes", static_cast<std::int64_t>(result.episodes));
@@ -348,18 +390,7 @@ SeedResult run_one_seed(MakeTrainer& make_trainer, const Env& env, const RunPara
   result.seconds = elapsed();
   if (writing && (result.status == Status::completed || result.status == Status::non_finite)) {
     save();  // a diverged seed's: the last finite policy, the one its evaluations measured
-    std::ostringstream text;
-    text << std::setprecision(10) << "seed = " << seed << "\nfinal_return = " << result.final_evaluation.mean_return
-         << "\nenvironment_steps = " << result.environment_steps << "\nepisodes = " << result.episodes
-         << "\nseconds = " << result.seconds << "\n";
-    if (result.status == Status::non_finite) {
-      std::string message = result.divergence;  // one line, no comment character (config.hpp)
-      for (char& c : message)
-        if (c == '\n' || c == '\r' || c == '#') c = ' ';
-      text << "status = " << to_string(result.status) << "\ndiverged_at_steps = " << result.environment_steps
-           << "\ndivergence = " << message << "\n";
-    }
-    write_text_file_atomically(done, text.str(), "cannot write the seed's result");
+    write_finished_seed(files, result);
   }
   return result;
 }
