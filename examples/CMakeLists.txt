@@ -4,8 +4,12 @@ set(kspin_programs kspin-demo kspin-maxcut kspin-mimo kspin-rl kspin-tnco)
 add_executable(kspin-demo demo/kspin_demo.cpp)
 target_link_libraries(kspin-demo PRIVATE kspin::kspin kspin_warnings)
 
-add_executable(kspin-quickstart quickstart/quickstart.cpp)  # the README's example, not installed
+# The README's snippets, one per family, run in turn (not installed); compiled as one unity
+# translation unit, which costs about what the largest of them costs alone.
+add_executable(kspin-quickstart quickstart/main.cpp quickstart/engine.cpp quickstart/maxcut.cpp quickstart/tnco.cpp
+               quickstart/rl.cpp quickstart/mimo.cpp)
 target_link_libraries(kspin-quickstart PRIVATE kspin::kspin kspin_warnings)
+set_target_properties(kspin-quickstart PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 
 add_executable(kspin-maxcut maxcut/kspin_maxcut.cpp)
 target_link_libraries(kspin-maxcut PRIVATE kspin::kspin kspin_warnings)
@@ -42,8 +46,6 @@ endforeach()
 # Tensor-network contraction ordering (App. E).
 add_executable(kspin-tnco tnco/kspin_tnco.cpp)
 target_link_libraries(kspin-tnco PRIVATE kspin::kspin kspin_warnings)
-add_executable(kspin-tnco-example tnco/find_path_example.cpp)  # the README's TNCO example, not installed
-target_link_libraries(kspin-tnco-example PRIVATE kspin::kspin kspin_warnings)
 
 if(KSPIN_INSTALL)
   install(TARGETS ${kspin_programs} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

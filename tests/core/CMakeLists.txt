@@ -40,11 +40,22 @@ if(KSPIN_BUILD_EXAMPLES)
     PASS_REGULAR_EXPRESSION "ground state by enumeration: H = -4 .*the replica minimization found the maximum cut")
   kspin_cli_test("demo: rejects a bad argument" 2 "kspin-demo: --replicas must lie in \\[1, 64\\], got 0"
     COMMAND $<TARGET_FILE:kspin-demo> --replicas 0)
-  add_test(NAME "quickstart: the README example runs" COMMAND kspin-quickstart)
-  set_tests_properties("quickstart: the README example runs" PROPERTIES
-    PASS_REGULAR_EXPRESSION "replica 0 spins: +(1 +-1 +1 +-1|-1 +1 +-1 +1)\n")
-  add_test(NAME "quickstart: README shows examples/quickstart/quickstart.cpp verbatim"
-    COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
-            -DSOURCE=${PROJECT_SOURCE_DIR}/examples/quickstart/quickstart.cpp
-            -P ${PROJECT_SOURCE_DIR}/tests/readme_matches.cmake)
+  # --help and -h print the usage on stdout and exit 0 (cli::exit_with_usage_on_help), even
+  # before a bad option
+  kspin_cli_test("demo: --help prints the usage" 0 "^usage: kspin-demo"
+    COMMAND $<TARGET_FILE:kspin-demo> --help --replicas 0)
+  kspin_cli_test("maxcut-cli: -h prints the usage" 0 "^usage: kspin-maxcut FILE"
+    COMMAND $<TARGET_FILE:kspin-maxcut> -h)
+  kspin_cli_test("tnco-cli: --help prints the usage" 0 "^usage: kspin-tnco"
+    COMMAND $<TARGET_FILE:kspin-tnco> --help)
+  # The README's snippets (examples/quickstart/), one per family, in the order main.cpp runs them.
+  add_test(NAME "quickstart: the README's snippets run" COMMAND kspin-quickstart)
+  set_tests_properties("quickstart: the README's snippets run" PROPERTIES PASS_REGULAR_EXPRESSION
+    "replica 0 spins: +(1 +-1 +1 +-1|-1 +1 +-1 +1)\n.*max-cut: cut 12 of the Petersen graph \\(time_limit\\)\ntnco: optimal, F = 64, opt_einsum path \\[\\[0, 1\\], \\[1, 0\\]\\]\nPPO\\+H: 1024 steps, H\\^ of the last segments -?[0-9.e+-]+\nmimo: sum-rate [0-9.]+ bit/s/Hz \\(WMMSE alone [0-9.]+\\)\n$")
+  foreach(snippet engine maxcut tnco rl mimo)
+    add_test(NAME "quickstart: README shows examples/quickstart/${snippet}.cpp verbatim"
+      COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md -DNAME=${snippet}
+              -DSOURCE=${PROJECT_SOURCE_DIR}/examples/quickstart/${snippet}.cpp
+              -P ${PROJECT_SOURCE_DIR}/tests/readme_matches.cmake)
+  endforeach()
 endif()

@@ -56,9 +56,6 @@ if(KSPIN_BUILD_EXAMPLES)
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/k4.txt --method best)
   kspin_cli_test("tnco-cli: the exact optimum refuses a large network" 2 "at most 16 tensors"
     COMMAND $<TARGET_FILE:kspin-tnco> --tensor-ring 40 --method optimal)
-  add_test(NAME "tnco-example: find_path on an einsum expression gives the optimum" COMMAND kspin-tnco-example)
-  set_tests_properties("tnco-example: find_path on an einsum expression gives the optimum" PROPERTIES
-    PASS_REGULAR_EXPRESSION "^optimal: F = 64, opt_einsum path \\[\\[0, 1\\], \\[1, 0\\]\\]\n")
   kspin_cli_test("tnco-cli: rejects a missing file" 1 "kspin-tnco: kspin: [^\n]*/nonexistent.json"
     COMMAND $<TARGET_FILE:kspin-tnco> /nonexistent.json)
 endif()

@@ -1,9 +1,9 @@
-// The README's usage example: relaxed K-replica Max-Cut on a 4-cycle, and the H-term gradient.
+// The engine: relaxed K-replica Max-Cut on a 4-cycle (Eq. 12-15), and the H-term gradient of Eq. 5.
 #include <kspin/kspin.hpp>
 
 #include <iostream>
 
-int main() {
+void use_the_engine() {
   // A 4-cycle 0-1-2-3-0; its maximum cut (4) puts 0, 2 on one side and 1, 3 on the other.
   const std::vector<kspin::WeightedEdge> edges{{0, 1, 1.0}, {1, 2, 1.0}, {2, 3, 1.0}, {3, 0, 1.0}};
   kspin::GraphCouplingParameters coupling;
@@ -28,5 +28,4 @@ int main() {
   kspin::Matrix<double> scores(2, 6);  // column i*K + j: grad log pi of step j of segment i
   scores << 0.5, -0.5, 0.1, 0.3, -0.2, 0.0, -0.5, 0.5, 0.2, -0.3, 0.2, 0.4;
   std::cout << "grad H = " << kspin::hamiltonian_policy_gradient(rewards, scores, 0.99).transpose() << '\n';
-  return 0;
 }
