@@ -435,6 +435,9 @@ int run_ddpg_table(const Options& o) {
     const MujocoParameters env = kspin_mujoco::make_task(task);
     for (const std::string& config : o.configs) {
       rl::DdpgParameters base;
+      // The paper's literal H-term for the keys the file leaves out (what bench/README timed).
+      base.h_term = rl::HTermParameters::paper_literal();
+      base.h_term.enabled = false;
       // The run's keys (steps, evaluations) and the environment's (env_*) are not DDPG's.
       rl::apply_config(base, rl::read_config(std::string(KSPIN_SOURCE_DIR) + "/bench/configs/" + config),
                        [](std::string_view key) { return rl::is_run_parameter(key) || key.substr(0, 4) == "env_"; });

@@ -120,26 +120,20 @@ void h_term_gradient(benchmark::State& state) {
 }
 
 // The benchmarks' configurations, read from bench/configs/ (the runner's keys, e.g. steps, skipped).
+// The configuration file on the paper's literal H-term for the keys it leaves out (what
+// bench/README timed), the H-term off.
 template <class P> P bench_config(const char* name) {
   P p;
+  p.h_term = rl::HTermParameters::paper_literal();
+  p.h_term.enabled = false;
   rl::apply_config(p, rl::read_config(std::string(KSPIN_SOURCE_DIR) + "/bench/configs/" + name), rl::is_run_parameter);
   return p;
-}
-
-// The paper's literal H-term on the configuration's buffer and delta (what bench/README timed).
-rl::HTermParameters literal_h_term(const rl::HTermParameters& configured) {
-  rl::HTermParameters h = rl::HTermParameters::paper_literal();
-  h.buffer.segment_length = configured.buffer.segment_length;
-  h.buffer.capacity = configured.buffer.capacity;
-  h.segments_per_update = configured.segments_per_update;
-  h.delta = configured.delta;
-  return h;
 }
 
 void ppo_iteration_pendulum(benchmark::State& state) {
   rl::PpoParameters p = bench_config<rl::PpoParameters>("pendulum-ppo.cfg");
   p.total_steps = 300000;
-  if (state.range(0) == 1) p.h_term = literal_h_term(p.h_term);
+  p.h_term.enabled = state.range(0) == 1;
   rl::PpoTrainer<rl::PendulumParameters, float> trainer = rl::make_ppo_trainer(rl::PendulumParameters{}, p, 1);
   rl::train_iteration(trainer);  // warm: buffers sized, D2 filled
   for (auto _ : state) {
@@ -155,7 +149,7 @@ void ppo_iteration_pendulum(benchmark::State& state) {
 void ddpg_update_pendulum(benchmark::State& state) {
   rl::DdpgParameters p = bench_config<rl::DdpgParameters>("pendulum-ddpg.cfg");
   p.per_beta_steps = 50000;
-  if (state.range(0) == 1) p.h_term = literal_h_term(p.h_term);
+  p.h_term.enabled = state.range(0) == 1;
   rl::DdpgTrainer<rl::PendulumParameters, float> trainer = rl::make_ddpg_trainer(rl::PendulumParameters{}, p, 1);
   rl::train_iteration(trainer);  // 1000 steps: replay and D2 hold data
   for (auto _ : state) {

@@ -4,12 +4,16 @@ set(kspin_programs kspin-demo kspin-maxcut kspin-mimo kspin-rl kspin-tnco)
 add_executable(kspin-demo demo/kspin_demo.cpp)
 target_link_libraries(kspin-demo PRIVATE kspin::kspin kspin_warnings)
 
-# The README's snippets, one per family, run in turn (not installed); compiled as one unity
-# translation unit, which costs about what the largest of them costs alone.
+# The README's snippets, one per family, run in turn (not installed): one unity translation unit,
+# built without optimization: it shows that the snippets compile and run, not their speed (this
+# unit alone: 107 s to compile at -O0, 135 s at -O2, on the 2-core CI machine).
 add_executable(kspin-quickstart quickstart/main.cpp quickstart/engine.cpp quickstart/maxcut.cpp quickstart/tnco.cpp
                quickstart/rl.cpp quickstart/mimo.cpp)
 target_link_libraries(kspin-quickstart PRIVATE kspin::kspin kspin_warnings)
 set_target_properties(kspin-quickstart PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(kspin-quickstart PRIVATE -O0)
+endif()
 
 add_executable(kspin-maxcut maxcut/kspin_maxcut.cpp)
 target_link_libraries(kspin-maxcut PRIVATE kspin::kspin kspin_warnings)

@@ -249,10 +249,11 @@ TEST_CASE("solver: an error in one search stops the others at once and is rethro
   struct ThrowsOnFirstCut {
     void on_step(const MaxCutProgress&) { throw std::runtime_error("the callback failed"); }
   };
-  const Graph graph = testing::random_graph(200, 0.05, 5, testing::Weights::unit);
+  const Graph graph = testing::random_graph(60, 0.1, 5, testing::Weights::unit);
   MaxCutSolverParameters p;
   p.budget.time_limit_s = 120;  // the other search would run this long if it were not stopped
   p.budget.threads = 2;
+  p.relaxation.steps = 20;  // the first cut, and so the error, comes after one short trial
   const Stopwatch watch;
   CHECK_THROWS_WITH(solve_max_cut(graph, p, ThrowsOnFirstCut{}), "the callback failed");
   CHECK(watch.elapsed_s() < 60);
