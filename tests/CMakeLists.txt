@@ -7,21 +7,34 @@ include(Catch)
 # run once, in the optimized build; a sanitized build passes -DKSPIN_TEST_SPEC="~[learning]".
 set(KSPIN_TEST_SPEC "" CACHE STRING "Catch2 test spec applied to every unit-test executable")
 option(KSPIN_PACKAGE_TESTS "Test find_package(kspin) and add_subdirectory(kspin) (configures and builds consumers)" ON)
-option(KSPIN_UNITY_TESTS "Compile each test executable as a few unity translation units" ON)
+# One unity translation unit per test executable: a family's test files instantiate the same
+# templates (trainers, searches, Eigen's kernels), and one unit instantiates and optimizes them
+# once. Against two or three units per executable this saved 181 of 610 CPU-seconds at -O2.
+option(KSPIN_UNITY_TESTS "Compile each test executable as one unity translation unit" ON)
+# Two kinds of test that a second, instrumented build of the same sources (CI's sanitized one)
+# may leave out: the allocation tests replace the global operator new to show that hot loops do
+# not allocate, a property of the code that the optimized build shows; the compile-fail tests run
+# the compiler on a file and do not depend on how the tests were built.
+option(KSPIN_ALLOCATION_TESTS "Build the no-heap-allocation tests (their own executables)" ON)
+option(KSPIN_COMPILE_FAIL_TESTS "Run the compile-fail tests (misuse rejected with the library's message)" ON)
 
-# Catch2's main(), compiled once for every test executable.
+# Catch2's main(), compiled once for every test executable. It is Catch2's runner, not kspin's
+# code: unoptimized and uninstrumented it compiles in half the time (18 s; 35 s at -O2, 34 s at
+# -O0 with the sanitizers), and the tests themselves keep the build's flags.
 add_library(kspin_catch_main OBJECT main.cpp)
 target_link_libraries(kspin_catch_main PUBLIC Catch2::Catch2)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(kspin_catch_main PRIVATE -O0 -fno-sanitize=all)
+endif()
 
-# kspin_test_executable(<target> PREFIX <ctest prefix> [BATCH <sources per unity TU>]
-#                       SOURCES <files...> [LINK <libraries...>])
+# kspin_test_executable(<target> PREFIX <ctest prefix> SOURCES <files...> [LINK <libraries...>])
 function(kspin_test_executable target)
-  cmake_parse_arguments(ARG "" "PREFIX;BATCH" "SOURCES;LINK" ${ARGN})
+  cmake_parse_arguments(ARG "" "PREFIX" "SOURCES;LINK" ${ARGN})
   add_executable(${target} ${ARG_SOURCES})
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(${target} PRIVATE kspin_catch_main kspin::kspin kspin_warnings Catch2::Catch2 ${ARG_LINK})
-  if(KSPIN_UNITY_TESTS AND ARG_BATCH)
-    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${ARG_BATCH})
+  if(KSPIN_UNITY_TESTS)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   endif()
   if(KSPIN_TEST_SPEC)
     catch_discover_tests(${target} TEST_PREFIX "${ARG_PREFIX}: " TEST_SPEC "${KSPIN_TEST_SPEC}")
@@ -33,6 +46,9 @@ endfunction()
 # Compile-fail tests: misuse must be rejected with the library's own message.
 get_target_property(KSPIN_EIGEN3_INCLUDE_DIR Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 function(kspin_compile_fail_test name source message)
+  if(NOT KSPIN_COMPILE_FAIL_TESTS)
+    return()
+  endif()
   add_test(NAME "compile-fail: ${name}"
     COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only
             -I${PROJECT_SOURCE_DIR}/include -I${KSPIN_EIGEN3_INCLUDE_DIR}

@@ -1,5 +1,5 @@
 // The engine: relaxed K-replica Max-Cut on a 4-cycle (Eq. 12-15), and the H-term gradient of Eq. 5.
-#include <kspin/kspin.hpp>
+#include <kspin/core/core.hpp>
 
 #include <iostream>
 

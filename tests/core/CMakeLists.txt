@@ -1,5 +1,5 @@
 # Tests of include/kspin/core/ and of the programs built on core alone (demo, quickstart).
-kspin_test_executable(kspin_core_tests PREFIX core BATCH 7 SOURCES
+kspin_test_executable(kspin_core_tests PREFIX core SOURCES
   test_error.cpp
   test_transfer.cpp
   test_graph.cpp
@@ -22,7 +22,9 @@ kspin_test_executable(kspin_core_tests PREFIX core BATCH 7 SOURCES
   test_schedule.cpp)
 
 # Replaces global operator new and makes Eigen throw on heap allocation: its own executable.
-kspin_test_executable(kspin_core_allocation_tests PREFIX core SOURCES test_allocations.cpp)
+if(KSPIN_ALLOCATION_TESTS)
+  kspin_test_executable(kspin_core_allocation_tests PREFIX core SOURCES test_allocations.cpp)
+endif()
 
 kspin_compile_fail_test(transfer_without_transpose transfer_without_transpose.cpp
   "a transfer operator needs .void apply_transpose")

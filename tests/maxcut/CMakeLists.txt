@@ -1,5 +1,5 @@
 # Tests of include/kspin/maxcut/ and of kspin-maxcut.
-kspin_test_executable(kspin_maxcut_tests PREFIX maxcut BATCH 4 SOURCES
+kspin_test_executable(kspin_maxcut_tests PREFIX maxcut SOURCES
   test_graph_io.cpp
   test_cut.cpp
   test_search.cpp

@@ -13,7 +13,7 @@ if(KSPIN_WITH_NLOPT)
   list(APPEND mimo_sources test_slsqp.cpp)
   set(mimo_link kspin::slsqp)
 endif()
-kspin_test_executable(kspin_mimo_tests PREFIX mimo BATCH 5 SOURCES ${mimo_sources} LINK ${mimo_link})
+kspin_test_executable(kspin_mimo_tests PREFIX mimo SOURCES ${mimo_sources} LINK ${mimo_link})
 
 if(KSPIN_BUILD_EXAMPLES)
   # slsqp is among the methods only in a build with NLopt.

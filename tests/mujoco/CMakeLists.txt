@@ -1,5 +1,5 @@
 # Tests of the MuJoCo adapter example (examples/mujoco/: mujoco_env.hpp, the models, kspin-mujoco).
-kspin_test_executable(kspin_mujoco_tests PREFIX mujoco BATCH 3 SOURCES
+kspin_test_executable(kspin_mujoco_tests PREFIX mujoco SOURCES
   test_models.cpp
   test_environment.cpp
   test_gait.cpp

@@ -4,5 +4,5 @@ project(kspin_consumer LANGUAGES CXX)
 
 find_package(kspin 0.1 REQUIRED)
 
-add_executable(kspin_consumer main.cpp)
+add_executable(kspin_consumer main.cpp all_headers.cpp)
 target_link_libraries(kspin_consumer PRIVATE kspin::kspin)

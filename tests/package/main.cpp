@@ -1,5 +1,7 @@
-// Built against an installed kspin: exits 0 only if the Fig. 7 ground-state energy (Eq. 13) is -4.
-#include <kspin/kspin.hpp>
+// Built against kspin as a consumer builds it: exits 0 only if the Fig. 7 ground-state energy
+// (Eq. 13) is -4. The engine's header alone; all_headers.cpp, compiled beside it against an
+// installed prefix, includes the whole library.
+#include <kspin/core/core.hpp>
 
 #include <iostream>
 
@@ -11,6 +13,6 @@ int main() {
   kspin::Matrix<double> x(5, 1);
   x << 1, 1, -1, -1, 1;
   const double value = kspin::energy(hamiltonian, x);
-  std::cout << "installed kspin: H(ground state of Fig. 7) = " << value << '\n';
+  std::cout << "kspin consumer: H(ground state of Fig. 7) = " << value << '\n';
   return value == -4.0 ? 0 : 1;
 }

@@ -1,5 +1,5 @@
 # Tests of include/kspin/rl/ (the folders under it) and of kspin-rl.
-kspin_test_executable(kspin_rl_tests PREFIX rl BATCH 11 SOURCES
+kspin_test_executable(kspin_rl_tests PREFIX rl SOURCES
   test_random.cpp
   nn/test_mlp.cpp
   nn/test_adam.cpp
@@ -23,7 +23,9 @@ kspin_test_executable(kspin_rl_tests PREFIX rl BATCH 11 SOURCES
   algo/test_ddpg.cpp)
 
 # Replaces global operator new and makes Eigen throw on heap allocation: its own executable.
-kspin_test_executable(kspin_rl_allocation_tests PREFIX rl SOURCES test_allocations.cpp)
+if(KSPIN_ALLOCATION_TESTS)
+  kspin_test_executable(kspin_rl_allocation_tests PREFIX rl SOURCES test_allocations.cpp)
+endif()
 
 kspin_compile_fail_test(environment_without_step environment_without_step.cpp
   "an environment needs .StepResult step")

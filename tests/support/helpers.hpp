@@ -95,10 +95,29 @@ LiteralSum<S> literal_chain(const Matrix<S>& spins, const std::function<S(const 
 
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 
 namespace kspin::testing {
+
+// A file name under the system's temporary folder, the file removed at the end of the scope. The
+// name holds the process id, so that tests run side by side (ctest -j, other checkouts) do not
+// share one.
+struct TemporaryFile {
+  std::string path;
+  explicit TemporaryFile(const std::string& name)
+      : path((std::filesystem::temp_directory_path() / ("kspin_" + name + "_" + std::to_string(getpid()))).string()) {}
+  ~TemporaryFile() {
+    std::error_code ignored;
+    std::filesystem::remove(path, ignored);
+  }
+  TemporaryFile(const TemporaryFile&) = delete;
+  TemporaryFile& operator=(const TemporaryFile&) = delete;
+};
 
 // Matches an exception of type E whose message contains every given fragment.
 template <class E> class MessageContains : public Catch::MatcherBase<E> {

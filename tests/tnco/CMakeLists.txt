@@ -1,5 +1,5 @@
 # Tests of include/kspin/tnco/ and of kspin-tnco.
-kspin_test_executable(kspin_tnco_tests PREFIX tnco BATCH 9 SOURCES
+kspin_test_executable(kspin_tnco_tests PREFIX tnco SOURCES
   test_network.cpp
   test_cost.cpp
   test_greedy.cpp

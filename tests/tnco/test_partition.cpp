@@ -37,46 +37,81 @@ TEST_CASE("partition trials return valid paths on networks with hyperedges and o
   }
 }
 
-TEST_CASE("the partition search is seeded, the same on 1 or 2 threads, and strictly beats greedy", "[tnco][partition]") {
-  // On this network of 70 tensors greedy is far from the best (every variant below beats it).
+namespace {
+
+// On this network of 70 tensors greedy is far from the best (every variant below beats it).
+Network partition_test_network() {
   Rng rng(24);
-  const Network network = test::random_network(rng, 70, 70, 2);
-  PartitionSearchParameters parameters;
-  parameters.generation = 4;
+  return test::random_network(rng, 70, 70, 2);
+}
+
+Budget twelve_trials(int threads) {
   Budget budget;
   budget.trial_limit = 12;
   budget.time_limit_s = 1e9;
   budget.seed = 5;
-  // Also with the neighbourhood trials focused and annealed (from the first generation on).
-  PartitionSearchParameters annealed = parameters;
+  budget.threads = threads;
+  return budget;
+}
+
+PartitionSearchParameters four_generations() {
+  PartitionSearchParameters parameters;
+  parameters.generation = 4;
+  return parameters;
+}
+
+// Seeded, the same on 1 or 2 threads, 12 trials, strictly better than greedy, cost recounted.
+void check_seeded_and_better_than_greedy(const PartitionSearchParameters& searched) {
+  const Network network = partition_test_network();
+  const PartitionSearchResult one = partition_search(network, searched, twelve_trials(1), Objective::flops);
+  const PartitionSearchResult two = partition_search(network, searched, twelve_trials(2), Objective::flops);
+  CHECK(one.search.path.steps == two.search.path.steps);
+  CHECK(one.search.best_trial == two.search.best_trial);
+  CHECK(one.search.trials == 12);
+  CHECK(one.search.status == Status::iteration_limit);
+  CHECK(one.search.cost.flops < contraction_cost(network, greedy_path(network)).flops);
+  CHECK(contraction_cost(network, one.search.path).flops == one.search.cost.flops);
+}
+
+}  // namespace
+
+// Four test cases, not one loop, so that ctest runs them side by side (under the sanitizers each
+// takes about 12 s).
+TEST_CASE("the partition search is seeded, the same on 1 or 2 threads, and strictly beats greedy", "[tnco][partition]") {
+  check_seeded_and_better_than_greedy(four_generations());
+}
+
+TEST_CASE("the partition search with focused, annealed neighbourhood trials: seeded, thread-independent, beats greedy", "[tnco][partition]") {
+  PartitionSearchParameters annealed = four_generations();  // from the first generation on
   annealed.exploit_after = 0;
   annealed.neighbourhood_steps = 30;
   annealed.neighbourhood_focus = 0.5;
   annealed.neighbourhood_t_start_min = 0.05;
   annealed.neighbourhood_t_start_max = 0.5;
-  // And with every fresh trial annealed locally (a short schedule), or none.
-  PartitionSearchParameters local = parameters;
+  check_seeded_and_better_than_greedy(annealed);
+}
+
+TEST_CASE("the partition search with every fresh trial annealed locally: seeded, thread-independent, beats greedy", "[tnco][partition]") {
+  PartitionSearchParameters local = four_generations();  // a short schedule
   local.local_anneal_fraction = 1;
   local.local_anneal = LocalAnnealParameters{.levels = 30, .sweeps = 5};
   local.exploit_after = 0;
   local.reanneal_fraction = 1;
   local.reanneal_levels = 10;
-  PartitionSearchParameters no_local = parameters;
+  check_seeded_and_better_than_greedy(local);
+}
+
+TEST_CASE("the partition search without local annealing: seeded, thread-independent, beats greedy", "[tnco][partition]") {
+  PartitionSearchParameters no_local = four_generations();
   no_local.local_anneal_fraction = 0;
   no_local.reanneal_fraction = 0;
-  for (const PartitionSearchParameters& searched : {parameters, annealed, local, no_local}) {
-    budget.threads = 1;
-    const PartitionSearchResult one = partition_search(network, searched, budget, Objective::flops);
-    budget.threads = 2;
-    const PartitionSearchResult two = partition_search(network, searched, budget, Objective::flops);
-    CHECK(one.search.path.steps == two.search.path.steps);
-    CHECK(one.search.best_trial == two.search.best_trial);
-    CHECK(one.search.trials == 12);
-    CHECK(one.search.status == Status::iteration_limit);
-    CHECK(one.search.cost.flops < contraction_cost(network, greedy_path(network)).flops);
-    CHECK(contraction_cost(network, one.search.path).flops == one.search.cost.flops);
-  }
+  check_seeded_and_better_than_greedy(no_local);
+}
 
+TEST_CASE("the partition search stops when on_step asks it to", "[tnco][partition]") {
+  const Network network = partition_test_network();
+  const PartitionSearchParameters parameters = four_generations();
+  const Budget budget = twelve_trials(2);
   struct Count {
     int improvements = 0;
     bool on_step(const PathProgress&) { return ++improvements >= 2; }

@@ -18,6 +18,7 @@
 
 using namespace kspin;
 using namespace kspin::rl;
+using kspin::testing::TemporaryFile;
 
 // A 1-D tracking task: observe x ~ U(-1, 1), reward -(a - x)^2, then a fresh x; 10 steps. The
 // best return is 0, a uniform random action earns 10 * (-2/3) on average.
@@ -56,13 +57,6 @@ static_assert(Trainer<DdpgTrainer<PendulumParameters>>);
 static_assert(Trainer<DdpgTrainer<track::TrackParameters, double>>);
 
 namespace {
-struct TemporaryFile {
-  std::string path;
-  explicit TemporaryFile(const std::string& name)
-      : path((std::filesystem::temp_directory_path() / ("kspin_rl_" + name + "_" + std::to_string(getpid()))).string()) {}
-  ~TemporaryFile() { std::filesystem::remove(path); }
-};
-
 // Tiny networks and buffers: the whole file stays fast under sanitizers.
 DdpgParameters tiny_parameters(bool h_term) {
   DdpgParameters p;

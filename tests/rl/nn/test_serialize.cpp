@@ -13,6 +13,7 @@
 
 using namespace kspin;
 using namespace kspin::rl;
+using kspin::testing::TemporaryFile;
 
 namespace {
 
@@ -41,13 +42,6 @@ Mlp<double> read_text(const std::string& text) {
   std::istringstream in(text);
   return read_mlp(in, "net.txt");
 }
-
-struct TemporaryFile {
-  std::string path;
-  explicit TemporaryFile(const std::string& name)
-      : path((std::filesystem::temp_directory_path() / ("kspin_rl_" + name + "_" + std::to_string(getpid()))).string()) {}
-  ~TemporaryFile() { std::filesystem::remove(path); }
-};
 
 }  // namespace
 
