@@ -7,7 +7,7 @@ target_link_libraries(kspin-demo PRIVATE kspin::kspin kspin_warnings)
 # The README's snippets, one per family, run in turn (not installed): one unity translation unit,
 # built without optimization: it shows that the snippets compile and run, not their speed (this
 # unit alone: 107 s to compile at -O0, 135 s at -O2, on the 2-core CI machine).
-add_executable(kspin-quickstart quickstart/main.cpp quickstart/engine.cpp quickstart/maxcut.cpp quickstart/tnco.cpp
+add_executable(kspin-quickstart quickstart/main.cpp quickstart/engine.cpp quickstart/maxcut.cpp quickstart/qubo.cpp quickstart/tnco.cpp
                quickstart/rl.cpp quickstart/mimo.cpp)
 target_link_libraries(kspin-quickstart PRIVATE kspin::kspin kspin_warnings)
 set_target_properties(kspin-quickstart PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)

@@ -1,6 +1,7 @@
-// kspin-maxcut: Max-Cut of a graph file with K-spin replicas and Breakout Local Search.
-//   kspin-maxcut FILE [options]              solve, print progress and the final cut
-//   kspin-maxcut FILE --evaluate PARTITION   recount the cut of a partition file
+// kspin-maxcut: Max-Cut of a graph file with K-spin replicas and Breakout Local Search, and QUBO
+// problems through the same solver (kspin/maxcut/qubo.hpp).
+//   kspin-maxcut FILE [options]              solve, print progress and the final cut (objective)
+//   kspin-maxcut FILE --evaluate SOLUTION    recount the cut of a partition (objective of a 0/1 file)
 #include <kspin/core/cli.hpp>
 #include <kspin/maxcut/maxcut.hpp>
 
@@ -20,14 +21,19 @@ namespace mc = kspin::maxcut;
 
 const char* const usage =
     "usage: kspin-maxcut FILE [options]\n"
-    "       kspin-maxcut FILE --evaluate PARTITION\n"
-    "  FILE                 graph: Gset format (\"n m\", then \"i j w\", 1-based) unless --format says otherwise\n"
-    "  --format F           gset (default), edges0 or edges1 (lines \"i j [w]\", 0- or 1-based ids)\n"
+    "       kspin-maxcut FILE --evaluate SOLUTION\n"
+    "  FILE                 a graph (Gset format: \"n m\", then \"i j w\", 1-based) or a QUBO, as --format says\n"
+    "  --format F           graphs: gset (the default), edges0 or edges1 (lines \"i j [w]\", 0- or 1-based ids);\n"
+    "                       QUBOs: orlib (Beasley's OR-Library), mqlib, qubo (qbsolv's; the default for a\n"
+    "                       .qubo file) or coo (dimod's); see include/kspin/maxcut/qubo_io.hpp\n"
+    "  --problem N          the problem of an OR-Library file, 1-based (default 1)\n"
+    "  --sense S            min or max: the QUBO's sense (default: the format's; orlib, mqlib max; qubo, coo min)\n"
     "  --time-limit S       wall-clock seconds (default 10); the best cut so far is returned\n"
     "  --seed N             seed of every random choice (default 1)\n"
     "  --replicas K         K-spin replicas per trial, 1..4096 (default 8; 1 = no replica coupling)\n"
     "  --threads T          independent searches in parallel, 1..1024 (default 1)\n"
-    "  --solution OUT       write the best partition, one -1/1 per line in vertex order\n"
+    "  --solution OUT       write the best partition, one -1/1 per line in vertex order (a QUBO: one 0/1\n"
+    "                       per line in variable order)\n"
     "  --json               print one final JSON line (progress goes to stderr)\n"
     "  --quiet              no progress lines\n"
     "ablations and budgets:\n"
@@ -58,13 +64,19 @@ const char* const usage =
 
 struct Options {
   std::string file;
-  std::string format = "gset";
+  std::string format;  // empty: by the file's extension
+  kspin::Index problem = 1;
+  std::string sense;   // empty: the format's
   std::string solution_path;
   std::string evaluate_path;
   bool json = false;
   bool quiet = false;
   mc::MaxCutSolverParameters solver;
 };
+
+bool is_qubo_format(const std::string& format) {
+  return format == "orlib" || format == "mqlib" || format == "qubo" || format == "coo";
+}
 
 using kspin::cli::bad_argument;
 using kspin::cli::parse_integer;
@@ -88,8 +100,14 @@ Options parse(int argc, char** argv) {
     const std::string value = arguments.value_of(flag);
     mc::MaxCutSolverParameters& s = o.solver;
     if (flag == "--format") {
-      if (value != "gset" && value != "edges0" && value != "edges1") bad_argument("--format must be gset, edges0 or edges1, got '" + value + "'");
+      if (value != "gset" && value != "edges0" && value != "edges1" && !is_qubo_format(value))
+        bad_argument("--format must be gset, edges0, edges1, orlib, mqlib, qubo or coo, got '" + value + "'");
       o.format = value;
+    } else if (flag == "--problem") {
+      o.problem = static_cast<kspin::Index>(parse_integer(flag, value, 1, 1000000));
+    } else if (flag == "--sense") {
+      if (value != "min" && value != "max") bad_argument("--sense must be min or max, got '" + value + "'");
+      o.sense = value;
     } else if (flag == "--time-limit") {
       s.budget.time_limit_s = parse_real(flag, value, 1e-3, 1e7);
     } else if (flag == "--seed") {
@@ -148,6 +166,9 @@ Options parse(int argc, char** argv) {
     }
   }
   if (o.file.empty()) bad_argument("no graph file given");
+  if (o.format.empty()) o.format = std::filesystem::path(o.file).extension() == ".qubo" ? "qubo" : "gset";
+  if (!is_qubo_format(o.format) && !o.sense.empty()) bad_argument("--sense applies to QUBO formats only (--format " + o.format + ")");
+  if (o.format != "orlib" && o.problem != 1) bad_argument("--problem applies to --format orlib only");
   return o;
 }
 
@@ -166,7 +187,71 @@ struct Progress {
   }
 };
 
+// --evaluate's answer: `line` (the instance) with `name` added, or "name value".
+int print_evaluation(const Options& o, kspin::json::JsonObject line, const char* name, double value) {
+  if (o.json) {
+    line.add(name, value);
+    std::cout << line.str() << '\n';
+  } else {
+    std::cout << name << ' ' << number(value) << '\n';
+  }
+  return 0;
+}
+
+// Progress lines go to stdout, or to stderr when stdout carries the JSON line; none with --quiet.
+std::ostream* progress_stream_of(const Options& o) { return o.quiet ? nullptr : (o.json ? &std::cerr : &std::cout); }
+
+struct QuboProgressPrinter {
+  std::ostream* out;
+  void on_step(const mc::QuboProgress& progress) {
+    if (out) *out << "best objective " << number(progress.objective) << " at " << std::fixed << std::setprecision(3)
+                  << progress.elapsed_s << " s" << std::defaultfloat << std::endl;
+  }
+};
+
+mc::QuboFormat qubo_format(const std::string& name) {
+  if (name == "orlib") return mc::QuboFormat::orlib;
+  if (name == "mqlib") return mc::QuboFormat::mqlib;
+  if (name == "coo") return mc::QuboFormat::coo;
+  return mc::QuboFormat::qbsolv;
+}
+
+int run_qubo(const Options& o) {
+  mc::Qubo qubo = mc::read_qubo(o.file, mc::QuboReadOptions{qubo_format(o.format), o.problem});
+  if (!o.sense.empty()) qubo.sense = o.sense == "min" ? mc::Sense::minimize : mc::Sense::maximize;
+  std::string instance = std::filesystem::path(o.file).stem().string();
+  if (o.format == "orlib") instance += "#" + std::to_string(o.problem);
+  kspin::json::JsonObject line;
+  line.add("instance", instance).add("format", o.format).add("n", qubo.variable_count)
+      .add("couplings", qubo.couplings.size()).add("sense", mc::to_string(qubo.sense));
+  if (!o.evaluate_path.empty())
+    return print_evaluation(o, line, "objective",
+                            mc::qubo_objective(qubo, mc::read_assignment(o.evaluate_path, qubo.variable_count)));
+  o.solver.validate();
+  std::ostream* progress_stream = progress_stream_of(o);
+  if (progress_stream)
+    *progress_stream << instance << ": QUBO, n = " << qubo.variable_count << ", " << qubo.couplings.size()
+                      << " couplings, " << mc::to_string(qubo.sense) << ", time limit " << o.solver.budget.time_limit_s
+                      << " s, seed " << o.solver.budget.seed << ", threads " << o.solver.budget.threads << std::endl;
+  const mc::QuboResult result = mc::solve_qubo(qubo, o.solver, QuboProgressPrinter{progress_stream});
+  if (!o.solution_path.empty()) mc::write_assignment_file(o.solution_path, result.x);
+  if (o.json) {
+    line.add("objective", result.objective).add("time_s", result.time_s).add("time_to_best_s", result.time_to_best_s)
+        .add("seed", o.solver.budget.seed).add("replicas", o.solver.relaxation.replicas)
+        .add("threads", o.solver.budget.threads).add("moves", result.search.moves).add("trials", result.search.trials)
+        .add("status", kspin::to_string(result.search.status));
+    std::cout << line.str() << std::endl;
+  } else {
+    std::cout << "objective " << number(result.objective) << " (" << mc::to_string(qubo.sense) << "; best found at "
+              << std::fixed << std::setprecision(3) << result.time_to_best_s << " s of " << result.time_s << " s; "
+              << result.search.trials << " trials, " << result.search.moves << " tabu moves; "
+              << kspin::to_string(result.search.status) << ")" << std::endl;
+  }
+  return 0;
+}
+
 int run(const Options& o) {
+  if (is_qubo_format(o.format)) return run_qubo(o);
   mc::GraphReadOptions read;
   if (o.format != "gset") {
     read.format = mc::GraphFormat::edge_list;
@@ -175,19 +260,12 @@ int run(const Options& o) {
   const mc::Graph graph = mc::read_graph(o.file, read);
   const std::string instance = std::filesystem::path(o.file).stem().string();
   if (!o.evaluate_path.empty()) {
-    const mc::Spins spins = mc::read_partition(o.evaluate_path, graph.vertex_count);
-    const double cut = mc::cut_value(graph, spins);
-    if (o.json) {
-      kspin::json::JsonObject line;
-      line.add("instance", instance).add("n", graph.vertex_count).add("m", graph.edges.size()).add("cut", cut);
-      std::cout << line.str() << '\n';
-    } else {
-      std::cout << "cut " << number(cut) << '\n';
-    }
-    return 0;
+    kspin::json::JsonObject line;
+    line.add("instance", instance).add("n", graph.vertex_count).add("m", graph.edges.size());
+    return print_evaluation(o, line, "cut", mc::cut_value(graph, mc::read_partition(o.evaluate_path, graph.vertex_count)));
   }
   o.solver.validate();
-  std::ostream* progress_stream = o.quiet ? nullptr : (o.json ? &std::cerr : &std::cout);
+  std::ostream* progress_stream = progress_stream_of(o);
   if (progress_stream)
     *progress_stream << instance << ": n = " << graph.vertex_count << ", m = " << graph.edges.size()
                       << ", time limit " << o.solver.budget.time_limit_s << " s, seed " << o.solver.budget.seed << ", K = "

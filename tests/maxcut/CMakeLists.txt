@@ -6,7 +6,9 @@ kspin_test_executable(kspin_maxcut_tests PREFIX maxcut SOURCES
   test_replica.cpp
   test_solver.cpp
   test_reduction.cpp
-  test_elite.cpp)
+  test_elite.cpp
+  test_qubo.cpp
+  test_qubo_io.cpp)
 
 # The Max-Cut command line on the embedded Petersen graph (its maximum cut is 12).
 if(KSPIN_BUILD_EXAMPLES)
@@ -47,4 +49,26 @@ if(KSPIN_BUILD_EXAMPLES)
     "kspin-maxcut: kspin: [^\n]*/no-such-folder/petersen.partition: cannot open the file for writing"
     COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --quiet --time-limit 5 --move-limit 200
             --solution ${CMAKE_CURRENT_BINARY_DIR}/no-such-folder/petersen.partition)
+  # QUBOs (kspin/maxcut/qubo_io.hpp): data/ten.qubo has minimum -13 and maximum 65 (brute force
+  # over 2^10), and the second problem of data/two.orlib (the same numbers as x'Qx) maximum 87.
+  kspin_cli_test("maxcut-cli: minimizes a qbsolv .qubo file with --json" 0
+    "\\{\"instance\": \"ten\", \"format\": \"qubo\", \"n\": 10, \"couplings\": 18, \"sense\": \"minimize\", \"objective\": -13, \"time_s\": [0-9.e-]+, \"time_to_best_s\": [0-9.e-]+, \"seed\": 3, .*\"status\": \"iteration_limit\"\\}"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/ten.qubo --json --seed 3 --time-limit 5 --move-limit 2000)
+  kspin_cli_test("maxcut-cli: --sense max maximizes it" 0 "best objective [0-9-]+ at .*objective 65 \\(maximize; best found at"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/ten.qubo --sense max --time-limit 5 --move-limit 2000)
+  kspin_cli_test("maxcut-cli: the second problem of an OR-Library file" 0
+    "\"instance\": \"two#2\", \"format\": \"orlib\", \"n\": 10, \"couplings\": 18, \"sense\": \"maximize\", \"objective\": 87,"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/two.orlib --format orlib --problem 2 --json --quiet --move-limit 2000)
+  kspin_cli_test("maxcut-cli: a QUBO --solution then --evaluate recounts the objective" 0 "objective -13 "
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/ten.qubo --time-limit 5 --move-limit 2000
+            --solution ${CMAKE_CURRENT_BINARY_DIR}/ten.solution
+    THEN $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/ten.qubo --evaluate ${CMAKE_CURRENT_BINARY_DIR}/ten.solution
+    THEN_REGEX "^objective -13\n$")
+  kspin_cli_test("maxcut-cli: a QUBO file read as another format names the line" 2
+    "kspin-maxcut: kspin: [^\n]*ten.qubo:1: the header must be \"n m\" \\(2 numbers\\), found [0-9]+ tokens"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/ten.qubo --format mqlib)
+  kspin_cli_test("maxcut-cli: --problem beyond the file's problems" 2 "two.orlib:1: the file holds 2 problems; problem 3"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/two.orlib --format orlib --problem 3)
+  kspin_cli_test("maxcut-cli: --sense on a graph is refused" 2 "kspin-maxcut: --sense applies to QUBO formats only"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --sense max)
 endif()

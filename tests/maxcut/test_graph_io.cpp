@@ -180,6 +180,6 @@ TEST_CASE("partition files hold one spin per vertex", "[maxcut][graph_io]") {
   REQUIRE_INVALID(parse_spins("1\n0\n", 2), "p.txt:2:", "a spin must be -1 or +1, got '0'");
   REQUIRE_INVALID(parse_spins("1\n2\n", 2), "p.txt:2:", "got '2'");
   REQUIRE_INVALID(parse_spins("1\nx\n", 2), "p.txt:2:", "got 'x'");
-  REQUIRE_INVALID(parse_spins("1\n-1\n1\n", 2), "p.txt:3:", "more than the 2 spins");
+  REQUIRE_INVALID(parse_spins("1\n-1\n1\n", 2), "p.txt:3:", "more than the 2 vertices of the graph");
   REQUIRE_INVALID(parse_spins("1\n", 2), "p.txt", "has 1 spins, the graph has 2 vertices");
 }

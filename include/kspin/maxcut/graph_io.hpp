@@ -96,9 +96,10 @@ inline bool parse_real_token(std::string_view token, double& value) {
 }
 
 
-// Rejects the second and later copies of an edge (in either orientation), naming both lines.
+// Rejects the second and later copies of an edge (in either orientation), naming both lines;
+// `what` names the thing ("edge"; "pair" for a QUBO's couplings).
 inline void reject_duplicate_edges(std::string_view source, const std::vector<WeightedEdge>& edges,
-                                   const std::vector<std::size_t>& lines) {
+                                   const std::vector<std::size_t>& lines, std::string_view what = "edge") {
   std::vector<std::size_t> order(edges.size());
   for (std::size_t e = 0; e < order.size(); ++e) order[e] = e;
   const auto key = [&](std::size_t e) {
@@ -109,7 +110,7 @@ inline void reject_duplicate_edges(std::string_view source, const std::vector<We
   });
   for (std::size_t r = 1; r < order.size(); ++r) {
     if (key(order[r]) == key(order[r - 1])) {
-      fail_at(source, lines[order[r]], "duplicate edge: it repeats the edge of line ", lines[order[r - 1]]);
+      fail_at(source, lines[order[r]], "duplicate ", what, ": it repeats the ", what, " of line ", lines[order[r - 1]]);
     }
   }
 }
@@ -221,32 +222,54 @@ inline void write_gset(std::ostream& out, const Graph& graph) {
 // A partition as spins x_i in {-1, +1}, in vertex order.
 using Spins = std::vector<std::int8_t>;
 
-// Reads exactly `vertex_count` values, each -1 or +1 (or 1), separated by whitespace or new lines;
-// '#' starts a comment.
-inline Spins parse_partition(std::istream& in, std::string_view source, Index vertex_count) {
-  detail::require(vertex_count >= 1, "parse_partition", "vertex_count must be >= 1");
-  Spins spins;
-  spins.reserve(static_cast<std::size_t>(vertex_count));
+namespace detail {
+
+// What a file of one small integer per item holds: a partition (spins) or a 0/1 assignment.
+struct ValueListRule {
+  long long low = 0, high = 0;
+  bool refuse_zero = false;
+  const char* value_rule;   // "a spin must be -1 or +1"
+  const char* items;        // "spins": what the file lists
+  const char* owner;        // "the graph"
+  const char* owner_items;  // "vertices": what the owner has `count` of
+};
+
+// Reads exactly `count` integers, as `rule` says, separated by whitespace or new lines; '#'
+// starts a comment.
+template <class Value>
+std::vector<Value> parse_value_list(std::istream& in, std::string_view source, Index count, const ValueListRule& rule) {
+  std::vector<Value> values;
+  values.reserve(static_cast<std::size_t>(count));
   std::string line;
   std::size_t line_number = 0;
   std::vector<std::string_view> tokens;
   while (std::getline(in, line)) {
     ++line_number;
-    tokens.resize(detail::split_tokens(line, true, nullptr, 0));
-    detail::split_tokens(line, true, tokens.data(), tokens.size());
-    for (std::size_t t = 0; t < tokens.size(); ++t) {
+    tokens.resize(split_tokens(line, true, nullptr, 0));
+    split_tokens(line, true, tokens.data(), tokens.size());
+    for (const std::string_view token : tokens) {
       long long value = 0;
-      if (!detail::parse_integer_token(tokens[t], -1, 1, value) || value == 0)
-        detail::fail_at(source, line_number, "a spin must be -1 or +1, got ", detail::quoted_excerpt(tokens[t]));
-      if (static_cast<Index>(spins.size()) == vertex_count)
-        detail::fail_at(source, line_number, "more than the ", vertex_count, " spins of the graph");
-      spins.push_back(static_cast<std::int8_t>(value));
+      if (!parse_integer_token(token, rule.low, rule.high, value) || (rule.refuse_zero && value == 0))
+        fail_at(source, line_number, rule.value_rule, ", got ", quoted_excerpt(token));
+      if (static_cast<Index>(values.size()) == count)
+        fail_at(source, line_number, "more than the ", count, " ", rule.owner_items, " of ", rule.owner);
+      values.push_back(static_cast<Value>(value));
     }
   }
-  if (in.bad()) detail::fail_io(source, "read error after line ", line_number);
-  if (static_cast<Index>(spins.size()) != vertex_count)
-    detail::fail(source, "has ", spins.size(), " spins, the graph has ", vertex_count, " vertices");
-  return spins;
+  if (in.bad()) fail_io(source, "read error after line ", line_number);
+  if (static_cast<Index>(values.size()) != count)
+    fail(source, "has ", values.size(), " ", rule.items, ", ", rule.owner, " has ", count, " ", rule.owner_items);
+  return values;
+}
+
+}  // namespace detail
+
+// Reads exactly `vertex_count` values, each -1 or +1 (or 1), separated by whitespace or new lines;
+// '#' starts a comment.
+inline Spins parse_partition(std::istream& in, std::string_view source, Index vertex_count) {
+  detail::require(vertex_count >= 1, "parse_partition", "vertex_count must be >= 1");
+  return detail::parse_value_list<std::int8_t>(
+      in, source, vertex_count, {-1, 1, true, "a spin must be -1 or +1", "spins", "the graph", "vertices"});
 }
 
 // parse_partition on the file at `path`; std::runtime_error when it cannot be opened or read.
