@@ -10,6 +10,9 @@ kspin_test_executable(kspin_maxcut_tests PREFIX maxcut SOURCES
   test_qubo.cpp
   test_qubo_io.cpp)
 
+kspin_compile_fail_test(qubo_callback_with_wrong_hook qubo_callback_with_wrong_hook.cpp
+  "a solve_qubo callback needs at least one of")
+
 # The Max-Cut command line on the embedded Petersen graph (its maximum cut is 12).
 if(KSPIN_BUILD_EXAMPLES)
   set(MAXCUT_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)

@@ -135,15 +135,6 @@ struct MaxCutProgress {
 };
 
 namespace detail {
-template <class C> constexpr bool check_max_cut_callback() {
-  static_assert(hooks::HasAnyHook<C, Graph, MaxCutProgress, MaxCutResult>,
-                "kspin: a solve_max_cut callback needs at least one of `void on_begin(const Graph&)`, "
-                "`bool on_step(const MaxCutProgress&)` (or void) and `void on_end(const MaxCutResult&)`");
-  return true;
-}
-}  // namespace detail
-
-namespace detail {
 
 // The random stream of search `worker`. The derivation (mix_seed of the seed xor a per-worker
 // constant) is what every kspin-maxcut cut since the solver's first release was made with, so the
@@ -304,7 +295,9 @@ void search_worker(const Graph& graph, const Adjacency& adjacency, const MaxCutS
 // threads end at their next check of the clock).
 template <class... Callbacks>
 MaxCutResult solve_max_cut(const Graph& graph, const MaxCutSolverParameters& parameters, Callbacks&&... callbacks) {
-  static_assert((detail::check_max_cut_callback<std::remove_reference_t<Callbacks>>() && ...));
+  static_assert((hooks::HasAnyHook<std::remove_reference_t<Callbacks>, Graph, MaxCutProgress, MaxCutResult> && ...),
+                "kspin: a solve_max_cut callback needs at least one of `void on_begin(const Graph&)`, "
+                "`bool on_step(const MaxCutProgress&)` (or void) and `void on_end(const MaxCutResult&)`");
   parameters.validate();
   (void)make_adjacency(graph);  // validates the graph, naming the bad edge
   (hooks::begin(callbacks, graph), ...);
