@@ -47,15 +47,15 @@ if(KSPIN_BUILD_EXAMPLES OR KSPIN_BUILD_TESTS OR KSPIN_BUILD_BENCHMARKS)
                    "(examples/mujoco/, kspin-mujoco) and its tests are left out")
   endif()
 
-  # MPI (Debian: libopenmpi-dev) lets kspin-rl and kspin-mujoco split a seed sweep over ranks
-  # (mpirun -n R); without it they train seeds in threads only.
+  # MPI (Debian: libopenmpi-dev) lets kspin-rl and kspin-mujoco split a seed sweep over ranks and
+  # kspin-maxcut a search portfolio (mpirun -n R); without it they use threads only.
   set(MPI_CXX_SKIP_MPICXX ON)  # the C API only, not the removed C++ bindings
   find_package(MPI QUIET COMPONENTS CXX)
-  option(KSPIN_WITH_MPI "Build kspin-rl and kspin-mujoco with MPI seed sweeps" ${MPI_CXX_FOUND})
+  option(KSPIN_WITH_MPI "Build kspin-rl, kspin-mujoco and kspin-maxcut with MPI (seed sweeps, search portfolios)" ${MPI_CXX_FOUND})
   if(KSPIN_WITH_MPI)
     find_package(MPI REQUIRED COMPONENTS CXX)
   elseif(KSPIN_BUILD_EXAMPLES)
-    message(STATUS "kspin: building without MPI (Debian: libopenmpi-dev): seed sweeps run in threads only")
+    message(STATUS "kspin: building without MPI (Debian: libopenmpi-dev): seed sweeps and searches run in threads only")
   endif()
 endif()
 

@@ -37,8 +37,9 @@ if(KSPIN_WITH_MUJOCO)
   list(APPEND kspin_programs kspin-mujoco)
 endif()
 
-# Seed sweeps over MPI ranks (kspin/rl/algo/train_program.hpp) when MPI is there.
-foreach(program kspin-rl kspin-mujoco)
+# Work over MPI ranks (kspin/core/mpi.hpp) when MPI is there: seed sweeps (kspin-rl, kspin-mujoco)
+# and search portfolios (kspin-maxcut).
+foreach(program kspin-rl kspin-mujoco kspin-maxcut)
   if(TARGET ${program})
     if(KSPIN_WITH_MPI)
       target_link_libraries(${program} PRIVATE MPI::MPI_CXX)

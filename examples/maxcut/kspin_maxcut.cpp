@@ -2,7 +2,11 @@
 // problems through the same solver (kspin/maxcut/qubo.hpp).
 //   kspin-maxcut FILE [options]              solve, print progress and the final cut (objective)
 //   kspin-maxcut FILE --evaluate SOLUTION    recount the cut of a partition (objective of a 0/1 file)
+//   mpirun -n R kspin-maxcut FILE [options]  a portfolio of R x --threads independent searches
+//                                            (built with MPI); rank 0 prints and writes the best
 #include <kspin/core/cli.hpp>
+#include <kspin/core/interrupt.hpp>
+#include <kspin/core/mpi.hpp>
 #include <kspin/maxcut/maxcut.hpp>
 
 #include <cmath>
@@ -28,7 +32,8 @@ const char* const usage =
     "                       .qubo file) or coo (dimod's); see include/kspin/maxcut/qubo_io.hpp\n"
     "  --problem N          the problem of an OR-Library file, 1-based (default 1)\n"
     "  --sense S            min or max: the QUBO's sense (default: the format's; orlib, mqlib max; qubo, coo min)\n"
-    "  --time-limit S       wall-clock seconds (default 10); the best cut so far is returned\n"
+    "  --time-limit S       wall-clock seconds (default 10); the best cut so far is returned, also on\n"
+    "                       Ctrl-C (SIGINT or SIGTERM; status interrupted; a second one ends it at once)\n"
     "  --seed N             seed of every random choice (default 1)\n"
     "  --replicas K         K-spin replicas per trial, 1..4096 (default 8; 1 = no replica coupling)\n"
     "  --threads T          independent searches in parallel, 1..1024 (default 1)\n"
@@ -198,8 +203,40 @@ int print_evaluation(const Options& o, kspin::json::JsonObject line, const char*
   return 0;
 }
 
-// Progress lines go to stdout, or to stderr when stdout carries the JSON line; none with --quiet.
-std::ostream* progress_stream_of(const Options& o) { return o.quiet ? nullptr : (o.json ? &std::cerr : &std::cout); }
+// Progress lines go to stdout, or to stderr when stdout carries the JSON line; none with --quiet
+// or on MPI ranks other than 0.
+std::ostream* progress_stream_of(const Options& o) {
+  if (o.quiet || kspin::mpi::session().rank != 0) return nullptr;
+  return o.json ? &std::cerr : &std::cout;
+}
+
+// The solver's parameters for this process: under MPI, rank r runs searches r T .. r T + T - 1 of
+// the job's portfolio (T = --threads), so that the job's best is the best of R T searches run
+// one by one on their seed streams.
+mc::MaxCutSolverParameters rank_parameters(const Options& o) {
+  mc::MaxCutSolverParameters parameters = o.solver;
+  parameters.first_search = kspin::mpi::session().rank * parameters.budget.threads;
+  parameters.validate();
+  return parameters;
+}
+
+// Every rank ends with the result of the rank whose `score` is largest (ties to the lowest rank,
+// as ties within a rank go to the lowest search): its solution, value, time to best and status;
+// moves and trials are summed over the ranks. Nothing changes in a single process.
+template <class Value>
+void take_the_best_rank(double score, std::vector<Value>& solution, double& value, double& time_to_best_s,
+                        kspin::Status& status, std::int64_t& moves, std::int64_t& trials) {
+  if (kspin::mpi::session().size == 1) return;
+  const int owner = kspin::mpi::rank_of_largest(score);
+  kspin::mpi::broadcast(solution, owner);
+  std::vector<double> numbers{value, time_to_best_s, static_cast<double>(static_cast<int>(status))};
+  kspin::mpi::broadcast(numbers, owner);
+  value = numbers[0];
+  time_to_best_s = numbers[1];
+  status = static_cast<kspin::Status>(static_cast<int>(numbers[2]));
+  moves = kspin::mpi::sum(moves);
+  trials = kspin::mpi::sum(trials);
+}
 
 struct QuboProgressPrinter {
   std::ostream* out;
@@ -227,18 +264,23 @@ int run_qubo(const Options& o) {
   if (!o.evaluate_path.empty())
     return print_evaluation(o, line, "objective",
                             mc::qubo_objective(qubo, mc::read_assignment(o.evaluate_path, qubo.variable_count)));
-  o.solver.validate();
+  const mc::MaxCutSolverParameters parameters = rank_parameters(o);
   std::ostream* progress_stream = progress_stream_of(o);
   if (progress_stream)
     *progress_stream << instance << ": QUBO, n = " << qubo.variable_count << ", " << qubo.couplings.size()
                       << " couplings, " << mc::to_string(qubo.sense) << ", time limit " << o.solver.budget.time_limit_s
                       << " s, seed " << o.solver.budget.seed << ", threads " << o.solver.budget.threads << std::endl;
-  const mc::QuboResult result = mc::solve_qubo(qubo, o.solver, QuboProgressPrinter{progress_stream});
+  kspin::install_interrupt_handler();  // Ctrl-C: the best so far, status interrupted
+  mc::QuboResult result = mc::solve_qubo(qubo, parameters, QuboProgressPrinter{progress_stream});
+  take_the_best_rank(result.search.cut, result.x, result.objective, result.time_to_best_s, result.search.status,
+                     result.search.moves, result.search.trials);
+  if (kspin::mpi::session().rank != 0) return 0;
   if (!o.solution_path.empty()) mc::write_assignment_file(o.solution_path, result.x);
   if (o.json) {
     line.add("objective", result.objective).add("time_s", result.time_s).add("time_to_best_s", result.time_to_best_s)
         .add("seed", o.solver.budget.seed).add("replicas", o.solver.relaxation.replicas)
-        .add("threads", o.solver.budget.threads).add("moves", result.search.moves).add("trials", result.search.trials)
+        .add("threads", o.solver.budget.threads).add("ranks", kspin::mpi::session().size)
+        .add("moves", result.search.moves).add("trials", result.search.trials)
         .add("status", kspin::to_string(result.search.status));
     std::cout << line.str() << std::endl;
   } else {
@@ -264,7 +306,7 @@ int run(const Options& o) {
     line.add("instance", instance).add("n", graph.vertex_count).add("m", graph.edges.size());
     return print_evaluation(o, line, "cut", mc::cut_value(graph, mc::read_partition(o.evaluate_path, graph.vertex_count)));
   }
-  o.solver.validate();
+  const mc::MaxCutSolverParameters parameters = rank_parameters(o);
   std::ostream* progress_stream = progress_stream_of(o);
   if (progress_stream)
     *progress_stream << instance << ": n = " << graph.vertex_count << ", m = " << graph.edges.size()
@@ -272,13 +314,18 @@ int run(const Options& o) {
                       << o.solver.relaxation.replicas << ", polish " << mc::to_string(o.solver.polish) << ", start "
                       << mc::to_string(o.solver.start) << ", threads " << o.solver.budget.threads << std::endl;
   Progress progress{progress_stream};
-  const mc::MaxCutResult result = mc::solve_max_cut(graph, o.solver, progress);
+  kspin::install_interrupt_handler();  // Ctrl-C: the best so far, status interrupted
+  mc::MaxCutResult result = mc::solve_max_cut(graph, parameters, progress);
+  take_the_best_rank(result.cut, result.spins, result.cut, result.time_to_best_s, result.status, result.moves,
+                     result.trials);
+  if (kspin::mpi::session().rank != 0) return 0;
   if (!o.solution_path.empty()) mc::write_partition_file(o.solution_path, result.spins);
   if (o.json) {
     kspin::json::JsonObject line;
     line.add("instance", instance).add("n", graph.vertex_count).add("m", graph.edges.size()).add("cut", result.cut)
         .add("time_s", result.time_s).add("time_to_best_s", result.time_to_best_s).add("seed", o.solver.budget.seed)
         .add("replicas", o.solver.relaxation.replicas).add("threads", o.solver.budget.threads)
+        .add("ranks", kspin::mpi::session().size)
         .add("polish", mc::to_string(o.solver.polish)).add("start", mc::to_string(o.solver.start))
         .add("moves", result.moves).add("trials", result.trials).add("kernel_n", result.kernel_vertices)
         .add("kernel_m", result.kernel_edges).add("tabu_descent", result.tabu_descent)
@@ -298,5 +345,5 @@ int run(const Options& o) {
 // 2 bad input (a bad option, a malformed graph or partition file). The usage follows only a bad
 // option.
 int main(int argc, char** argv) {
-  return kspin::cli::parse_and_run("kspin-maxcut", usage, [&] { return parse(argc, argv); }, run);
+  return kspin::mpi::finish(kspin::cli::parse_and_run("kspin-maxcut", usage, [&] { return parse(argc, argv); }, run));
 }

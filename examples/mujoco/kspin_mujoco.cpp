@@ -479,6 +479,6 @@ int main(int argc, char** argv) {
     else bad_argument("unknown command '" + command + "' (commands: train, evaluate, info)");
     return 0;
   });
-  if (parsed != 0) return kspin::rl::program::finish_rank(parsed);
-  return kspin::rl::program::finish_rank(kspin::cli::run_program("kspin-mujoco", "", job));
+  if (parsed != 0) return kspin::mpi::finish(parsed);
+  return kspin::mpi::finish(kspin::cli::run_program("kspin-mujoco", "", job));
 }

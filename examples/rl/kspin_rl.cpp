@@ -163,7 +163,7 @@ int main(int argc, char** argv) {
     std::cout << usage;
     return 0;
   }
-  return kspin::rl::program::finish_rank(kspin::cli::run_program("kspin-rl", usage, [&] {
+  return kspin::mpi::finish(kspin::cli::run_program("kspin-rl", usage, [&] {
     if (argc < 2) bad_argument("missing command");
     const std::string command = argv[1];
     if (command == "toy") return run_toy(parse_toy(argc, argv));

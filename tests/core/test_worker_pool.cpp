@@ -112,3 +112,33 @@ TEST_CASE("worker pool: request_stop from inside a task is seen by the others", 
   CHECK(report.stop_requested);
   CHECK(report.tasks_finished == 2);
 }
+
+TEST_CASE("worker pool: an interrupt stops the running tasks, starts no new one, and task 0 always runs", "[core][pool]") {
+  // Before the run: task 0 alone, which sees the stop at once.
+  request_interrupt();
+  std::atomic<int> ran{0};
+  bool saw_stop = false;
+  const Stopwatch clock;
+  PoolReport report = run_pool(PoolOptions{2, 10}, clock, [&](std::int64_t index, const StopToken& token) {
+    ++ran;
+    if (index == 0) saw_stop = token.stop_requested();
+  });
+  clear_interrupt();
+  CHECK(ran == 1);
+  CHECK(saw_stop);
+  CHECK(report.interrupted);
+  CHECK_FALSE(report.stop_requested);  // not a task's request
+  // During the run (as a signal handler would): the running tasks end at their next check.
+  ran = 0;
+  report = run_pool(PoolOptions{2, 1000}, clock, [&](std::int64_t index, const StopToken& token) {
+    ++ran;
+    if (index == 3) request_interrupt();
+    while (index >= 3 && !token.stop_requested()) std::this_thread::yield();
+  });
+  CHECK(interrupt_requested());
+  clear_interrupt();
+  CHECK(report.interrupted);
+  CHECK(ran <= 5);  // indices 0..3, and at most one started by the other thread meanwhile
+  CHECK_FALSE(interrupt_requested());
+  CHECK_FALSE(run_pool(PoolOptions{1, 3}, clock, [](std::int64_t, const StopToken&) {}).interrupted);
+}

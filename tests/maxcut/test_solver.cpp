@@ -85,6 +85,17 @@ TEST_CASE("same seed same result, on one thread or several", "[maxcut][solver]")
   CHECK(c.spins == d.spins);
   CHECK(c.moves == 3 * 30000);
   CHECK(c.cut >= a.cut);  // thread 0 is the one-thread search; the others can only add
+  // The same portfolio split over calls, as MPI ranks split it: searches 0, 1, 2 one by one, the
+  // best kept (ties to the lowest search), is the 3-thread result.
+  MaxCutResult best;
+  for (int search = 0; search < 3; ++search) {
+    MaxCutSolverParameters one = deterministic(30000);
+    one.first_search = search;
+    const MaxCutResult result = solve_max_cut(graph, one);
+    if (search == 0 || result.cut > best.cut) best = result;
+  }
+  CHECK(best.cut == c.cut);
+  CHECK(best.spins == c.spins);
 }
 
 TEST_CASE("the time limit makes the solver anytime", "[maxcut][solver]") {
@@ -193,6 +204,9 @@ TEST_CASE("the solver handles graphs without edges and rejects bad parameters", 
   p.initial_trials = 0;
   REQUIRE_INVALID(p.validate(), "initial_trials");
   p = {};
+  p.first_search = -1;
+  REQUIRE_INVALID(p.validate(), "first_search must lie in [0, ");
+  p = {};
   p.restart_after_min = p.restart_after + 1;
   REQUIRE_INVALID(p.validate(), "restart_after_min");
   p.restart_after = 0;  // one run: the lower end does not matter
@@ -266,4 +280,34 @@ TEST_CASE("solver: the one-call form takes a Budget and the defaults", "[maxcut]
   const MaxCutResult from_budget = solve_max_cut(graph, p.budget);
   CHECK(from_budget.cut == Approx(testing::brute_force_max_cut(graph)).margin(1e-9));
   REQUIRE_INVALID(solve_max_cut(graph, Budget{.time_limit_s = -1}), "MaxCutSolverParameters: budget: Budget: time_limit_s");
+}
+
+TEST_CASE("an interrupt ends the solver with its best cut so far and status interrupted", "[maxcut][solver]") {
+  const Graph graph = testing::random_graph(200, 0.05, 8, testing::Weights::small_integers);
+  struct InterruptAtSecond {
+    int improvements = 0;
+    double cut_at_interrupt = 0;
+    void on_step(const MaxCutProgress& progress) {
+      if (++improvements == 2) {
+        cut_at_interrupt = progress.cut;
+        request_interrupt();  // what Ctrl-C does once the program installed the handler
+      }
+    }
+  } callback;
+  MaxCutSolverParameters p;
+  p.budget.time_limit_s = 60;
+  p.budget.threads = 2;
+  const MaxCutResult result = solve_max_cut(graph, p, callback);
+  clear_interrupt();
+  CHECK(result.status == Status::interrupted);
+  CHECK(result.time_s < 30);
+  CHECK(result.cut == callback.cut_at_interrupt);  // no improvement is taken after the interrupt
+  CHECK(result.cut == cut_value(graph, result.spins));
+  // Interrupted before the first partition: a valid one all the same.
+  request_interrupt();
+  const MaxCutResult at_once = solve_max_cut(graph, p);
+  clear_interrupt();
+  CHECK(at_once.status == Status::interrupted);
+  CHECK(at_once.spins.size() == 200);
+  CHECK(at_once.cut == cut_value(graph, at_once.spins));
 }

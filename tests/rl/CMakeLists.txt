@@ -81,6 +81,10 @@ if(KSPIN_BUILD_EXAMPLES)
     "bad-value.cfg:1: bad value '0.99.9' for key 'gamma' \\(expected a finite number\\)"
     COMMAND $<TARGET_FILE:kspin-rl> train --env pendulum --algo ppo --steps 10 --seeds 1
             --config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-value.cfg)
+  kspin_cli_test("rl-cli: kspin-rl train refuses a layer width past the largest" 2
+    "kspin-rl: .*hidden\\[1\\] must lie in \\[1, 65536\\], got 214748364864"
+    COMMAND $<TARGET_FILE:kspin-rl> train --env pendulum --algo ppo --steps 10 --seeds 1
+            --config ${CMAKE_CURRENT_SOURCE_DIR}/data/huge-hidden.cfg)
   kspin_cli_test("rl-cli: kspin-rl train needs --steps" 2 "train needs --steps"
     COMMAND $<TARGET_FILE:kspin-rl> train --env pendulum --algo ppo --seeds 1)
   kspin_cli_test("rl-cli: kspin-rl train rejects an unknown algorithm" 2

@@ -23,6 +23,7 @@
 #include "kspin/core/clock.hpp"
 #include "kspin/core/budget.hpp"
 #include "kspin/core/worker_pool.hpp"
+#include "kspin/core/interrupt.hpp"
 #include "kspin/core/schedule.hpp"
 #include "kspin/core/text_io.hpp"
 #include "kspin/core/json.hpp"

@@ -15,6 +15,7 @@ enum class Status {
   time_limit,           // a wall-clock limit passed
   completed,            // a fixed amount of work ran to its end (no convergence test applies)
   failed,               // the underlying solver reported an error (the result says which)
+  interrupted,          // an interrupt (Ctrl-C: kspin/core/interrupt.hpp) ended it; the result is the best so far
 };
 
 inline std::string_view to_string(Status status) {
@@ -26,6 +27,7 @@ inline std::string_view to_string(Status status) {
     case Status::time_limit: return "time_limit";
     case Status::completed: return "completed";
     case Status::failed: return "failed";
+    case Status::interrupted: return "interrupted";
   }
   return "unknown";
 }

@@ -7,7 +7,8 @@
 // order of start. No task starts once
 //   - options.task_limit tasks have started (0: no such limit),
 //   - the time limit has passed on `clock` (task 0 always starts, so a run has a result),
-//   - a stop was requested: token.request_stop(), a task returning true, or a task throwing.
+//   - a stop was requested: token.request_stop(), a task returning true, a task throwing, or an
+//     interrupt (kspin/core/interrupt.hpp: Ctrl-C once a program installed the handler).
 // A running task is never interrupted; it polls token.stop_requested() (a stop) or
 // token.deadline_passed() (a stop or the time limit) to end early. When tasks throw, every thread
 // ends after its current task, and the exception of the lowest index is rethrown, so an error
@@ -15,6 +16,7 @@
 #pragma once
 
 #include "kspin/core/clock.hpp"
+#include "kspin/core/interrupt.hpp"
 
 #include <atomic>
 #include <concepts>
@@ -48,8 +50,8 @@ class StopToken {
  public:
   explicit StopToken(detail::PoolState& state) : state_(&state) {}
 
-  // A stop was requested (a task asked for it, or a task threw).
-  bool stop_requested() const { return state_->stop.load(std::memory_order_relaxed); }
+  // A stop was requested (a task asked for it, a task threw, or an interrupt came).
+  bool stop_requested() const { return state_->stop.load(std::memory_order_relaxed) || interrupt_requested(); }
   // A stop was requested or the time limit has passed.
   bool deadline_passed() const { return stop_requested() || elapsed_s() >= state_->time_limit_s; }
   // Seconds on the pool's clock.
@@ -69,6 +71,7 @@ struct PoolReport {
   std::int64_t tasks_finished = 0;   // returned normally
   bool stop_requested = false;       // by request_stop or a task returning true
   bool time_limit_reached = false;   // a task was not started because the time limit had passed
+  bool interrupted = false;          // an interrupt came before the run ended
 };
 
 // Runs the tasks as described at the top of this file. `task` is callable as
@@ -86,8 +89,9 @@ PoolReport run_pool(const PoolOptions& options, const Stopwatch& clock, Task&& t
   std::exception_ptr error;
   std::int64_t error_index = std::numeric_limits<std::int64_t>::max();
   const auto worker = [&] {
-    while (!token.stop_requested()) {
+    for (;;) {
       const std::int64_t index = next.fetch_add(1);
+      if (index > 0 && token.stop_requested()) break;  // task 0 starts even after an early interrupt
       if (options.task_limit > 0 && index >= options.task_limit) break;
       if (index > 0 && clock.elapsed_s() >= options.time_limit_s) {
         time_up = true;
@@ -131,6 +135,7 @@ PoolReport run_pool(const PoolOptions& options, const Stopwatch& clock, Task&& t
   report.tasks_finished = finished.load();
   report.stop_requested = state.stop_by_request.load();
   report.time_limit_reached = time_up.load();
+  report.interrupted = interrupt_requested();
   return report;
 }
 

@@ -82,6 +82,11 @@ struct MaxCutSolverParameters {
   std::int64_t restart_after_min = 20000;
   Index pool_size = 10;
   double fresh_start_probability = 0.025;
+  // The index of this call's first search in a larger portfolio: its budget.threads searches are
+  // first_search .. first_search + threads - 1, each on search_stream(budget.seed, index), and
+  // ties between equal cuts go to the lowest index. An MPI rank r of a job with T threads per rank
+  // sets r * T, so that the job's best is the one a single process with all the threads finds.
+  int first_search = 0;
   // Solve the exact kernel of reduce_graph (vertices of degree <= 2 eliminated) and lift the
   // result; on sparse graphs the kernel is much smaller. Off: the search sees the whole graph.
   bool reduce = true;
@@ -97,6 +102,8 @@ struct MaxCutSolverParameters {
     detail::require(restart_after_min >= 0 && (restart_after == 0 || restart_after_min <= restart_after),
                     where, "restart_after_min must lie in [0, restart_after]");
     detail::require(pool_size >= 2, where, "pool_size must be >= 2");
+    detail::require(first_search >= 0 && first_search <= std::numeric_limits<int>::max() - budget.threads, where,
+                    "first_search must lie in [0, ", std::numeric_limits<int>::max() - budget.threads, "]");
     detail::require(fresh_start_probability >= 0 && fresh_start_probability <= 1, where,
                     "fresh_start_probability must lie in [0, 1]");
     // The tabu phase spends move_limit, the other polish kinds trial_limit; the other one is ignored.
@@ -112,6 +119,8 @@ struct MaxCutSolverParameters {
 //   iteration_limit      every thread spent its deterministic budget (move_limit flips of the tabu
 //                        phase, or trial_limit trials for the polish kinds none and local_search);
 //   stopped_by_callback  a callback's on_step returned true (the result is the best at that call);
+//   interrupted          an interrupt (Ctrl-C once the program called install_interrupt_handler, or
+//                        request_interrupt(); kspin/core/interrupt.hpp): the best cut so far;
 //   completed            the reduction eliminated every vertex: the lifted partition is optimal and
 //                        no search ran.
 struct MaxCutResult {
@@ -131,7 +140,7 @@ struct MaxCutResult {
 struct MaxCutProgress {
   double cut = 0;        // the new best cut of the whole graph (a kernel cut plus the reduction's constant)
   double elapsed_s = 0;  // seconds since solve_max_cut started
-  int worker = 0;        // the search (thread index) that found it
+  int worker = 0;        // the search that found it (its thread index plus first_search)
 };
 
 namespace detail {
@@ -320,10 +329,11 @@ MaxCutResult solve_max_cut(const Graph& graph, const MaxCutSolverParameters& par
     const int threads = parameters.budget.threads;
     pool = run_pool(PoolOptions{threads, threads, Budget::no_time_limit}, clock,
                     [&](std::int64_t worker, const StopToken& token) {
-                      detail::search_worker(searched, adjacency, parameters, static_cast<int>(worker), token,
+                      detail::search_worker(searched, adjacency, parameters, parameters.first_search + static_cast<int>(worker), token,
                                             cut_offset, shared, callbacks...);
                     });
   }
+  if (shared.spins.empty()) shared.spins.assign(static_cast<std::size_t>(searched.vertex_count), 1);  // interrupted at once
   MaxCutResult result;
   result.time_s = clock.elapsed_s();
   result.spins = parameters.reduce ? lift_partition(reduced, shared.spins) : std::move(shared.spins);
@@ -338,6 +348,7 @@ MaxCutResult solve_max_cut(const Graph& graph, const MaxCutSolverParameters& par
       parameters.breakout.uses_tabu_descent(searched.vertex_count, 2.0 * static_cast<double>(searched.edges.size()) /
                                                                        static_cast<double>(searched.vertex_count));
   if (searched.vertex_count == 0) result.status = Status::completed;
+  else if (pool.interrupted) result.status = Status::interrupted;
   else if (pool.stop_requested) result.status = Status::stopped_by_callback;
   else if (shared.budget_spent == parameters.budget.threads) result.status = Status::iteration_limit;
   else result.status = Status::time_limit;

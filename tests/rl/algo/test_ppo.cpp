@@ -235,6 +235,8 @@ TEST_CASE("PPO rejects bad parameters and discrete actions", "[rl][ppo]") {
   p = small_ppo();
   p.hidden = {4, 0};
   REQUIRE_INVALID(p.validate(), "hidden[1]");
+  p.hidden = {64, 214748364864};  // a typo in a config: refused, not allocated
+  REQUIRE_INVALID(p.validate(), "PpoParameters", "hidden[1] must lie in [1, 65536], got 214748364864");
   p = small_ppo();
   p.h_term.ratio_clip = 0;
   REQUIRE_INVALID(p.validate(), "PpoParameters: h_term: HTermParameters: ratio_clip");

@@ -170,7 +170,7 @@ TEST_CASE("orthogonal initialization is seeded and has orthonormal rows or colum
 
 TEST_CASE("bad architectures and bad input are rejected", "[rl][mlp]") {
   REQUIRE_INVALID(make_mlp(MlpArchitecture{0, {4}, 1}), "MlpArchitecture", "inputs must be >= 1");
-  REQUIRE_INVALID(make_mlp(MlpArchitecture{2, {4, 0}, 1}), "MlpArchitecture", "hidden[1] must be >= 1");
+  REQUIRE_INVALID(make_mlp(MlpArchitecture{2, {4, 0}, 1}), "MlpArchitecture", "hidden[1] must lie in [1, 65536], got 0");
   REQUIRE_INVALID(make_mlp(MlpArchitecture{2, {4}, 0}), "MlpArchitecture", "outputs must be >= 1");
   REQUIRE_INVALID(make_mlp<double>(std::vector<DenseLayer>{}), "make_mlp", "at least one layer");
   REQUIRE_INVALID(make_mlp<double>(std::vector<DenseLayer>{{2, 3, Activation::tanh, 0}, {4, 1, Activation::identity, 0}}),

@@ -81,10 +81,8 @@ struct DdpgParameters {
 
   void validate() const {
     constexpr const char* where = "DdpgParameters";
-    for (std::size_t l = 0; l < actor_hidden.size(); ++l)
-      detail::require(actor_hidden[l] >= 1, where, "actor_hidden[", l, "] must be >= 1, got ", actor_hidden[l]);
-    for (std::size_t l = 0; l < critic_hidden.size(); ++l)
-      detail::require(critic_hidden[l] >= 1, where, "critic_hidden[", l, "] must be >= 1, got ", critic_hidden[l]);
+    detail::require_layer_widths(where, "actor_hidden", actor_hidden);
+    detail::require_layer_widths(where, "critic_hidden", critic_hidden);
     detail::require(std::isfinite(actor_output_gain) && actor_output_gain >= 0, where,
                     "actor_output_gain must be finite and >= 0");
     detail::require(std::isfinite(critic_output_gain) && critic_output_gain >= 0, where,

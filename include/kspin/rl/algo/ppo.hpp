@@ -81,8 +81,7 @@ struct PpoParameters {
 
   void validate() const {
     constexpr const char* where = "PpoParameters";
-    for (std::size_t l = 0; l < hidden.size(); ++l)
-      detail::require(hidden[l] >= 1, where, "hidden[", l, "] must be >= 1, got ", hidden[l]);
+    detail::require_layer_widths(where, "hidden", hidden);
     detail::require(environments >= 1, where, "environments must be >= 1, got ", environments);
     detail::require(steps_per_environment >= 1, where, "steps_per_environment must be >= 1, got ", steps_per_environment);
     detail::require(minibatch_size >= 1 && minibatch_size <= rollout_size(), where,

@@ -7,18 +7,19 @@
 //   kspin::rl::program::TrainContext context;      // the program's name, JSON fields, config lines
 //   return kspin::rl::program::train_on(o, context, environment_parameters, config_file);
 //
-// MPI (built with KSPIN_WITH_MPI, Debian's OpenMPI): started by mpirun / srun (detected from the
-// launcher's environment: OMPI_COMM_WORLD_SIZE, PMI_SIZE or PMIX_RANK), the R ranks split the S
-// seeds into contiguous blocks; each rank trains its block (in --threads threads) and writes its
-// own seed directories in the shared --out (so resuming per seed works as before); rank 0 checks
+// MPI (built with KSPIN_WITH_MPI, Debian's OpenMPI; kspin/core/mpi.hpp): started by mpirun / srun,
+// the R ranks split the S seeds into contiguous blocks; each rank trains its block (in --threads
+// threads) and writes its own seed directories in the shared --out (so resuming per seed works as before); rank 0 checks
 // or writes <out>/config.cfg first, gathers every seed's evaluations, prints the summary and the
 // JSON line and writes curve.csv and summary.json. A seed's result depends only on its seed, so
 // the summary equals the single-process one. A failure on any rank aborts the whole job
-// (MPI_Abort with the exit code). Started without a launcher, the program runs as one process.
+// (mpi::finish: MPI_Abort with the exit code). Started without a launcher, the program runs as
+// one process.
 #pragma once
 
 #include "kspin/core/cli.hpp"
 #include "kspin/core/json.hpp"
+#include "kspin/core/mpi.hpp"
 #include "kspin/core/text_io.hpp"
 #include "kspin/rl/rl.hpp"
 
@@ -36,56 +37,7 @@
 #include <utility>
 #include <vector>
 
-#if KSPIN_WITH_MPI
-#include <mpi.h>
-#endif
-
 namespace kspin::rl::program {
-
-// ---------------------------------------------------------------- MPI
-// The process's place in an MPI job (rank 0 of 1 without one).
-struct MpiSession {
-  int rank = 0;
-  int size = 1;
-  bool active = false;
-};
-
-inline bool launched_by_mpi() {
-  return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr ||
-         std::getenv("PMIX_RANK") != nullptr;
-}
-
-// MPI_Init when a launcher started the program (once; MPI_Finalize at exit). Without MPI support
-// compiled in, a launch by mpirun is refused (each rank would train every seed).
-inline MpiSession& mpi_session() {
-  static MpiSession session = [] {
-    MpiSession s;
-#if KSPIN_WITH_MPI
-    if (launched_by_mpi()) {
-      MPI_Init(nullptr, nullptr);
-      MPI_Comm_rank(MPI_COMM_WORLD, &s.rank);
-      MPI_Comm_size(MPI_COMM_WORLD, &s.size);
-      s.active = true;
-      std::atexit([] { MPI_Finalize(); });
-    }
-#else
-    if (launched_by_mpi())
-      throw std::invalid_argument("started by an MPI launcher, but this build has no MPI support "
-                                  "(rebuild with libopenmpi-dev installed, -DKSPIN_WITH_MPI=ON)");
-#endif
-    return s;
-  }();
-  return session;
-}
-
-// run_program's exit code on every rank; under MPI a failing rank takes the job down with it.
-inline int finish_rank(int code) {
-#if KSPIN_WITH_MPI
-  const MpiSession& s = mpi_session();
-  if (s.active && s.size > 1 && code != 0) MPI_Abort(MPI_COMM_WORLD, code);
-#endif
-  return code;
-}
 
 namespace detail {
 // A SeedResult as numbers (for MPI_Gatherv) and back.
@@ -121,7 +73,7 @@ inline rl::SeedResult unpack(const double*& at) {
 template <class TrainBlock>
 std::vector<rl::SeedResult> train_seeds_distributed(const rl::RunParameters& run, const std::filesystem::path& out,
                                                     const std::string& config_text, TrainBlock&& train_block) {
-  const MpiSession& session = mpi_session();
+  const mpi::Session& session = mpi::session();
   if (!session.active || session.size == 1) return train_block(run.first_seed, run.seeds);
 #if KSPIN_WITH_MPI
   int refused = 0;
@@ -278,7 +230,7 @@ int train_with(const TrainOptions& o, const TrainContext& c, const Env& env, Par
   if constexpr (requires { parameters.per_beta_steps; }) parameters.per_beta_steps = run.steps;  // DDPG's PER beta
   parameters.validate();
   run.validate();
-  const MpiSession& session = mpi_session();
+  const mpi::Session& session = mpi::session();
   using rl::spec;  // and the environment's own, by argument-dependent lookup
   const std::string env_name = spec(env).name;
   const std::string kind = o.algo + " " + env_name;

@@ -54,6 +54,19 @@ struct DenseLayer {
 };
 
 // What make_mlp builds: inputs -> hidden[0] -> ... -> outputs.
+namespace detail {
+// The widest hidden layer a network may have: a width past it is a typo (a config's
+// "hidden = 64, 214748364864"), refused here rather than failing to allocate.
+constexpr Index max_layer_width = Index{1} << 16;
+
+// Every width of `widths` (the parameter `name` of `where`) in [1, max_layer_width].
+inline void require_layer_widths(const char* where, const char* name, const std::vector<Index>& widths) {
+  for (std::size_t l = 0; l < widths.size(); ++l)
+    require(widths[l] >= 1 && widths[l] <= max_layer_width, where, name, "[", l, "] must lie in [1, ",
+            max_layer_width, "], got ", widths[l]);
+}
+}  // namespace detail
+
 struct MlpArchitecture {
   Index inputs = 1;                                  // features of one sample (>= 1)
   std::vector<Index> hidden{64, 64};                 // widths of the hidden layers (each >= 1; may be empty)
@@ -65,8 +78,9 @@ struct MlpArchitecture {
     constexpr const char* where = "MlpArchitecture";
     detail::require(inputs >= 1, where, "inputs must be >= 1, got ", inputs);
     detail::require(outputs >= 1, where, "outputs must be >= 1, got ", outputs);
-    for (std::size_t l = 0; l < hidden.size(); ++l)
-      detail::require(hidden[l] >= 1, where, "hidden[", l, "] must be >= 1, got ", hidden[l]);
+    detail::require(inputs <= detail::max_layer_width && outputs <= detail::max_layer_width, where,
+                    "inputs and outputs must be <= ", detail::max_layer_width);
+    detail::require_layer_widths(where, "hidden", hidden);
   }
 };
 

@@ -1,0 +1,111 @@
+// kspin/core/mpi.hpp - the programs' place in an MPI job, for work spread over ranks (RL seed
+// sweeps, Max-Cut search portfolios): one session, its exit, and the few collectives the
+// families use. Not part of <kspin/kspin.hpp>: a program includes it, and defines KSPIN_WITH_MPI=1
+// and links MPI::MPI_CXX when built with MPI (Debian's libopenmpi-dev; CMake's KSPIN_WITH_MPI).
+//
+// A program started by mpirun / srun (detected from the launcher's environment:
+// OMPI_COMM_WORLD_SIZE, PMI_SIZE or PMIX_RANK) calls MPI_Init through session() once, and
+// MPI_Finalize runs at exit. Started without a launcher it is rank 0 of 1, with or without MPI
+// support; a build without MPI support refuses a launch by mpirun (every rank would do all the
+// work).
+#pragma once
+
+#include <cstdint>
+#include <cstdlib>
+#include <stdexcept>
+#include <type_traits>
+#include <vector>
+
+#if KSPIN_WITH_MPI
+#include <mpi.h>
+#endif
+
+namespace kspin::mpi {
+
+// The process's place in the job (rank 0 of 1 without one).
+struct Session {
+  int rank = 0;
+  int size = 1;
+  bool active = false;  // MPI_Init ran
+};
+
+inline bool launched_by_mpi() {
+  return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr ||
+         std::getenv("PMIX_RANK") != nullptr;
+}
+
+// The session, started on first use.
+inline const Session& session() {
+  static const Session started = [] {
+    Session s;
+#if KSPIN_WITH_MPI
+    if (launched_by_mpi()) {
+      MPI_Init(nullptr, nullptr);
+      MPI_Comm_rank(MPI_COMM_WORLD, &s.rank);
+      MPI_Comm_size(MPI_COMM_WORLD, &s.size);
+      s.active = true;
+      std::atexit([] { MPI_Finalize(); });
+    }
+#else
+    if (launched_by_mpi())
+      throw std::invalid_argument("started by an MPI launcher, but this build has no MPI support "
+                                  "(rebuild with libopenmpi-dev installed, -DKSPIN_WITH_MPI=ON)");
+#endif
+    return s;
+  }();
+  return started;
+}
+
+// A program's exit code on every rank; under MPI a failing rank takes the job down with it
+// (MPI_Abort), so that the other ranks do not wait for it forever.
+inline int finish(int code) {
+#if KSPIN_WITH_MPI
+  const Session& s = session();
+  if (s.active && s.size > 1 && code != 0) MPI_Abort(MPI_COMM_WORLD, code);
+#endif
+  return code;
+}
+
+// The rank holding the largest `value` (the lowest such rank on ties), on every rank; 0 alone.
+inline int rank_of_largest(double value) {
+#if KSPIN_WITH_MPI
+  const Session& s = session();
+  if (s.active && s.size > 1) {
+    struct {
+      double value;
+      int rank;
+    } mine{value, s.rank}, best{};
+    MPI_Allreduce(&mine, &best, 1, MPI_DOUBLE_INT, MPI_MAXLOC, MPI_COMM_WORLD);
+    return best.rank;
+  }
+#endif
+  (void)value;
+  return 0;
+}
+
+// Rank `root`'s values on every rank (`values` has the same size everywhere); T is copied as bytes.
+template <class T> void broadcast(std::vector<T>& values, int root) {
+  static_assert(std::is_trivially_copyable_v<T>, "kspin::mpi::broadcast copies the values as bytes");
+#if KSPIN_WITH_MPI
+  const Session& s = session();
+  if (s.active && s.size > 1)
+    MPI_Bcast(values.data(), static_cast<int>(values.size() * sizeof(T)), MPI_BYTE, root, MPI_COMM_WORLD);
+#endif
+  (void)values;
+  (void)root;
+}
+
+// The sum of `value` over the ranks, on every rank.
+inline std::int64_t sum(std::int64_t value) {
+#if KSPIN_WITH_MPI
+  const Session& s = session();
+  if (s.active && s.size > 1) {
+    std::int64_t total = 0;
+    MPI_Allreduce(&value, &total, 1, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+    return total;
+  }
+#endif
+  return value;
+}
+
+}  // namespace kspin::mpi

@@ -1,0 +1,45 @@
+# `mpirun -n 2 PROGRAM GRAPH OPTIONS` (2 ranks of 1 search, oversubscribed: CI runs as root on 2
+# cores) must give the cut and the partition of `PROGRAM GRAPH OPTIONS --threads 2` (1 rank of 2
+# searches): the same searches on the same seed streams, ties to the lowest search; one JSON line,
+# from rank 0. OPTIONS are chosen so that the second search beats the first (`--threads 1` gives
+# a smaller cut), so a rank that searched the first search's stream again would be caught.
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+separate_arguments(options UNIX_COMMAND "${OPTIONS}")
+set(arguments ${GRAPH} ${options} --json --quiet)
+execute_process(COMMAND ${MPIEXEC} -n 2 --oversubscribe --allow-run-as-root ${PROGRAM} ${arguments}
+                        --solution ${WORK}/ranks.partition
+                RESULT_VARIABLE code OUTPUT_VARIABLE ranks ERROR_VARIABLE err)
+if(NOT code EQUAL 0)
+  message(FATAL_ERROR "mpirun: exit code ${code}\n${ranks}\n${err}")
+endif()
+execute_process(COMMAND ${PROGRAM} ${arguments} --threads 2 --solution ${WORK}/single.partition
+                RESULT_VARIABLE code OUTPUT_VARIABLE single ERROR_VARIABLE err)
+if(NOT code EQUAL 0)
+  message(FATAL_ERROR "single process: exit code ${code}\n${single}\n${err}")
+endif()
+execute_process(COMMAND ${PROGRAM} ${arguments} --threads 1 RESULT_VARIABLE code OUTPUT_VARIABLE first ERROR_VARIABLE err)
+string(REGEX MATCHALL "\\{\"instance\"" lines "${ranks}")
+list(LENGTH lines count)
+if(NOT count EQUAL 1)
+  message(FATAL_ERROR "expected one JSON line (rank 0's), got ${count}:\n${ranks}")
+endif()
+string(REGEX MATCH "\"cut\": [-0-9.e+]+" cut_first "${first}")
+foreach(run ranks single)
+  string(REGEX MATCH "\"cut\": [-0-9.e+]+" cut_${run} "${${run}}")
+  string(REGEX MATCH "\"moves\": [0-9]+" moves_${run} "${${run}}")
+  file(READ ${WORK}/${run}.partition partition_${run})
+endforeach()
+if(NOT cut_ranks STREQUAL cut_single OR NOT moves_ranks STREQUAL moves_single)
+  message(FATAL_ERROR "2 ranks: ${cut_ranks}, ${moves_ranks}\n1 rank, 2 threads: ${cut_single}, ${moves_single}")
+endif()
+if(cut_first STREQUAL cut_single)
+  message(FATAL_ERROR "the second search does not beat the first (${cut_first}): choose other OPTIONS")
+endif()
+if(NOT partition_ranks STREQUAL partition_single)
+  message(FATAL_ERROR "the partitions differ")
+endif()
+if(NOT ranks MATCHES "\"ranks\": 2")
+  message(FATAL_ERROR "the JSON line does not say 2 ranks:\n${ranks}")
+endif()
+message("${ranks}")
