@@ -72,6 +72,7 @@ add_subdirectory(maxcut)
 add_subdirectory(mimo)
 add_subdirectory(rl)
 add_subdirectory(tnco)
+add_subdirectory(fuzz)  # the readers' fuzz targets, their corpora replayed
 if(KSPIN_WITH_MUJOCO)
   add_subdirectory(mujoco)  # examples/mujoco/, the MuJoCo adapter example
 endif()

@@ -1,0 +1,28 @@
+# The fuzz targets of kspin's readers (targets.hpp). Every build replays corpus/<target>/ through
+# its target (kspin_fuzz_replay, one ctest per target), so each finding, once saved there, is
+# checked on every run. With -DKSPIN_FUZZ=ON and clang (CMAKE_CXX_COMPILER=clang++) kspin_fuzz is
+# the libFuzzer binary for campaigns (bench/fuzz_campaign.sh).
+set(kspin_fuzz_targets maxcut_targets.cpp tnco_targets.cpp rl_targets.cpp)
+
+add_executable(kspin_fuzz_replay replay.cpp ${kspin_fuzz_targets})
+target_link_libraries(kspin_fuzz_replay PRIVATE kspin::kspin kspin_warnings)
+if(KSPIN_UNITY_TESTS)
+  set_target_properties(kspin_fuzz_replay PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+endif()
+
+foreach(target gset edge_list partition qubo_orlib qubo_mqlib qubo_qbsolv qubo_coo assignment einsum cotengra_json
+               rlsolver linear_path ssa_path qsim rl_config_ppo rl_config_ddpg)
+  add_test(NAME "fuzz-corpus: ${target}"
+           COMMAND kspin_fuzz_replay ${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
+endforeach()
+
+option(KSPIN_FUZZ "Build the libFuzzer binary kspin_fuzz (clang: -fsanitize=fuzzer,address,undefined)" OFF)
+if(KSPIN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "KSPIN_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_executable(kspin_fuzz libfuzzer.cpp ${kspin_fuzz_targets})
+  target_link_libraries(kspin_fuzz PRIVATE kspin::kspin)
+  target_compile_options(kspin_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -g -O1)
+  target_link_options(kspin_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+endif()

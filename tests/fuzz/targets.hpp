@@ -1,0 +1,56 @@
+// The fuzz targets of kspin's readers (issue 26). A target reads the bytes as one input of its
+// reader and, where they parse, checks what it got: a round trip (write, read again) gives the
+// same object, a derived value agrees with a recount. Bad input that the reader refuses with
+// std::invalid_argument is the reader doing its job; anything else - another exception, a crash,
+// a sanitizer report or a failed KSPIN_FUZZ_CHECK - is a finding.
+//
+// The same targets run two ways: libfuzzer.cpp (clang, -fsanitize=fuzzer, KSPIN_FUZZ=ON) for
+// campaigns, and replay.cpp, which ctest runs on every file of corpus/<target>/ in the ordinary
+// builds, so that each finding, once a corpus file, is checked on every CI run.
+#pragma once
+
+#include <cstdio>
+#include <cstdlib>
+#include <string_view>
+#include <vector>
+
+namespace kspin::fuzz {
+
+using Target = void (*)(std::string_view bytes);
+
+struct NamedTarget {
+  const char* name;
+  Target run;
+};
+
+[[noreturn]] inline void finding(const char* condition, const char* file, int line) {
+  std::fprintf(stderr, "kspin fuzz finding: %s (%s:%d)\n", condition, file, line);
+  std::abort();
+}
+
+// The targets of each family (maxcut_targets.cpp, tnco_targets.cpp, rl_targets.cpp).
+void add_maxcut_targets(std::vector<NamedTarget>& targets);
+void add_tnco_targets(std::vector<NamedTarget>& targets);
+void add_rl_targets(std::vector<NamedTarget>& targets);
+
+inline const std::vector<NamedTarget>& all_targets() {
+  static const std::vector<NamedTarget> targets = [] {
+    std::vector<NamedTarget> t;
+    add_maxcut_targets(t);
+    add_tnco_targets(t);
+    add_rl_targets(t);
+    return t;
+  }();
+  return targets;
+}
+
+inline Target find_target(std::string_view name) {
+  for (const NamedTarget& t : all_targets())
+    if (name == t.name) return t.run;
+  return nullptr;
+}
+
+}  // namespace kspin::fuzz
+
+#define KSPIN_FUZZ_CHECK(condition) \
+  ((condition) ? (void)0 : ::kspin::fuzz::finding(#condition, __FILE__, __LINE__))

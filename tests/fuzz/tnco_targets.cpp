@@ -1,0 +1,78 @@
+// Fuzz targets of kspin/tnco/'s readers: einsum equations, cotengra JSON, RLSolver adjacency
+// lists, linear and SSA paths, qsim circuits. See targets.hpp.
+#include "targets.hpp"
+
+#include <kspin/tnco/tnco.hpp>
+
+#include <string>
+
+namespace kspin::fuzz {
+namespace {
+
+namespace tn = kspin::tnco;
+
+bool same_network(const tn::Network& a, const tn::Network& b) {
+  return a.tensors == b.tensors && a.dimensions == b.dimensions && a.output == b.output;
+}
+
+// A network that parses, is written and read back: the same tensors, dimensions and output, and
+// the text written again is the same (the writer is a fixed point).
+template <class Parse, class Format> void network_round_trip(std::string_view bytes, Parse parse, Format format) {
+  const tn::Network network = parse(bytes, "fuzz");
+  tn::validate(network);
+  const std::string text = format(network);
+  const tn::Network back = parse(text, "round trip");
+  KSPIN_FUZZ_CHECK(same_network(network, back));
+  KSPIN_FUZZ_CHECK(format(back) == text);
+}
+
+void einsum(std::string_view bytes) {
+  network_round_trip(
+      bytes, [](std::string_view text, std::string_view source) { return tn::parse_einsum(text, source); },
+      [](const tn::Network& n) { return tn::format_einsum(n); });
+}
+
+void cotengra_json(std::string_view bytes) {
+  network_round_trip(
+      bytes, [](std::string_view text, std::string_view source) { return tn::parse_cotengra_json(text, source); },
+      [](const tn::Network& n) { return tn::format_cotengra_json(n); });
+}
+
+void rlsolver(std::string_view bytes) {
+  network_round_trip(
+      bytes, [](std::string_view text, std::string_view source) { return tn::parse_rlsolver(text, source); },
+      [](const tn::Network& n) { return tn::format_rlsolver(n); });
+}
+
+void linear_path(std::string_view bytes) {
+  const tn::LinearPath path = tn::parse_linear_path(bytes, "fuzz");
+  KSPIN_FUZZ_CHECK(tn::parse_linear_path(tn::format_path(path), "round trip").steps == path.steps);
+}
+
+void ssa_path(std::string_view bytes) {
+  const tn::SsaPath path = tn::parse_ssa_path(bytes, "fuzz");
+  KSPIN_FUZZ_CHECK(tn::parse_ssa_path(tn::format_path(path), "round trip").steps == path.steps);
+}
+
+void qsim(std::string_view bytes) {
+  const tn::QsimCircuit circuit = tn::parse_qsim(bytes, "fuzz");
+  KSPIN_FUZZ_CHECK(circuit.qubit_count >= 1);
+  Index previous = 0;
+  for (const tn::QsimGate& gate : circuit.gates) {
+    KSPIN_FUZZ_CHECK(gate.moment >= previous);  // the reader's promise: moments non-decreasing
+    previous = gate.moment;
+  }
+}
+
+}  // namespace
+
+void add_tnco_targets(std::vector<NamedTarget>& targets) {
+  targets.insert(targets.end(), {{"einsum", einsum},
+                                 {"cotengra_json", cotengra_json},
+                                 {"rlsolver", rlsolver},
+                                 {"linear_path", linear_path},
+                                 {"ssa_path", ssa_path},
+                                 {"qsim", qsim}});
+}
+
+}  // namespace kspin::fuzz
