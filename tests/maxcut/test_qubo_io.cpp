@@ -142,6 +142,9 @@ TEST_CASE("bad QUBO files are refused with the file, the line and the reason", "
   REQUIRE_INVALID(parse_text("0 1 1\n1 0 2\n", F::coo), "test.txt:2", "duplicate pair", "line 1");
   REQUIRE_INVALID(parse_text("0 -1 1\n", F::coo), "test.txt:1", "variable id -1 is outside");
   REQUIRE_INVALID(parse_text("0 1 1 4\n", F::coo), "test.txt:1", "\"u v bias\", found 4 tokens");
+  // A few bytes that would ask for gigabytes (the fuzzer's first finding): at most 2^24 variables.
+  REQUIRE_INVALID(parse_text("0 2000000000 1\n", F::coo), "test.txt:1", "variable id 2000000000 is outside [0, 16777215]");
+  REQUIRE_INVALID(parse_text("p qubo 0 2147483000 0 0\n", F::qbsolv), "test.txt:1", "maxNodes must be an integer in [1, 16777216]");
   REQUIRE_INVALID((QuboReadOptions{F::orlib, 0}.validate()), "problem must be >= 1");
   REQUIRE_RUNTIME_ERROR(read_qubo("/nonexistent/kspin.qubo"), "/nonexistent/kspin.qubo", "cannot open");
 }

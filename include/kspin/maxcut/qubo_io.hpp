@@ -14,7 +14,8 @@
 //           comments, "# vartype=BINARY" (the default) or "# vartype=SPIN" for variables in
 //           {-1, +1}, turned into x = (s + 1) / 2 with an offset; minimized (dimod's energies).
 // Each reader rejects a pair or a diagonal entry given twice, a missing or malformed header, a
-// token that is not a number, a NaN or infinite value and an id out of range.
+// token that is not a number, a NaN or infinite value, an id out of range and more than 2^24
+// variables.
 #pragma once
 
 #include "kspin/core/text_io.hpp"
@@ -64,7 +65,10 @@ struct QuboReadOptions {
 
 namespace detail {
 
-constexpr long long max_qubo_variables = max_vertex_count - 1;  // one more vertex for the reduction
+// The most variables a file may declare (2^24): the readers allocate per variable, and a header
+// or a COO id of 2^31 in a file of a few bytes would otherwise ask for tens of GB (a fuzzer's
+// first finding). A larger problem can still be built in code (validate_qubo's bound).
+constexpr long long max_qubo_variables = 1LL << 24;
 
 // Collects the terms of one problem, rejecting repeats with the lines of both.
 class QuboBuilder {

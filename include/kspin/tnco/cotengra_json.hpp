@@ -112,7 +112,9 @@ inline Network parse_cotengra_json(std::string_view text, std::string_view sourc
       network.output.push_back(it->second);
     }
   }
-  for (const auto& [name, size] : sizes->members) {
+  for (std::size_t m = 0; m < sizes->member_names.size(); ++m) {
+    const std::string& name = sizes->member_names[m];
+    const detail::JsonValue& size = sizes->member_values[m];
     const auto it = id_of.find(name);
     if (it == id_of.end())
       detail::fail_at(source, size.line, "size_dict gives a size to \"", name, "\", which no input uses");

@@ -25,12 +25,16 @@ struct JsonValue {
   bool boolean = false;
   std::string text;  // a string's contents (UTF-8), or a number as written
   std::vector<JsonValue> items;
-  std::vector<std::pair<std::string, JsonValue>> members;  // in file order, keys unique
+  // An object's members in file order, keys unique: member_names[m] names member_values[m]. (Two
+  // vectors, not one of pairs: a std::pair of the still incomplete JsonValue is undefined, and
+  // clang's standard library refuses it.)
+  std::vector<std::string> member_names;
+  std::vector<JsonValue> member_values;
   std::size_t line = 1;
 
   const JsonValue* find(std::string_view key) const {
-    for (const auto& [name, value] : members)
-      if (name == key) return &value;
+    for (std::size_t m = 0; m < member_names.size(); ++m)
+      if (member_names[m] == key) return &member_values[m];
     return nullptr;
   }
 };
@@ -101,7 +105,8 @@ class JsonParser {
         if (!consume(":")) fail_here("expected ':' after the key \"", key, "\"");
         skip_space();
         JsonValue member = parse_value(depth + 1);
-        value.members.emplace_back(std::move(key), std::move(member));
+        value.member_names.push_back(std::move(key));
+        value.member_values.push_back(std::move(member));
         skip_space();
         if (consume("}")) return value;
         if (!consume(",")) fail_here("expected ',' or '}' in the object");
