@@ -41,7 +41,7 @@ done
     log="$out/logs/$target.log"
     [ -f "$log" ] || continue
     runs=$(grep -o "stat::number_of_executed_units: *[0-9]*" "$log" | grep -o "[0-9]*$" | tail -1)
-    time=$(grep -o "stat::total_time_in_seconds: *[0-9]*" "$log" | grep -o "[0-9]*$" | tail -1 || true)
+    time=$(grep -o "^Done [0-9]* runs in [0-9]* second" "$log" | grep -o "in [0-9]*" | grep -o "[0-9]*" | tail -1 || true)
     edges=$(grep -o "cov: [0-9]*" "$log" | tail -1 | grep -o "[0-9]*" || true)
     findings=$(find "$out/findings/$target" -type f | wc -l)
     echo "| $target | ${runs:-?} | ${time:-?} | ${edges:-?} | $findings |"
