@@ -16,7 +16,9 @@ kspin_test_executable(kspin_tnco_tests PREFIX tnco SOURCES
   test_kspin_order.cpp
   test_optimizer_paths.cpp
   test_find_path.cpp
-  test_simplify.cpp)
+  test_simplify.cpp
+  test_slicing.cpp
+  test_plan_io.cpp)
 
 # The contraction-ordering command line on small embedded networks.
 if(KSPIN_BUILD_EXAMPLES)

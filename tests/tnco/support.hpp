@@ -70,6 +70,15 @@ inline Network random_network(Rng& rng, Index tensors, Index extra_edges, int ma
   return network;
 }
 
+// A(a b) B(b c) C(c d), dimensions a = 2, b = 3, c = 4, d = 5, output a d.
+inline Network chain_of_three() {
+  Network network;
+  network.tensors = {{0, 1}, {1, 2}, {2, 3}};
+  network.dimensions = {2, 3, 4, 5};
+  network.output = {0, 3};
+  return network;
+}
+
 // Adds one index of dimension `dimension` carried by every tensor of `carriers` (3 or more: a
 // hyperedge) and returns its id.
 inline Index add_shared_index(Network& network, const std::vector<Index>& carriers, std::int64_t dimension) {

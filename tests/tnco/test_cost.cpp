@@ -9,17 +9,6 @@
 using namespace kspin;
 using namespace kspin::tnco;
 
-namespace {
-// A(a b) B(b c) C(c d), dimensions a = 2, b = 3, c = 4, d = 5, output a d.
-Network chain_of_three() {
-  Network network;
-  network.tensors = {{0, 1}, {1, 2}, {2, 3}};
-  network.dimensions = {2, 3, 4, 5};
-  network.output = {0, 3};
-  return network;
-}
-}  // namespace
-
 TEST_CASE("linear and SSA paths convert both ways", "[tnco][path]") {
   // Five tensors: SSA (0,1)->5, (2,3)->6, (5,4)->7, (6,7)->8.
   const SsaPath ssa{{{0, 1}, {2, 3}, {5, 4}, {6, 7}}};
@@ -48,7 +37,7 @@ TEST_CASE("bad paths are refused with the step at fault", "[tnco][path]") {
 }
 
 TEST_CASE("costs of a chain worked by hand", "[tnco][cost]") {
-  const Network network = chain_of_three();
+  const Network network = test::chain_of_three();
   // (A B) first: 2*3*4 = 24 flops, result (a c) of 8; then with C: 2*4*5 = 40; F = 64.
   const ContractionCost left = contraction_cost(network, SsaPath{{{0, 1}, {3, 2}}});
   CHECK(left.flops.to_double() == 64);

@@ -92,7 +92,9 @@ inline std::vector<Index> index_multiplicity(const Network& network) {
 // The label of index i: its name, or a generated one ("i<id>") when the network has none.
 inline std::string index_label(const Network& network, Index i) {
   if (!network.index_names.empty()) return network.index_names[static_cast<std::size_t>(i)];
-  return "i" + std::to_string(i);
+  std::string label = "i";  // not "i" + std::to_string(i), on which GCC 12 warns falsely
+  label += std::to_string(i);
+  return label;
 }
 
 }  // namespace kspin::tnco

@@ -1,6 +1,6 @@
 // kspin/tnco/tnco.hpp - tensor-network contraction ordering (App. E): networks and their file
 // formats, exact contraction costs, a small dense contractor, qsim circuits as amplitude
-// networks, and the optimizers that search for cheap paths.
+// networks, the optimizers that search for cheap paths, and sliced plans (a path and sliced indices).
 #pragma once
 
 #include "kspin/tnco/network.hpp"
@@ -17,4 +17,6 @@
 #include "kspin/tnco/tree.hpp"
 #include "kspin/tnco/partition.hpp"
 #include "kspin/tnco/kspin_order.hpp"
+#include "kspin/tnco/slicing.hpp"
+#include "kspin/tnco/plan_io.hpp"
 #include "kspin/tnco/find_path.hpp"
