@@ -18,6 +18,7 @@ kspin_test_executable(kspin_tnco_tests PREFIX tnco SOURCES
   test_find_path.cpp
   test_simplify.cpp
   test_slicing.cpp
+  test_slice_finder.cpp
   test_plan_io.cpp)
 
 # The contraction-ordering command line on small embedded networks.

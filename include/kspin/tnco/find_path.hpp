@@ -6,6 +6,10 @@
 // search cut short by its time limit, or a formulation that does not reach it), greedy's path is
 // returned, with best_trial = -1. For a method's own parameters call it directly
 // (random_greedy, kspin_order_search, partition_search, optimal_path, greedy_path).
+//
+// With a memory target, find_plan returns a sliced plan (slicing.hpp) that meets it: the
+// search's best path and greedy's, each sliced by slice_and_reconfigure (slice_finder.hpp), the
+// cheaper in total F kept.
 #pragma once
 
 #include "kspin/core/budget.hpp"
@@ -17,6 +21,8 @@
 #include "kspin/tnco/optimal.hpp"
 #include "kspin/tnco/partition.hpp"
 #include "kspin/tnco/search.hpp"
+#include "kspin/tnco/slice_finder.hpp"
+#include "kspin/tnco/slicing.hpp"
 
 #include <type_traits>
 
@@ -80,6 +86,40 @@ template <class... Callbacks>
   requires(!detail::starts_with_objective<Callbacks...>)
 SearchResult find_path(const Network& network, Method method, const Budget& budget, Callbacks&&... callbacks) {
   return find_path(network, method, budget, Objective::flops, callbacks...);
+}
+
+// What find_plan returns: the unsliced search (as find_path returns it) and the sliced plan.
+struct PlanResult {
+  SearchResult search;  // the search; its cost is unsliced, its path the one the plan started from
+  SlicedPlan plan;      // meets the target; its path is search.path reconfigured when sliced
+  SlicedCost cost;      // the plan's cost (total F, per slice, width, overhead)
+};
+
+// A sliced plan within `target`: find_path(network, method, budget, objective, callbacks...),
+// then, when the target is active, the best path and greedy's path sliced by
+// slice_and_reconfigure(`finder`, drawing from the seed stream mix_seed(budget.seed, 0x511ce)),
+// the lower total F kept (of equal totals the search's), then refined by anneal_sliced_plan when
+// finder.anneal_rounds > 0. An impossible target throws
+// std::invalid_argument with the reason (check_slice_target) before the search starts. The
+// callbacks see the unsliced search only.
+template <class... Callbacks>
+PlanResult find_plan(const Network& network, Method method, const Budget& budget, const SliceTarget& target,
+                     const SliceFinderParameters& finder, Objective objective, Callbacks&&... callbacks) {
+  check_slice_target(network, target, "find_plan");
+  detail::validate_nested(finder, "find_plan", "finder");
+  PlanResult result;
+  result.search = find_path(network, method, budget, objective, callbacks...);
+  result.plan = {result.search.path, {}};
+  if (target.active()) {
+    Rng rng(mix_seed(budget.seed, 0x511ce));
+    result.plan = slice_and_reconfigure(network, result.search.path, target, finder, rng);
+    SlicedPlan greedy = slice_and_reconfigure(network, greedy_path(network), target, finder, rng);
+    if (sliced_cost(network, greedy).total_flops() < sliced_cost(network, result.plan).total_flops())
+      result.plan = std::move(greedy);
+    if (finder.anneal_rounds > 0) result.plan = anneal_sliced_plan(network, std::move(result.plan), target, finder, rng);
+  }
+  result.cost = sliced_cost(network, result.plan);
+  return result;
 }
 
 }  // namespace kspin::tnco

@@ -1,6 +1,6 @@
 // kspin/tnco/tnco.hpp - tensor-network contraction ordering (App. E): networks and their file
 // formats, exact contraction costs, a small dense contractor, qsim circuits as amplitude
-// networks, the optimizers that search for cheap paths, and sliced plans (a path and sliced indices).
+// networks, the optimizers that search for cheap paths, and sliced plans within a memory target.
 #pragma once
 
 #include "kspin/tnco/network.hpp"
@@ -18,5 +18,6 @@
 #include "kspin/tnco/partition.hpp"
 #include "kspin/tnco/kspin_order.hpp"
 #include "kspin/tnco/slicing.hpp"
+#include "kspin/tnco/slice_finder.hpp"
 #include "kspin/tnco/plan_io.hpp"
 #include "kspin/tnco/find_path.hpp"
