@@ -1,14 +1,17 @@
 // kspin-tnco: a cheap contraction order for a tensor network (App. E).
 //   kspin-tnco FILE [options]              search, print each improvement and the final cost
 //   kspin-tnco --tensor-train N [options]  the same on the paper's Table 10 networks
-//   kspin-tnco FILE --evaluate PATH        recount the cost of a path file
+//   kspin-tnco FILE --evaluate PATH        recount the cost of a path file (or of a sliced plan)
+//   kspin-tnco FILE --max-width W ...      a sliced plan within 2^W elements per intermediate
 #include <kspin/core/budget.hpp>
 #include <kspin/core/cli.hpp>
 #include <kspin/core/json.hpp>
 #include <kspin/tnco/tnco.hpp>
 #include <kspin/tnco/formats.hpp>
 #include <kspin/tnco/qsim.hpp>
+#include <kspin/tnco/plan_io.hpp>
 #include <kspin/tnco/simplify.hpp>
+#include <kspin/core/text_io.hpp>
 
 #include <cmath>
 #include <cstdint>
@@ -28,7 +31,7 @@ using kspin::Index;
 const char* const usage =
     "usage: kspin-tnco FILE [options]\n"
     "       kspin-tnco --tensor-train N | --tensor-ring N [options]\n"
-    "       kspin-tnco FILE --evaluate PATH\n"
+    "       kspin-tnco FILE --evaluate PATH|PLAN\n"
     "  FILE                 the network; its format from --format or the extension (.json, .qsim, .txt, .einsum)\n"
     "  --format F           json (cotengra {inputs, output, size_dict}), einsum (equation + shapes),\n"
     "                       adjacency (RLSolver's lists: each adjacent pair one index of dimension 2),\n"
@@ -47,11 +50,22 @@ const char* const usage =
     "  --minimize O         flops (default) or width\n"
     "  --path OUT           write the best path (opt_einsum's linear form unless --path-format ssa)\n"
     "  --path-format P      linear (default) or ssa, for --path and --evaluate\n"
-    "  --evaluate PATH      recount the cost of the path in PATH instead of searching\n"
+    "  --evaluate PATH      recount the cost of the path in PATH instead of searching; a sliced plan\n"
+    "                       ({\"path\": [...], \"sliced_indices\": [...]}, as --plan writes it) is recounted\n"
+    "                       with its slices\n"
+    "  --max-width W        slice: at most 2^W elements in every intermediate of one slice (W >= 0)\n"
+    "  --memory BYTES       slice: the same as at most BYTES per intermediate of --dtype\n"
+    "  --dtype D            float32, float64, complex64 (default) or complex128, for --memory\n"
+    "  --min-slices N       slice into at least N slices (for parallel workers; default 1)\n"
+    "  --slice-outputs      output indices may be sliced (each slice then gives a block of the output)\n"
+    "  --plan OUT           write the plan as JSON, {\"path\": [...], \"sliced_indices\": [...]}; the\n"
+    "                       path in the --path-format form, the indices by the network's names\n"
     "  --json               print one final JSON line (progress goes to stderr)\n"
     "  --quiet              no progress lines\n"
     "Costs: log10 F (F = sum of the products of all dimensions of each pairwise step, no factor 2),\n"
-    "opt_einsum's cost (2F for steps that sum an index), log2 of the largest intermediate (width).\n";
+    "opt_einsum's cost (2F for steps that sum an index), log2 of the largest intermediate (width).\n"
+    "A sliced plan reports the totals over its slices, the width of one slice, the slices, F per slice\n"
+    "and the overhead (total F / F of the same path unsliced). A target no plan can meet exits 2.\n";
 
 struct Options {
   std::string file;
@@ -64,6 +78,12 @@ struct Options {
   std::string path_out;
   std::string path_format = "linear";
   std::string evaluate_path;
+  std::string plan_out;
+  double max_width = std::numeric_limits<double>::infinity();
+  double memory = 0;  // bytes; 0 = none
+  std::string dtype;  // empty = complex64
+  std::int64_t min_slices = 1;
+  bool slice_outputs = false;
   bool json = false;
   bool quiet = false;
   kspin::Budget budget{};
@@ -81,6 +101,7 @@ Options parse(int argc, char** argv) {
     kspin::cli::exit_with_usage_on_help(flag, usage);
     if (flag == "--json") { o.json = true; continue; }
     if (flag == "--quiet") { o.quiet = true; continue; }
+    if (flag == "--slice-outputs") { o.slice_outputs = true; continue; }
     if (flag.rfind("--", 0) != 0) {
       if (!o.file.empty()) bad_argument("more than one network file: '" + o.file + "' and '" + flag + "'");
       o.file = flag;
@@ -123,6 +144,21 @@ Options parse(int argc, char** argv) {
       o.path_format = value;
     } else if (flag == "--evaluate") {
       o.evaluate_path = value;
+    } else if (flag == "--plan") {
+      o.plan_out = value;
+    } else if (flag == "--max-width") {
+      o.max_width = parse_real(flag, value, 0, 1e9);
+    } else if (flag == "--memory") {
+      o.memory = parse_real(flag, value, 1, 1e300);
+    } else if (flag == "--dtype") {
+      try {
+        tn::parse_dtype(value);
+      } catch (const std::invalid_argument& error) {
+        bad_argument(std::string("--") + error.what());
+      }
+      o.dtype = value;
+    } else if (flag == "--min-slices") {
+      o.min_slices = parse_integer(flag, value, 1, std::numeric_limits<std::int64_t>::max());
     } else {
       bad_argument("unknown option " + flag + " (see --help)");
     }
@@ -132,6 +168,10 @@ Options parse(int argc, char** argv) {
   if (sources > 1) bad_argument("give one network: a FILE, --tensor-train N or --tensor-ring N");
   if (!o.bitstring.empty() && o.format != "qsim" && !(o.format.empty() && o.file.ends_with(".qsim")))
     bad_argument("--bitstring is for qsim circuits");
+  if (o.memory > 0 && std::isfinite(o.max_width)) bad_argument("give --max-width or --memory, not both");
+  if (!o.dtype.empty() && o.memory == 0) bad_argument("--dtype is for --memory");
+  if (!o.evaluate_path.empty() && (o.memory > 0 || std::isfinite(o.max_width) || o.min_slices > 1 || !o.plan_out.empty()))
+    bad_argument("--evaluate recounts a path or plan; --max-width, --memory, --min-slices and --plan are for the search");
   return o;
 }
 
@@ -204,8 +244,25 @@ struct Progress {
   }
 };
 
-void print_result(const Options& o, const Loaded& loaded, const tn::ContractionCost& cost, const tn::SearchResult* result) {
+// The width target of the options: --max-width, or --memory in --dtype elements; infinity = none.
+double target_width(const Options& o) {
+  if (o.memory > 0) return tn::log2_width_for_memory(o.memory, tn::parse_dtype(o.dtype.empty() ? "complex64" : o.dtype));
+  return o.max_width;
+}
+
+std::string slice_count_text(const tn::SlicedCost& sliced) {
+  if (sliced.slice_count) return std::to_string(*sliced.slice_count);
+  std::ostringstream out;
+  out << std::setprecision(6) << sliced.slices.to_double();
+  return out.str();
+}
+
+void print_result(const Options& o, const Loaded& loaded, const tn::SlicedPlan& plan, const tn::SlicedCost& sliced,
+                  const tn::SearchResult* result) {
   const tn::Network& network = loaded.network;
+  const tn::ContractionCost cost = sliced.total();
+  std::vector<std::string> sliced_names;
+  for (const Index i : plan.sliced) sliced_names.push_back(tn::index_label(network, i));
   if (o.json) {
     kspin::json::JsonObject line;
     line.add("instance", loaded.instance)
@@ -214,7 +271,13 @@ void print_result(const Options& o, const Loaded& loaded, const tn::ContractionC
         .add_raw("log10_flops", number(cost.log10_flops()))
         .add_raw("log10_opt_einsum_cost", number(cost.log10_opt_einsum_cost()))
         .add_raw("log2_width", number(cost.log2_width, 3))
-        .add_raw("log10_total_write", number(cost.log10_total_write()));
+        .add_raw("log10_total_write", number(cost.log10_total_write()))
+        .add_array("sliced_indices", sliced_names)
+        .add_raw("slices", slice_count_text(sliced))
+        .add("slices_exact", sliced.slice_count.has_value())
+        .add_raw("log10_flops_per_slice", number(sliced.log10_flops_per_slice()))
+        .add_raw("slicing_overhead", number(sliced.overhead()));
+    if (std::isfinite(o.max_width) || o.memory > 0) line.add_raw("max_log2_width", number(target_width(o), 3));
     if (result != nullptr) {
       line.add_raw("time_s", number(result->time_s))
           .add_raw("time_to_best_s", number(result->time_to_best_s))
@@ -229,6 +292,12 @@ void print_result(const Options& o, const Loaded& loaded, const tn::ContractionC
   } else {
     std::cout << "log10 F " << number(cost.log10_flops(), 4) << " (opt_einsum's cost: log10 "
               << number(cost.log10_opt_einsum_cost(), 4) << "), width " << number(cost.log2_width, 1);
+    if (!plan.sliced.empty()) {
+      std::cout << "; " << slice_count_text(sliced) << " slices (";
+      for (std::size_t k = 0; k < sliced_names.size(); ++k) std::cout << (k > 0 ? " " : "") << sliced_names[k];
+      std::cout << "), log10 F per slice " << number(sliced.log10_flops_per_slice(), 4) << ", overhead "
+                << number(sliced.overhead(), 3);
+    }
     if (result != nullptr)
       std::cout << "; " << tn::to_string(result->method) << ", best found at " << number(result->time_to_best_s, 3)
                 << " s of " << number(result->time_s, 3) << " s, " << result->trials << " trials, "
@@ -241,14 +310,26 @@ int run(const Options& o) {
   const Loaded loaded = load(o);
   const tn::Network& network = loaded.network;
   tn::validate(network, loaded.instance);
+  const tn::PathForm form = o.path_format == "ssa" ? tn::PathForm::ssa : tn::PathForm::linear;
   if (!o.evaluate_path.empty()) {
-    const tn::SsaPath path = o.path_format == "ssa" ? tn::read_ssa_path_file(o.evaluate_path, network.tensor_count())
-                                                    : tn::linear_to_ssa(network.tensor_count(),
-                                                                        tn::read_linear_path_file(o.evaluate_path, network.tensor_count()),
-                                                                        o.evaluate_path);
-    print_result(o, loaded, tn::contraction_cost(network, path), nullptr);
+    const std::string text = kspin::detail::read_text_file(o.evaluate_path);
+    tn::SlicedPlan plan;
+    if (tn::looks_like_plan(text)) {
+      plan = tn::parse_plan_json(text, network, o.evaluate_path, form, o.slice_outputs);
+    } else {
+      plan.path = form == tn::PathForm::ssa
+                      ? tn::parse_ssa_path(text, o.evaluate_path, network.tensor_count())
+                      : tn::linear_to_ssa(network.tensor_count(), tn::parse_linear_path(text, o.evaluate_path, network.tensor_count()),
+                                          o.evaluate_path);
+    }
+    print_result(o, loaded, plan, tn::sliced_cost(network, plan), nullptr);
     return 0;
   }
+  tn::SliceTarget target;
+  target.max_log2_width = target_width(o);
+  target.min_slices = o.min_slices;
+  target.slice_outputs = o.slice_outputs;
+  tn::check_slice_target(network, target, loaded.instance);  // an impossible target ends here, before the search
   o.budget.validate("Budget");
   std::ostream* progress_stream = o.quiet ? nullptr : (o.json ? &std::cerr : &std::cout);
   if (progress_stream) {
@@ -256,14 +337,24 @@ int run(const Options& o) {
     *progress_stream << loaded.instance << ": " << network.tensor_count() << " tensors, " << network.index_count()
                      << " indices, method " << tn::to_string(o.method) << ", time limit " << o.budget.time_limit_s << " s, seed "
                      << o.budget.seed << ", threads " << o.budget.threads << ", minimize "
-                     << tn::to_string(o.minimize) << std::endl;
+                     << tn::to_string(o.minimize);
+    if (target.active())
+      *progress_stream << ", target width " << (std::isfinite(target.max_log2_width) ? number(target.max_log2_width, 3) : "none")
+                       << ", min slices " << target.min_slices;
+    *progress_stream << std::endl;
   }
-  const tn::SearchResult result = tn::find_path(network, o.method, o.budget, o.minimize, Progress{progress_stream});
+  const tn::PlanResult found =
+      tn::find_plan(network, o.method, o.budget, target, tn::SliceFinderParameters{}, o.minimize, Progress{progress_stream});
+  const tn::SearchResult& result = found.search;
+  if (progress_stream && target.active())
+    *progress_stream << "sliced: " << slice_count_text(found.cost) << " slices, log10 F " << number(found.cost.log10_flops(), 4)
+                     << " in all, width " << number(found.cost.log2_width(), 1) << std::endl;
   if (!o.path_out.empty()) {
-    if (o.path_format == "ssa") tn::write_path_file(o.path_out, result.path);
-    else tn::write_path_file(o.path_out, tn::ssa_to_linear(network.tensor_count(), result.path));
+    if (o.path_format == "ssa") tn::write_path_file(o.path_out, found.plan.path);
+    else tn::write_path_file(o.path_out, tn::ssa_to_linear(network.tensor_count(), found.plan.path));
   }
-  print_result(o, loaded, result.cost, &result);
+  if (!o.plan_out.empty()) tn::write_plan_file(o.plan_out, network, found.plan, form);
+  print_result(o, loaded, found.plan, found.cost, &result);
   return 0;
 }
 

@@ -59,6 +59,30 @@ if(KSPIN_BUILD_EXAMPLES)
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/k4.txt --method best)
   kspin_cli_test("tnco-cli: the exact optimum refuses a large network" 2 "at most 16 tensors"
     COMMAND $<TARGET_FILE:kspin-tnco> --tensor-ring 40 --method optimal)
+  # Slicing: K4's intermediates have up to 4 indices of 2; within 2^3.
+  kspin_cli_test("tnco-cli: a plan within --max-width reports its slices" 0
+    "\"log2_width\": [0-3]\\.000, .*\"sliced_indices\": \\[\"i[0-9]\".*\\], \"slices\": [0-9]+, \"slices_exact\": true, \"log10_flops_per_slice\": [0-9.]+, \"slicing_overhead\": [0-9.]+, \"max_log2_width\": 3.000"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/k4.txt --method greedy --max-width 3 --json)
+  # ring6's plan for 3 slices or more names cotengra's indices (c and e: 4 slices of 18 multiply-adds,
+  # 1.5 times the path's unsliced 48); --evaluate recounts it.
+  kspin_cli_test("tnco-cli: --plan then --evaluate recounts the sliced plan" 0 "log10 F 1.8573 .*, width 1.0; 4 slices \\(c e\\), log10 F per slice 1.2553, overhead 1.500"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --method optimal --min-slices 3 --plan ${CMAKE_CURRENT_BINARY_DIR}/ring6.plan
+    THEN $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --evaluate ${CMAKE_CURRENT_BINARY_DIR}/ring6.plan
+    THEN_REGEX "^log10 F 1.8573 .*, width 1.0; 4 slices \\(c e\\), log10 F per slice 1.2553, overhead 1.500\n$")
+  kspin_cli_test("tnco-cli: --memory in bytes of --dtype and --min-slices" 0
+    "\"log2_width\": 0.000, .*\"slices\": 64, .*\"max_log2_width\": 3.000"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/k4.txt --method greedy --memory 128 --dtype complex128 --min-slices 64 --json)
+  kspin_cli_test("tnco-cli: a target below an input tensor exits 2 with the reason" 2
+    "kspin-tnco: kspin: chain: input tensor 2 has log2 size 4.321928, above the target width 4.000000"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/chain.einsum --max-width 4)
+  kspin_cli_test("tnco-cli: more --min-slices than the indices give exits 2" 2
+    "min_slices 65 is more than the 64 slices of every sliceable index together"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/k4.txt --min-slices 65)
+  kspin_cli_test("tnco-cli: a plan naming an unknown index is refused" 2
+    "k4_unknown.plan:2: sliced index \"zz\" is not an index of the network"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/k4.txt --evaluate ${TNCO_DATA}/k4_unknown.plan)
+  kspin_cli_test("tnco-cli: --dtype needs --memory" 2 "kspin-tnco: --dtype is for --memory"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/k4.txt --dtype float32)
   kspin_cli_test("tnco-cli: rejects a missing file" 1 "kspin-tnco: kspin: [^\n]*/nonexistent.json"
     COMMAND $<TARGET_FILE:kspin-tnco> /nonexistent.json)
 endif()
