@@ -348,7 +348,8 @@ int run(const Options& o) {
   const tn::SearchResult& result = found.search;
   if (progress_stream && target.active())
     *progress_stream << "sliced: " << slice_count_text(found.cost) << " slices, log10 F " << number(found.cost.log10_flops(), 4)
-                     << " in all, width " << number(found.cost.log2_width(), 1) << std::endl;
+                     << " in all, width " << number(found.cost.log2_width(), 1) << "; " << found.sliced_trials
+                     << " sliced partition trials" << (found.best_sliced_trial >= 0 ? ", the plan from one of them" : "") << std::endl;
   if (!o.path_out.empty()) {
     if (o.path_format == "ssa") tn::write_path_file(o.path_out, found.plan.path);
     else tn::write_path_file(o.path_out, tn::ssa_to_linear(network.tensor_count(), found.plan.path));

@@ -207,6 +207,42 @@ TEST_CASE("find_plan returns a plan within the target, or the unsliced search wh
   CHECK(sliced.cost.total_flops() <= sliced_cost(network, greedy).total_flops());
 }
 
+TEST_CASE("find_plan with the partition search shares its trials with sliced trials, the same plan on 1 and 2 threads",
+          "[tnco][slicing]") {
+  Rng rng(12);
+  const Network network = test::random_network(rng, 24, 20, 2, 1);
+  SliceTarget target;
+  target.max_log2_width = std::max(largest_input(network), contraction_cost(network, greedy_path(network)).log2_width - 4);
+  Budget budget;
+  budget.trial_limit = 6;
+  budget.time_limit_s = 1e9;
+  budget.seed = 3;
+  const PlanResult one = find_plan(network, Method::partition, budget, target, {}, Objective::flops);
+  budget.threads = 2;
+  const PlanResult two = find_plan(network, Method::partition, budget, target, {}, Objective::flops);
+  CHECK(one.search.trials == 3);  // the other half of the trial limit went to sliced trials
+  CHECK(one.sliced_trials == 3);
+  CHECK(meets_target(one.cost, target));
+  CHECK(one.cost.total_flops() == sliced_cost(network, one.plan).total_flops());
+  CHECK(two.plan.path.steps == one.plan.path.steps);
+  CHECK(two.plan.sliced == one.plan.sliced);
+  CHECK(two.best_sliced_trial == one.best_sliced_trial);
+  // Never worse than the search's own path sliced (the same stream as find_plan's).
+  Rng stream(mix_seed(budget.seed, 0x511ce));
+  const SlicedPlan searched = slice_and_reconfigure(network, one.search.path, target, {}, stream);
+  CHECK(one.cost.total_flops() <= sliced_cost(network, searched).total_flops());
+  SliceFinderParameters none;
+  none.sliced_trial_share = 0;
+  budget.threads = 1;
+  const PlanResult alone = find_plan(network, Method::partition, budget, target, none, Objective::flops);
+  CHECK(alone.search.trials == 6);
+  CHECK(alone.sliced_trials == 0);
+  CHECK(alone.best_sliced_trial == -1);
+  none.sliced_trial_share = 1;
+  REQUIRE_INVALID(find_plan(network, Method::partition, budget, target, none, Objective::flops),
+                  "finder: SliceFinderParameters: sliced_trial_share must lie in [0, 1)");
+}
+
 TEST_CASE("anneal_sliced_plan keeps the target and never raises the total", "[tnco][slicing]") {
   Rng rng(31);
   for (int trial = 0; trial < 8; ++trial) {

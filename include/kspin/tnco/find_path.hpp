@@ -8,8 +8,9 @@
 // (random_greedy, kspin_order_search, partition_search, optimal_path, greedy_path).
 //
 // With a memory target, find_plan returns a sliced plan (slicing.hpp) that meets it: the
-// search's best path and greedy's, each sliced by slice_and_reconfigure (slice_finder.hpp), the
-// cheaper in total F kept.
+// search's best path and greedy's, each sliced by slice_and_reconfigure (slice_finder.hpp), and
+// with the partition search also partition trees sliced as they are built; the cheapest in total
+// F kept.
 #pragma once
 
 #include "kspin/core/budget.hpp"
@@ -24,7 +25,13 @@
 #include "kspin/tnco/slice_finder.hpp"
 #include "kspin/tnco/slicing.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <mutex>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 namespace kspin::tnco {
 
@@ -90,34 +97,112 @@ SearchResult find_path(const Network& network, Method method, const Budget& budg
 
 // What find_plan returns: the unsliced search (as find_path returns it) and the sliced plan.
 struct PlanResult {
-  SearchResult search;  // the search; its cost is unsliced, its path the one the plan started from
-  SlicedPlan plan;      // meets the target; its path is search.path reconfigured when sliced
-  SlicedCost cost;      // the plan's cost (total F, per slice, width, overhead)
+  SearchResult search;         // the unsliced search (its share of the budget)
+  SlicedPlan plan;             // meets the target
+  SlicedCost cost;             // the plan's cost (total F, per slice, width, overhead)
+  std::int64_t sliced_trials = 0;  // sliced partition trials finished
+  std::int64_t best_sliced_trial = -1;  // the one the plan comes from (-1: the search's or greedy's path)
 };
 
-// A sliced plan within `target`: find_path(network, method, budget, objective, callbacks...),
-// then, when the target is active, the best path and greedy's path sliced by
-// slice_and_reconfigure(`finder`, drawing from the seed stream mix_seed(budget.seed, 0x511ce)),
-// the lower total F kept (of equal totals the search's), then refined by anneal_sliced_plan when
-// finder.anneal_rounds > 0. An impossible target throws
-// std::invalid_argument with the reason (check_slice_target) before the search starts. The
-// callbacks see the unsliced search only.
+namespace detail {
+struct SlicedTrials {
+  SlicedPlan plan;           // the best trial's plan
+  ScaledNumber total;        // its total F
+  std::int64_t best = -1;    // its trial (-1: none finished)
+  std::int64_t finished = 0;
+};
+
+// Sliced partition trials under `budget`: trial t builds a partition tree with knobs drawn
+// uniformly from Rng(mix_seed(seed, 0x511ced0000000000 + t)), always locally annealed (of 8 m20
+// trees sliced to width 30, the annealed ones gave log10 F 19.5 to 24.1, the others 22.5 to
+// 28.2), slices it by slice_and_reconfigure
+// from the same stream and scores it by total F (of equal totals the lowest trial wins, so a
+// trial limit gives the same plan for every thread count).
+inline SlicedTrials sliced_trials(const Network& network, const Budget& budget, const SliceTarget& target,
+                                  const SliceFinderParameters& finder, Objective objective) {
+  const Stopwatch clock;
+  std::mutex mutex;
+  SlicedTrials trials;
+  PoolOptions options;
+  options.threads = budget.threads;
+  options.task_limit = budget.trial_limit;
+  options.time_limit_s = budget.time_limit_s;
+  const PartitionSearchParameters search{};
+  run_pool(options, clock, [&](std::int64_t t, const StopToken& token) {
+    Rng rng(mix_seed(budget.seed, 0x511ced0000000000ULL + static_cast<std::uint64_t>(t)));
+    PartitionTrialParameters parameters = knob_parameters(search, uniform_knobs(rng));
+    parameters.local_anneal = search.local_anneal;  // always annealed: the trees that slice best on Sycamore m20 were
+    const SsaPath path = partition_trial(network, parameters, rng, objective, [&token] { return token.deadline_passed(); });
+    SlicedPlan plan = slice_and_reconfigure(network, path, target, finder, rng);
+    const ScaledNumber total = sliced_cost(network, plan).total_flops();
+    std::lock_guard lock(mutex);
+    ++trials.finished;
+    if (trials.best < 0 || total < trials.total || (total == trials.total && t < trials.best)) {
+      trials.plan = std::move(plan);
+      trials.total = total;
+      trials.best = t;
+    }
+  });
+  return trials;
+}
+}  // namespace detail
+
+// A sliced plan within `target`. With an inactive target: find_path(network, method, budget,
+// objective, callbacks...) unsliced. Otherwise:
+//   - where the method is (or resolves to) the partition search, finder.sliced_trial_share of the
+//     budget (of its trial limit, else of its time limit) goes to sliced trials (partition trees
+//     sliced as they are built, scored by total F: the trees that slice well are rarely the
+//     cheapest unsliced ones) and the rest to find_path;
+//   - the search's best path and greedy's are sliced by slice_and_reconfigure(finder, drawing
+//     from mix_seed(budget.seed, 0x511ce));
+//   - the lowest total F of these is kept (ties: the search's, greedy's, the trials'), then
+//     refined by anneal_sliced_plan when finder.anneal_rounds > 0.
+// An impossible target throws std::invalid_argument with the reason (check_slice_target) before
+// the search starts. The callbacks see the unsliced search only. A sliced trial is not cut short
+// by the time limit once its tree is built (slicing takes about 2 s on Sycamore m20).
 template <class... Callbacks>
 PlanResult find_plan(const Network& network, Method method, const Budget& budget, const SliceTarget& target,
                      const SliceFinderParameters& finder, Objective objective, Callbacks&&... callbacks) {
   check_slice_target(network, target, "find_plan");
   detail::validate_nested(finder, "find_plan", "finder");
   PlanResult result;
-  result.search = find_path(network, method, budget, objective, callbacks...);
-  result.plan = {result.search.path, {}};
-  if (target.active()) {
-    Rng rng(mix_seed(budget.seed, 0x511ce));
-    result.plan = slice_and_reconfigure(network, result.search.path, target, finder, rng);
-    SlicedPlan greedy = slice_and_reconfigure(network, greedy_path(network), target, finder, rng);
-    if (sliced_cost(network, greedy).total_flops() < sliced_cost(network, result.plan).total_flops())
-      result.plan = std::move(greedy);
-    if (finder.anneal_rounds > 0) result.plan = anneal_sliced_plan(network, std::move(result.plan), target, finder, rng);
+  if (!target.active()) {
+    result.search = find_path(network, method, budget, objective, callbacks...);
+    result.plan = {result.search.path, {}};
+    result.cost = sliced_cost(network, result.plan);
+    return result;
   }
+  const Stopwatch clock;
+  const bool trials = resolve_method(network, method) == Method::partition && finder.sliced_trial_share > 0 &&
+                      network.tensor_count() >= 3;
+  Budget search_budget = budget, trial_budget = budget;
+  if (trials) {
+    if (budget.trial_limit > 0) {
+      trial_budget.trial_limit = static_cast<std::int64_t>(std::floor(finder.sliced_trial_share * static_cast<double>(budget.trial_limit)));
+      search_budget.trial_limit = std::max<std::int64_t>(1, budget.trial_limit - trial_budget.trial_limit);
+    } else {
+      search_budget.time_limit_s = (1 - finder.sliced_trial_share) * budget.time_limit_s;
+    }
+  }
+  result.search = find_path(network, method, search_budget, objective, callbacks...);
+  Rng rng(mix_seed(budget.seed, 0x511ce));
+  result.plan = slice_and_reconfigure(network, result.search.path, target, finder, rng);
+  ScaledNumber best = sliced_cost(network, result.plan).total_flops();
+  SlicedPlan greedy = slice_and_reconfigure(network, greedy_path(network), target, finder, rng);
+  if (const ScaledNumber total = sliced_cost(network, greedy).total_flops(); total < best) {
+    result.plan = std::move(greedy);
+    best = total;
+  }
+  if (trials && (budget.trial_limit == 0 || trial_budget.trial_limit > 0)) {
+    if (budget.trial_limit == 0) trial_budget.time_limit_s = std::max(1e-3, budget.time_limit_s - clock.elapsed_s());
+    detail::SlicedTrials sliced = detail::sliced_trials(network, trial_budget, target, finder, objective);
+    result.sliced_trials = sliced.finished;
+    if (sliced.best >= 0 && sliced.total < best) {
+      result.plan = std::move(sliced.plan);
+      result.best_sliced_trial = sliced.best;
+    }
+  }
+  if (finder.anneal_rounds > 0) result.plan = anneal_sliced_plan(network, std::move(result.plan), target, finder, rng);
   result.cost = sliced_cost(network, result.plan);
   return result;
 }

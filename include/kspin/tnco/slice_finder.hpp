@@ -101,10 +101,15 @@ struct SliceFinderParameters {
   // annealing of the sliced tree within the target (0 = none), each with this schedule.
   Index anneal_rounds = 0;
   LocalAnnealParameters anneal{.levels = 100, .sweeps = 10, .beta_start = 1.0};
+  // find_plan with the partition search: the share of the budget (of its trial limit, else of
+  // its time limit) spent on sliced trials, partition trees each sliced by slice_and_reconfigure
+  // and scored by their total F, in [0, 1); the search has the rest.
+  double sliced_trial_share = 0.5;
 
   void validate() const {
     constexpr const char* where = "SliceFinderParameters";
     detail::require(anneal_rounds >= 0, where, "anneal_rounds must be >= 0");
+    detail::require(sliced_trial_share >= 0 && sliced_trial_share < 1, where, "sliced_trial_share must lie in [0, 1)");
     detail::validate_nested(anneal, where, "anneal");
     detail::require(repeats >= 1, where, "repeats must be >= 1");
     detail::require(std::isfinite(temperature) && temperature >= 0, where, "temperature must be finite and >= 0");
