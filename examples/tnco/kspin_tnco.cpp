@@ -257,8 +257,10 @@ std::string slice_count_text(const tn::SlicedCost& sliced) {
   return out.str();
 }
 
+// `result`: the search (its time_s the whole run's), or null for --evaluate; `sliced_trials`:
+// those find_plan ran, or -1 without a target.
 void print_result(const Options& o, const Loaded& loaded, const tn::SlicedPlan& plan, const tn::SlicedCost& sliced,
-                  const tn::SearchResult* result) {
+                  const tn::SearchResult* result, std::int64_t sliced_trials = -1) {
   const tn::Network& network = loaded.network;
   const tn::ContractionCost cost = sliced.total();
   std::vector<std::string> sliced_names;
@@ -285,8 +287,9 @@ void print_result(const Options& o, const Loaded& loaded, const tn::SlicedPlan& 
           .add("threads", o.budget.threads)
           .add("method", tn::to_string(result->method))
           .add("minimize", tn::to_string(o.minimize))
-          .add("trials", result->trials)
-          .add("status", kspin::to_string(result->status));
+          .add("trials", result->trials);
+      if (sliced_trials >= 0) line.add("sliced_trials", sliced_trials);
+      line.add("status", kspin::to_string(result->status));
     }
     std::cout << line.str() << std::endl;
   } else {
@@ -345,7 +348,6 @@ int run(const Options& o) {
   }
   const tn::PlanResult found =
       tn::find_plan(network, o.method, o.budget, target, tn::SliceFinderParameters{}, o.minimize, Progress{progress_stream});
-  const tn::SearchResult& result = found.search;
   if (progress_stream && target.active())
     *progress_stream << "sliced: " << slice_count_text(found.cost) << " slices, log10 F " << number(found.cost.log10_flops(), 4)
                      << " in all, width " << number(found.cost.log2_width(), 1) << "; " << found.sliced_trials
@@ -355,7 +357,9 @@ int run(const Options& o) {
     else tn::write_path_file(o.path_out, tn::ssa_to_linear(network.tensor_count(), found.plan.path));
   }
   if (!o.plan_out.empty()) tn::write_plan_file(o.plan_out, network, found.plan, form);
-  print_result(o, loaded, found.plan, found.cost, &result);
+  tn::SearchResult shown = found.search;
+  shown.time_s = found.time_s;
+  print_result(o, loaded, found.plan, found.cost, &shown, target.active() ? found.sliced_trials : -1);
   return 0;
 }
 

@@ -102,6 +102,7 @@ struct PlanResult {
   SlicedCost cost;             // the plan's cost (total F, per slice, width, overhead)
   std::int64_t sliced_trials = 0;  // sliced partition trials finished
   std::int64_t best_sliced_trial = -1;  // the one the plan comes from (-1: the search's or greedy's path)
+  double time_s = 0;                    // wall time of the whole call (search, slicing, sliced trials)
 };
 
 namespace detail {
@@ -166,13 +167,14 @@ PlanResult find_plan(const Network& network, Method method, const Budget& budget
   check_slice_target(network, target, "find_plan");
   detail::validate_nested(finder, "find_plan", "finder");
   PlanResult result;
+  const Stopwatch clock;
   if (!target.active()) {
     result.search = find_path(network, method, budget, objective, callbacks...);
     result.plan = {result.search.path, {}};
     result.cost = sliced_cost(network, result.plan);
+    result.time_s = clock.elapsed_s();
     return result;
   }
-  const Stopwatch clock;
   const bool trials = resolve_method(network, method) == Method::partition && finder.sliced_trial_share > 0 &&
                       network.tensor_count() >= 3;
   Budget search_budget = budget, trial_budget = budget;
@@ -204,6 +206,7 @@ PlanResult find_plan(const Network& network, Method method, const Budget& budget
   }
   if (finder.anneal_rounds > 0) result.plan = anneal_sliced_plan(network, std::move(result.plan), target, finder, rng);
   result.cost = sliced_cost(network, result.plan);
+  result.time_s = clock.elapsed_s();
   return result;
 }
 
