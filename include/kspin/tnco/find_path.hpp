@@ -10,7 +10,7 @@
 // With a memory target, find_plan returns a sliced plan (slicing.hpp) that meets it: the
 // search's best path and greedy's, each sliced by slice_and_reconfigure (slice_finder.hpp), and
 // with the partition search also partition trees sliced as they are built; the cheapest in total
-// F kept.
+// F kept and annealed within the target.
 #pragma once
 
 #include "kspin/core/budget.hpp"
@@ -157,7 +157,7 @@ inline SlicedTrials sliced_trials(const Network& network, const Budget& budget, 
 //   - the search's best path and greedy's are sliced by slice_and_reconfigure(finder, drawing
 //     from mix_seed(budget.seed, 0x511ce));
 //   - the lowest total F of these is kept (ties: the search's, greedy's, the trials'), then
-//     refined by anneal_sliced_plan when finder.anneal_rounds > 0.
+//     refined by anneal_sliced_plan (finder.anneal_rounds rounds, 0 = none).
 // An impossible target throws std::invalid_argument with the reason (check_slice_target) before
 // the search starts. The callbacks see the unsliced search only. A sliced trial is not cut short
 // by the time limit once its tree is built (slicing takes about 2 s on Sycamore m20).

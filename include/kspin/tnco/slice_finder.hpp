@@ -10,6 +10,8 @@
 //       halving the largest intermediate (or reaching the target), the tree's subtrees
 //       re-contracted optimally for the sliced network (ContractionTree::reconfigure) between
 //       rounds; the reconfigured tree may widen, so rounds go on until the target holds.
+//   anneal_sliced_plan: local annealing of a sliced plan's tree within the target, kept where
+//       it lowers the total F.
 // A target (SliceTarget) is in log2 elements per intermediate of one slice, or in bytes of a
 // dtype (log2_width_for_memory). Where no plan can meet it (an input tensor above it, the output
 // above it without output slicing, more min_slices than all sliceable indices give),
@@ -97,9 +99,10 @@ struct SliceFinderParameters {
   // passes of each reconfiguration (>= 1).
   Index subtree_size = 8;
   int reconfigure_passes = 2;
-  // anneal_sliced_plan (find_plan runs it after slice_and_reconfigure): rounds of local
-  // annealing of the sliced tree within the target (0 = none), each with this schedule.
-  Index anneal_rounds = 0;
+  // anneal_sliced_plan (find_plan runs it on its plan): rounds of local annealing of the sliced
+  // tree within the target (0 = none), each with this schedule. On six m20 trees sliced to width
+  // 30, 8 rounds took about 1.5 s and lowered log10 F by 0.1 to 0.8 (4 rounds: 0.7 s, a little less).
+  Index anneal_rounds = 8;
   LocalAnnealParameters anneal{.levels = 100, .sweeps = 10, .beta_start = 1.0};
   // find_plan with the partition search: the share of the budget (of its trial limit, else of
   // its time limit) spent on sliced trials, partition trees each sliced by slice_and_reconfigure
