@@ -5,6 +5,7 @@
 //   kspin-tnco FILE --max-width W ...      a sliced plan within 2^W elements per intermediate
 #include <kspin/core/budget.hpp>
 #include <kspin/core/cli.hpp>
+#include <kspin/core/interrupt.hpp>
 #include <kspin/core/json.hpp>
 #include <kspin/tnco/tnco.hpp>
 #include <kspin/tnco/formats.hpp>
@@ -43,7 +44,8 @@ const char* const usage =
     "                       tensors), kspin (the paper's Eq. 20-22), partition (hyper-optimized\n"
     "                       bisection/greedy trees, refined), auto (default: optimal when small,\n"
     "                       greedy for very large networks, partition otherwise)\n"
-    "  --time-limit S       wall-clock seconds (default 10); the best path so far is returned\n"
+    "  --time-limit S       wall-clock seconds (default 10); the best path so far is returned, also on\n"
+    "                       Ctrl-C (SIGINT or SIGTERM: status interrupted; a second one ends it at once)\n"
     "  --trial-limit N      trials in all (deterministic for a seed; 0 = until the time limit)\n"
     "  --seed N             seed of every random choice (default 1)\n"
     "  --threads T          trials in parallel, 1..1024 (default 1)\n"
@@ -346,6 +348,7 @@ int run(const Options& o) {
                        << ", min slices " << target.min_slices;
     *progress_stream << std::endl;
   }
+  kspin::install_interrupt_handler();  // Ctrl-C: the best path so far, status interrupted
   const tn::PlanResult found =
       tn::find_plan(network, o.method, o.budget, target, tn::SliceFinderParameters{}, o.minimize, Progress{progress_stream});
   if (progress_stream && target.active())

@@ -88,4 +88,12 @@ if(KSPIN_BUILD_EXAMPLES)
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/k4.txt --dtype float32)
   kspin_cli_test("tnco-cli: rejects a missing file" 1 "kspin-tnco: kspin: [^\n]*/nonexistent.json"
     COMMAND $<TARGET_FILE:kspin-tnco> /nonexistent.json)
+  # Ctrl-C (SIGINT after 1 s of a 60 s partition search) gives back the best path, status interrupted.
+  find_program(KSPIN_TIMEOUT timeout)
+  if(KSPIN_TIMEOUT)
+    kspin_cli_test("tnco-cli: SIGINT gives back the best path so far" 0
+      "\"log10_flops\": [0-9.]+, .*\"status\": \"interrupted\""
+      COMMAND ${KSPIN_TIMEOUT} --preserve-status -s INT 1 $<TARGET_FILE:kspin-tnco> --tensor-ring 300
+              --method partition --time-limit 60 --json --quiet)
+  endif()
 endif()

@@ -591,6 +591,10 @@ PartitionSearchResult partition_search(const Network& network, const PartitionSe
       status = Status::stopped_by_callback;
       break;
     }
+    if (generation_result.status == Status::interrupted) {  // Ctrl-C: no further generation
+      status = Status::interrupted;
+      break;
+    }
   }
   result.search.trials = trials;
   result.search.time_s = clock.elapsed_s();

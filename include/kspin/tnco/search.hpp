@@ -174,7 +174,7 @@ SearchResult run_trials(const Network& network, const Budget& budget, Objective 
   options.threads = budget.threads;
   options.task_limit = budget.trial_limit;
   options.time_limit_s = budget.time_limit_s;
-  run_pool(options, clock, [&](std::int64_t t, const StopToken& token) {
+  const PoolReport report = run_pool(options, clock, [&](std::int64_t t, const StopToken& token) {
     Rng rng(mix_seed(budget.seed, static_cast<std::uint64_t>(t)));
     const auto deadline_passed = [&token] { return token.deadline_passed(); };
     SsaPath path = trial(t, rng, deadline_passed);
@@ -198,6 +198,7 @@ SearchResult run_trials(const Network& network, const Budget& budget, Objective 
   best.trials = finished.load();
   best.time_s = clock.elapsed_s();
   if (by_callback) best.status = Status::stopped_by_callback;
+  else if (report.interrupted) best.status = Status::interrupted;  // Ctrl-C (kspin/core/interrupt.hpp)
   else if (budget.trial_limit > 0 && best.trials >= budget.trial_limit) best.status = Status::iteration_limit;
   else best.status = Status::time_limit;
   return best;
