@@ -100,4 +100,12 @@ if(KSPIN_PACKAGE_TESTS)
             -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/subdirectory
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/subdirectory-check -DCXX=${CMAKE_CXX_COMPILER}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check.cmake)
+  # The longest tests (a consumer build each): started first, so that they do not run alone at
+  # the end of `ctest -j` (a fresh build has no timings for ctest to order by).
+  get_property(package_tests DIRECTORY PROPERTY TESTS)
+  foreach(test IN LISTS package_tests)
+    if(test MATCHES "^package: ")
+      set_tests_properties("${test}" PROPERTIES COST 1000)
+    endif()
+  endforeach()
 endif()

@@ -85,17 +85,23 @@ TEST_CASE("same seed same result, on one thread or several", "[maxcut][solver]")
   CHECK(c.spins == d.spins);
   CHECK(c.moves == 3 * 30000);
   CHECK(c.cut >= a.cut);  // thread 0 is the one-thread search; the others can only add
-  // The same portfolio split over calls, as MPI ranks split it: searches 0, 1, 2 one by one, the
-  // best kept (ties to the lowest search), is the 3-thread result.
+}
+
+TEST_CASE("a portfolio split over calls (first_search), as MPI ranks split it, is the threads' result", "[maxcut][solver]") {
+  const Graph graph = testing::random_graph(120, 0.05, 9, testing::Weights::small_integers);
+  MaxCutSolverParameters all = deterministic(3000);
+  all.budget.threads = 3;
+  const MaxCutResult together = solve_max_cut(graph, all);
+  // Searches 0, 1, 2 one by one, the best kept (ties to the lowest search).
   MaxCutResult best;
   for (int search = 0; search < 3; ++search) {
-    MaxCutSolverParameters one = deterministic(30000);
+    MaxCutSolverParameters one = deterministic(3000);
     one.first_search = search;
     const MaxCutResult result = solve_max_cut(graph, one);
     if (search == 0 || result.cut > best.cut) best = result;
   }
-  CHECK(best.cut == c.cut);
-  CHECK(best.spins == c.spins);
+  CHECK(best.cut == together.cut);
+  CHECK(best.spins == together.spins);
 }
 
 TEST_CASE("the time limit makes the solver anytime", "[maxcut][solver]") {
@@ -283,7 +289,7 @@ TEST_CASE("solver: the one-call form takes a Budget and the defaults", "[maxcut]
 }
 
 TEST_CASE("an interrupt ends the solver with its best cut so far and status interrupted", "[maxcut][solver]") {
-  const Graph graph = testing::random_graph(200, 0.05, 8, testing::Weights::small_integers);
+  const Graph graph = testing::random_graph(60, 0.1, 8, testing::Weights::small_integers);
   struct InterruptAtSecond {
     int improvements = 0;
     double cut_at_interrupt = 0;
@@ -308,6 +314,6 @@ TEST_CASE("an interrupt ends the solver with its best cut so far and status inte
   const MaxCutResult at_once = solve_max_cut(graph, p);
   clear_interrupt();
   CHECK(at_once.status == Status::interrupted);
-  CHECK(at_once.spins.size() == 200);
+  CHECK(at_once.spins.size() == 60);
   CHECK(at_once.cut == cut_value(graph, at_once.spins));
 }

@@ -46,6 +46,8 @@ if(KSPIN_BUILD_EXAMPLES)
   endforeach()
   add_test(NAME "mujoco-cli: a killed training run resumes from its checkpoints to the uninterrupted result"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_check.sh ${mj} ${ppo} ${work}/resume 12288 --task halfcheetah)
+  set_tests_properties("mujoco-cli: a killed training run resumes from its checkpoints to the uninterrupted result"
+    PROPERTIES COST 500)  # one of the longest: started early
   # every episode of the table ends in a full contact buffer: the resumed run counts each event once
   add_test(NAME "mujoco-cli: a killed and resumed run reports the simulation failures of an uninterrupted one"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_check.sh ${mj} ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-ppo.cfg
