@@ -96,23 +96,27 @@ inline bool parse_real_token(std::string_view token, double& value) {
 }
 
 
-// Rejects the second and later copies of an edge (in either orientation), naming both lines;
-// `what` names the thing ("edge"; "pair" for a QUBO's couplings).
-inline void reject_duplicate_edges(std::string_view source, const std::vector<WeightedEdge>& edges,
-                                   const std::vector<std::size_t>& lines, std::string_view what = "edge") {
-  std::vector<std::size_t> order(edges.size());
+// Rejects the second and later copies of a pair (in either orientation), naming both lines;
+// `ends(item)` gives the item's (min, max) ids, `what` names it ("edge"; "pair" for a QUBO).
+template <class Item, class Ends>
+void reject_duplicate_pairs(std::string_view source, const std::vector<Item>& items, const std::vector<std::size_t>& lines,
+                            std::string_view what, Ends&& ends) {
+  std::vector<std::size_t> order(items.size());
   for (std::size_t e = 0; e < order.size(); ++e) order[e] = e;
-  const auto key = [&](std::size_t e) {
-    return std::pair(std::min(edges[e].u, edges[e].v), std::max(edges[e].u, edges[e].v));
-  };
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return key(a) != key(b) ? key(a) < key(b) : a < b;
+    return ends(items[a]) != ends(items[b]) ? ends(items[a]) < ends(items[b]) : a < b;
   });
   for (std::size_t r = 1; r < order.size(); ++r) {
-    if (key(order[r]) == key(order[r - 1])) {
+    if (ends(items[order[r]]) == ends(items[order[r - 1]])) {
       fail_at(source, lines[order[r]], "duplicate ", what, ": it repeats the ", what, " of line ", lines[order[r - 1]]);
     }
   }
+}
+
+inline void reject_duplicate_edges(std::string_view source, const std::vector<WeightedEdge>& edges,
+                                   const std::vector<std::size_t>& lines) {
+  reject_duplicate_pairs(source, edges, lines, "edge",
+                         [](const WeightedEdge& e) { return std::pair(std::min(e.u, e.v), std::max(e.u, e.v)); });
 }
 
 constexpr long long max_vertex_count = std::numeric_limits<int>::max() - 1;  // sparse indices are int

@@ -91,12 +91,13 @@ class QuboBuilder {
       return;
     }
     qubo_.couplings.push_back({i, j, matrix_form_ ? 2.0 * value : value});  // w_ij = 2 q_ij of x'Qx
-    pairs_.push_back({i, j, value});
     pair_lines_.push_back(line);
   }
 
   Qubo finish(Sense sense) {
-    reject_duplicate_edges(source_, pairs_, pair_lines_, "pair");
+    reject_duplicate_pairs(source_, qubo_.couplings, pair_lines_, "pair", [](const QuboCoupling& c) {
+      return std::pair(std::min(c.i, c.j), std::max(c.i, c.j));
+    });
     qubo_.sense = sense;
     return std::move(qubo_);
   }
@@ -107,8 +108,7 @@ class QuboBuilder {
   long long base_;
   Qubo qubo_;
   std::vector<std::size_t> linear_line_;
-  std::vector<WeightedEdge> pairs_;
-  std::vector<std::size_t> pair_lines_;
+  std::vector<std::size_t> pair_lines_;  // the line of each coupling
 };
 
 // Reads the count token of a header as an integer in [low, high], naming it on failure.
