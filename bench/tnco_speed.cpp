@@ -4,7 +4,11 @@
 // with random starts: the relaxation is what the replicas add). With --kspin, the table of the
 // paper's K-spin formulation (Eq. 20-22, kspin_order.hpp) instead: its log10 F against the exact
 // optimum, greedy and random-greedy on random networks and on Sycamore m12.
+// With --executor, the executor's table (issue 23): a circuit's amplitude contracted along plans
+// of several widths (find_plan, partition search of --time-limit s), its GFLOP/s against Eigen's
+// GEMM on the same matrix shapes in the same run, the share of time in permutations, the peak.
 //   tnco_speed [--data DIR] [--repeats N] [--kspin] [--synthetic]
+//   tnco_speed --executor [--circuit FILE] [--widths 20,24,27] [--time-limit S] [--threads T]
 // DIR defaults to ../shared/data/sycamore next to the source tree; --synthetic times random
 // networks of 100 and 200 tensors instead (no data needed: CI's smoke run).
 #include <kspin/core/cli.hpp>
@@ -14,6 +18,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <complex>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -71,20 +76,94 @@ int kspin_formulation_table(const std::filesystem::path& data) {
   return 0;
 }
 
+// Eigen's GEMM on the matrix shapes of one slice of `program` (rows x k times k x n per step,
+// rows the step's loop count times m, or X's rows for a small-Y step): seconds per slice.
+template <class T> double gemm_seconds_per_slice(const tn::detail::ExecutionProgram& program, int repeats) {
+  using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  double total = 0;
+  for (const tn::detail::StepKernel& step : program.steps) {
+    const Eigen::Index rows = step.small_y ? step.result_size / step.n : step.loop_count * step.m;
+    const Matrix a = Matrix::Random(rows, step.k), b = Matrix::Random(step.k, step.n);
+    Matrix c(rows, step.n);
+    total += median_seconds(repeats, [&](int) { c.noalias() = a * b; });
+  }
+  return total;
+}
+
+int executor_table(const std::filesystem::path& circuit_file, const std::vector<double>& widths, double time_limit, int threads) {
+  using Complex = std::complex<float>;
+  const tn::QsimCircuit circuit = tn::read_qsim_file(circuit_file);
+  const tn::NetworkWithValues amplitude = tn::qsim_amplitude_network(circuit, std::string(static_cast<std::size_t>(circuit.qubit_count), '0'));
+  const tn::SimplifiedNetwork simple = tn::simplify(amplitude.network, amplitude.values);
+  std::vector<std::vector<Complex>> inputs;
+  for (const tn::TensorValues& tensor : simple.values) {
+    std::vector<Complex> converted;
+    for (const std::complex<double>& v : tensor) converted.emplace_back(static_cast<float>(v.real()), static_cast<float>(v.imag()));
+    inputs.push_back(std::move(converted));
+  }
+  std::printf("%s, amplitude <0...0|C|0...0> in complex64, %d thread(s), plans from find_plan (partition, %g s, seed 1, min slices %d)\n\n",
+              circuit_file.filename().string().c_str(), threads, time_limit, threads);
+  std::printf("| target width | plan width | slices | log10 F | seconds | GFLOP/s | Eigen GEMM GFLOP/s, same shapes | ratio |"
+              " permutations | peak bytes | predicted live bytes | amplitude |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const double width : widths) {
+    kspin::Budget budget;
+    budget.time_limit_s = time_limit;
+    budget.seed = 1;
+    tn::SliceTarget target;
+    target.max_log2_width = width;
+    target.min_slices = threads;
+    const tn::PlanResult found = tn::find_plan(simple.network, tn::Method::partition, budget, target, tn::SliceFinderParameters{}, tn::Objective::flops);
+    tn::ExecutorParameters parameters;
+    parameters.threads = threads;
+    const tn::ContractionResult<Complex> result = tn::contract(simple.network, inputs, found.plan, parameters);
+    const tn::detail::ExecutionProgram program = tn::detail::compile_program(simple.network, found.plan);
+    const double gemm = gemm_seconds_per_slice<Complex>(program, 3) * static_cast<double>(program.slice_count) / threads;
+    const double gemm_gflops = result.multiply_adds * 8 / gemm / 1e9;
+    const double busy = result.permute_seconds + result.product_seconds;
+    std::printf("| %.0f | %.1f | %llu | %.3f | %.2f | %.2f | %.2f | %.2f | %.0f%% | %lld | %lld | %.6e%+.6ei |\n", width,
+                found.cost.log2_width(), static_cast<unsigned long long>(program.slice_count), found.cost.log10_flops(),
+                result.seconds, result.gflops, gemm_gflops, result.gflops / gemm_gflops, 100 * result.permute_seconds / busy,
+                static_cast<long long>(result.peak_bytes), static_cast<long long>(program.predicted_peak_elements * 8 * threads),
+                static_cast<double>(result.values[0].real()), static_cast<double>(result.values[0].imag()));
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 int run(int argc, char** argv) {
   std::filesystem::path data = std::filesystem::path(KSPIN_SOURCE_DIR) / ".." / "shared" / "data" / "sycamore";
   int repeats = 9;
   bool kspin_table = false;
   bool synthetic = false;
+  bool executor = false;
+  std::filesystem::path circuit;
+  std::vector<double> widths = {20, 24, 27};
+  double time_limit = 10;
+  int threads = 1;
   kspin::cli::ArgumentCursor args(argc, argv);
   while (!args.done()) {
     const std::string flag = args.next();
     if (flag == "--kspin") kspin_table = true;
     else if (flag == "--synthetic") synthetic = true;
+    else if (flag == "--executor") executor = true;
+    else if (flag == "--circuit") circuit = args.value_of(flag);
+    else if (flag == "--time-limit") time_limit = kspin::cli::parse_real(flag, args.value_of(flag), 0.01, 1e6);
+    else if (flag == "--threads") threads = static_cast<int>(kspin::cli::parse_integer(flag, args.value_of(flag), 1, 1024));
+    else if (flag == "--widths") {
+      widths.clear();
+      std::string list = args.value_of(flag);
+      for (std::size_t start = 0; start <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', start), list.size());
+        widths.push_back(kspin::cli::parse_real(flag, list.substr(start, comma - start), 1, 60));
+        start = comma + 1;
+      }
+    }
     else if (flag == "--data") data = args.value_of(flag);
     else if (flag == "--repeats") repeats = static_cast<int>(kspin::cli::parse_integer(flag, args.value_of(flag), 1, 10000));
-    else kspin::cli::bad_argument("unknown option " + flag + " (tnco_speed [--data DIR] [--repeats N] [--kspin] [--synthetic])");
+    else kspin::cli::bad_argument("unknown option " + flag + " (tnco_speed [--data DIR] [--repeats N] [--kspin] [--synthetic] | --executor [--circuit FILE] [--widths W,...] [--time-limit S] [--threads T])");
   }
+  if (executor) return executor_table(circuit.empty() ? data / "circuit_n53_m10_s0_e0_pABCDCDAB.qsim" : circuit, widths, time_limit, threads);
   if (!synthetic && !std::filesystem::is_directory(data))
     kspin::cli::bad_argument("no Sycamore folder at " + data.string() + "; give --data DIR or --synthetic");
   if (kspin_table) return kspin_formulation_table(data);

@@ -7,7 +7,7 @@ target_link_libraries(kspin-demo PRIVATE kspin::kspin kspin_warnings)
 # The README's snippets, one per family, run in turn (not installed): one unity translation unit,
 # built without optimization: it shows that the snippets compile and run, not their speed (this
 # unit alone: 107 s to compile at -O0, 135 s at -O2, on the 2-core CI machine).
-add_executable(kspin-quickstart quickstart/main.cpp quickstart/engine.cpp quickstart/maxcut.cpp quickstart/qubo.cpp quickstart/tnco.cpp
+add_executable(kspin-quickstart quickstart/main.cpp quickstart/engine.cpp quickstart/maxcut.cpp quickstart/qubo.cpp quickstart/tnco.cpp quickstart/contract.cpp
                quickstart/rl.cpp quickstart/mimo.cpp)
 target_link_libraries(kspin-quickstart PRIVATE kspin::kspin kspin_warnings)
 set_target_properties(kspin-quickstart PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
@@ -37,9 +37,13 @@ if(KSPIN_WITH_MUJOCO)
   list(APPEND kspin_programs kspin-mujoco)
 endif()
 
-# Work over MPI ranks (kspin/core/mpi.hpp) when MPI is there: seed sweeps (kspin-rl, kspin-mujoco)
-# and search portfolios (kspin-maxcut).
-foreach(program kspin-rl kspin-mujoco kspin-maxcut)
+# Tensor-network contraction ordering (App. E).
+add_executable(kspin-tnco tnco/kspin_tnco.cpp)
+target_link_libraries(kspin-tnco PRIVATE kspin::kspin kspin_warnings)
+
+# Work over MPI ranks (kspin/core/mpi.hpp) when MPI is there: seed sweeps (kspin-rl, kspin-mujoco),
+# search portfolios (kspin-maxcut) and the slices of a contraction (kspin-tnco --contract).
+foreach(program kspin-rl kspin-mujoco kspin-maxcut kspin-tnco)
   if(TARGET ${program})
     if(KSPIN_WITH_MPI)
       target_link_libraries(${program} PRIVATE MPI::MPI_CXX)
@@ -47,10 +51,6 @@ foreach(program kspin-rl kspin-mujoco kspin-maxcut)
     endif()
   endif()
 endforeach()
-
-# Tensor-network contraction ordering (App. E).
-add_executable(kspin-tnco tnco/kspin_tnco.cpp)
-target_link_libraries(kspin-tnco PRIVATE kspin::kspin kspin_warnings)
 
 if(KSPIN_INSTALL)
   install(TARGETS ${kspin_programs} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

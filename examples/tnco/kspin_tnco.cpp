@@ -3,18 +3,24 @@
 //   kspin-tnco --tensor-train N [options]  the same on the paper's Table 10 networks
 //   kspin-tnco FILE --evaluate PATH        recount the cost of a path file (or of a sliced plan)
 //   kspin-tnco FILE --max-width W ...      a sliced plan within 2^W elements per intermediate
+//   kspin-tnco FILE ... --contract         then contract the network along it (the slices over
+//                                          --threads, and over MPI ranks under mpirun)
 #include <kspin/core/budget.hpp>
 #include <kspin/core/cli.hpp>
 #include <kspin/core/interrupt.hpp>
 #include <kspin/core/json.hpp>
+#include <kspin/core/mpi.hpp>
+#include <kspin/core/random.hpp>
 #include <kspin/tnco/tnco.hpp>
 #include <kspin/tnco/formats.hpp>
 #include <kspin/tnco/qsim.hpp>
 #include <kspin/tnco/plan_io.hpp>
 #include <kspin/tnco/simplify.hpp>
+#include <kspin/tnco/executor.hpp>
 #include <kspin/core/text_io.hpp>
 
 #include <cmath>
+#include <complex>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -23,6 +29,9 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include <unistd.h>  // sysconf: the machine's memory, for --contract
 
 namespace {
 
@@ -32,12 +41,14 @@ using kspin::Index;
 const char* const usage =
     "usage: kspin-tnco FILE [options]\n"
     "       kspin-tnco --tensor-train N | --tensor-ring N [options]\n"
-    "       kspin-tnco FILE --evaluate PATH|PLAN\n"
+    "       kspin-tnco FILE --evaluate PATH|PLAN [--contract]\n"
     "  FILE                 the network; its format from --format or the extension (.json, .qsim, .txt, .einsum)\n"
     "  --format F           json (cotengra {inputs, output, size_dict}), einsum (equation + shapes),\n"
     "                       adjacency (RLSolver's lists: each adjacent pair one index of dimension 2),\n"
     "                       qsim (a circuit: the closed amplitude network of --bitstring, simplified)\n"
     "  --bitstring B        qsim: the output bits, one 0/1 per qubit (default all 0)\n"
+    "  --open-qubits LIST   qsim: leave these qubits open (comma-separated, e.g. 0,5,7): the network gives\n"
+    "                       the 2^k amplitudes over their bits, the first listed the slowest\n"
     "  --tensor-train N     N cores in an open chain, bond 2, one open physical leg of 2 each\n"
     "  --tensor-ring N      the same, closed into a ring\n"
     "  --method M           greedy (opt_einsum's rule), random-greedy (cotengra's), optimal (exact, <= 16\n"
@@ -57,22 +68,29 @@ const char* const usage =
     "                       with its slices\n"
     "  --max-width W        slice: at most 2^W elements in every intermediate of one slice (W >= 0)\n"
     "  --memory BYTES       slice: the same as at most BYTES per intermediate of --dtype\n"
-    "  --dtype D            float32, float64, complex64 (default) or complex128, for --memory\n"
+    "  --dtype D            float32, float64, complex64 (default) or complex128, for --memory and --contract\n"
     "  --min-slices N       slice into at least N slices (for parallel workers; default 1)\n"
     "  --slice-outputs      output indices may be sliced (each slice then gives a block of the output)\n"
     "  --plan OUT           write the plan as JSON, {\"path\": [...], \"sliced_indices\": [...]}; the\n"
     "                       path in the --path-format form, the indices by the network's names\n"
+    "  --contract           contract the network along the plan in --dtype: a qsim circuit's amplitude(s),\n"
+    "                       other networks with random entries drawn from --seed (uniform in [-1, 1], both\n"
+    "                       parts when complex); slices over --threads, and over the ranks of mpirun -n R\n"
+    "                       (rank 0 finds the plan, every rank contracts its share, one sum to rank 0)\n"
     "  --json               print one final JSON line (progress goes to stderr)\n"
     "  --quiet              no progress lines\n"
     "Costs: log10 F (F = sum of the products of all dimensions of each pairwise step, no factor 2),\n"
     "opt_einsum's cost (2F for steps that sum an index), log2 of the largest intermediate (width).\n"
     "A sliced plan reports the totals over its slices, the width of one slice, the slices, F per slice\n"
-    "and the overhead (total F / F of the same path unsliced). A target no plan can meet exits 2.\n";
+    "and the overhead (total F / F of the same path unsliced). A target no plan can meet exits 2.\n"
+    "--contract adds the value(s) (at most 1024 printed), the seconds, GFLOP/s (8 real operations per\n"
+    "complex multiply-add, 2 per real one) and the peak bytes of the executor's buffers.\n";
 
 struct Options {
   std::string file;
   std::string format;
   std::string bitstring;
+  std::vector<Index> open_qubits;
   Index train = 0;
   Index ring = 0;
   tn::Method method = tn::Method::automatic;
@@ -86,6 +104,7 @@ struct Options {
   std::string dtype;  // empty = complex64
   std::int64_t min_slices = 1;
   bool slice_outputs = false;
+  bool contract = false;
   bool json = false;
   bool quiet = false;
   kspin::Budget budget{};
@@ -104,6 +123,7 @@ Options parse(int argc, char** argv) {
     if (flag == "--json") { o.json = true; continue; }
     if (flag == "--quiet") { o.quiet = true; continue; }
     if (flag == "--slice-outputs") { o.slice_outputs = true; continue; }
+    if (flag == "--contract") { o.contract = true; continue; }
     if (flag.rfind("--", 0) != 0) {
       if (!o.file.empty()) bad_argument("more than one network file: '" + o.file + "' and '" + flag + "'");
       o.file = flag;
@@ -117,6 +137,14 @@ Options parse(int argc, char** argv) {
       o.format = value;
     } else if (flag == "--bitstring") {
       o.bitstring = value;
+    } else if (flag == "--open-qubits") {
+      o.open_qubits.clear();
+      std::size_t start = 0;
+      while (start <= value.size()) {
+        const std::size_t comma = std::min(value.find(',', start), value.size());
+        o.open_qubits.push_back(static_cast<Index>(parse_integer(flag, value.substr(start, comma - start), 0, 1 << 30)));
+        start = comma + 1;
+      }
     } else if (flag == "--tensor-train") {
       o.train = static_cast<Index>(parse_integer(flag, value, 2, 10000000));
     } else if (flag == "--tensor-ring") {
@@ -168,10 +196,13 @@ Options parse(int argc, char** argv) {
   const int sources = (o.file.empty() ? 0 : 1) + (o.train > 0 ? 1 : 0) + (o.ring > 0 ? 1 : 0);
   if (sources == 0) bad_argument("no network given: a FILE, --tensor-train N or --tensor-ring N");
   if (sources > 1) bad_argument("give one network: a FILE, --tensor-train N or --tensor-ring N");
-  if (!o.bitstring.empty() && o.format != "qsim" && !(o.format.empty() && o.file.ends_with(".qsim")))
-    bad_argument("--bitstring is for qsim circuits");
+  const bool qsim = o.format == "qsim" || (o.format.empty() && o.file.ends_with(".qsim"));
+  if (!o.bitstring.empty() && !qsim) bad_argument("--bitstring is for qsim circuits");
+  if (!o.open_qubits.empty() && !qsim) bad_argument("--open-qubits is for qsim circuits");
+  if (o.contract && qsim && (o.dtype == "float32" || o.dtype == "float64"))
+    bad_argument("--dtype " + o.dtype + " would drop the imaginary parts of a circuit's gates; contract it in complex64 or complex128");
   if (o.memory > 0 && std::isfinite(o.max_width)) bad_argument("give --max-width or --memory, not both");
-  if (!o.dtype.empty() && o.memory == 0) bad_argument("--dtype is for --memory");
+  if (!o.dtype.empty() && o.memory == 0 && !o.contract) bad_argument("--dtype is for --memory and --contract");
   if (!o.evaluate_path.empty() && (o.memory > 0 || std::isfinite(o.max_width) || o.min_slices > 1 || !o.plan_out.empty()))
     bad_argument("--evaluate recounts a path or plan; --max-width, --memory, --min-slices and --plan are for the search");
   return o;
@@ -196,6 +227,7 @@ std::string format_of(const Options& o) {
 
 struct Loaded {
   tn::Network network;
+  tn::NetworkValues values;  // a qsim circuit's gate entries; empty for the other formats
   std::string instance;
   std::string note;  // what the qsim simplification left, for the progress stream
 };
@@ -223,9 +255,10 @@ Loaded load(const Options& o) {
   } else {
     const tn::QsimCircuit circuit = tn::read_qsim_file(o.file);
     const std::string bits = o.bitstring.empty() ? std::string(static_cast<std::size_t>(circuit.qubit_count), '0') : o.bitstring;
-    const tn::NetworkWithValues amplitude = tn::qsim_amplitude_network(circuit, bits);
-    const tn::SimplifiedNetwork simplified = tn::simplify(amplitude.network, amplitude.values);
+    const tn::NetworkWithValues amplitude = tn::qsim_amplitude_network(circuit, bits, o.open_qubits);
+    tn::SimplifiedNetwork simplified = tn::simplify(amplitude.network, amplitude.values);
     loaded.network = simplified.network;
+    loaded.values = std::move(simplified.values);
     std::ostringstream note;
     note << "qsim amplitude network: " << simplified.report.tensors_before << " tensors, "
          << simplified.report.indices_before << " indices; simplified to " << simplified.report.tensors_after
@@ -259,10 +292,122 @@ std::string slice_count_text(const tn::SlicedCost& sliced) {
   return out.str();
 }
 
+// What --contract gives, the values in double precision whatever the dtype; the counts are the
+// whole job's (every rank), the times and bytes rank 0's.
+struct Contracted {
+  tn::Dtype dtype = tn::Dtype::complex64;
+  std::vector<std::complex<double>> values;
+  kspin::Status status = kspin::Status::completed;
+  std::int64_t slices_done = 0;
+  double seconds = 0;
+  double gflops = 0;  // the job's real operations over rank 0's seconds
+  double permute_share = 0;  // of the thread-seconds in permutations and products
+  std::int64_t peak_bytes = 0;
+  int ranks = 1;
+};
+
+// Contraction progress on rank 0: slices done of its share, rate, time left.
+struct ContractionLines {
+  std::ostream* out;
+  void on_step(const tn::ContractionProgress& progress) {
+    if (out)
+      *out << "contracted " << progress.slices_done << " of " << progress.slices << " slices, "
+           << number(progress.slices_per_s, 3) << " slices/s, about " << number(progress.seconds_left, 1) << " s left"
+           << std::endl;
+  }
+};
+
+template <class T> std::vector<std::vector<T>> contraction_inputs(const Options& o, const Loaded& loaded) {
+  const tn::Network& network = loaded.network;
+  std::vector<std::vector<T>> inputs(network.tensors.size());
+  kspin::Rng rng(o.budget.seed);  // the same entries on every rank
+  for (std::size_t t = 0; t < inputs.size(); ++t) {
+    std::int64_t size = 1;
+    for (const Index i : network.tensors[t]) size *= network.dimensions[static_cast<std::size_t>(i)];
+    inputs[t].reserve(static_cast<std::size_t>(size));
+    for (std::int64_t e = 0; e < size; ++e) {
+      if constexpr (std::is_floating_point_v<T>) {
+        inputs[t].push_back(loaded.values.empty() ? static_cast<T>(kspin::uniform(rng, -1, 1))
+                                                  : static_cast<T>(loaded.values[t][static_cast<std::size_t>(e)].real()));
+      } else {
+        using Real = typename T::value_type;
+        if (loaded.values.empty()) {
+          const double re = kspin::uniform(rng, -1, 1), im = kspin::uniform(rng, -1, 1);
+          inputs[t].emplace_back(static_cast<Real>(re), static_cast<Real>(im));
+        } else {
+          const std::complex<double> v = loaded.values[t][static_cast<std::size_t>(e)];
+          inputs[t].emplace_back(static_cast<Real>(v.real()), static_cast<Real>(v.imag()));
+        }
+      }
+    }
+  }
+  return inputs;
+}
+
+template <class T>
+Contracted contract_as(const Options& o, const Loaded& loaded, const tn::SlicedPlan& plan, std::ostream* progress) {
+  const kspin::mpi::Session& mpi = kspin::mpi::session();
+  const std::vector<std::vector<T>> inputs = contraction_inputs<T>(o, loaded);
+  tn::ExecutorParameters parameters;
+  parameters.threads = o.budget.threads;
+  parameters.worker = static_cast<std::uint64_t>(mpi.rank);
+  parameters.workers = static_cast<std::uint64_t>(mpi.size);
+  // A plan beyond the machine's memory is an error before anything is allocated, not a kill.
+  const long pages = sysconf(_SC_PHYS_PAGES), page_size = sysconf(_SC_PAGESIZE);
+  if (pages > 0 && page_size > 0) parameters.memory_limit_bytes = static_cast<double>(pages) * static_cast<double>(page_size);
+  tn::ContractionResult<T> result = tn::contract(loaded.network, inputs, plan, parameters, ContractionLines{progress});
+  kspin::mpi::sum_to_root(result.values, 0);
+  Contracted contracted;
+  contracted.slices_done = kspin::mpi::sum(static_cast<std::int64_t>(result.slices_done));
+  const std::int64_t unfinished = kspin::mpi::sum(result.status == kspin::Status::completed ? 0 : 1);
+  contracted.status = unfinished == 0 ? kspin::Status::completed : (result.status == kspin::Status::completed ? kspin::Status::interrupted : result.status);
+  for (const T& v : result.values) contracted.values.emplace_back(static_cast<std::complex<double>>(v));
+  contracted.seconds = result.seconds;
+  const double multiply_adds = result.slices_done > 0 ? result.multiply_adds / static_cast<double>(result.slices_done) : 0;
+  contracted.gflops = result.seconds > 0 ? multiply_adds * static_cast<double>(contracted.slices_done) *
+                                               tn::real_flops_per_multiply_add<T> / result.seconds / 1e9
+                                         : 0;
+  const double busy = result.permute_seconds + result.product_seconds;
+  contracted.permute_share = busy > 0 ? result.permute_seconds / busy : 0;
+  contracted.peak_bytes = result.peak_bytes;
+  contracted.ranks = mpi.size;
+  return contracted;
+}
+
+Contracted contract_plan(const Options& o, const Loaded& loaded, const tn::SlicedPlan& plan, std::ostream* progress) {
+  const tn::Dtype dtype = tn::parse_dtype(o.dtype.empty() ? "complex64" : o.dtype);
+  Contracted contracted;
+  switch (dtype) {
+    case tn::Dtype::float32: contracted = contract_as<float>(o, loaded, plan, progress); break;
+    case tn::Dtype::float64: contracted = contract_as<double>(o, loaded, plan, progress); break;
+    case tn::Dtype::complex64: contracted = contract_as<std::complex<float>>(o, loaded, plan, progress); break;
+    case tn::Dtype::complex128: contracted = contract_as<std::complex<double>>(o, loaded, plan, progress); break;
+  }
+  contracted.dtype = dtype;
+  return contracted;
+}
+
+// At most this many values are printed.
+constexpr std::size_t printed_values = 1024;
+
+std::string value_text(std::complex<double> v, bool complex) {
+  std::string out;
+  if (complex) out += '[';
+  kspin::json::append_number(out, v.real(), 17);
+  if (complex) {
+    out += ", ";
+    kspin::json::append_number(out, v.imag(), 17);
+    out += ']';
+  }
+  return out;
+}
+
 // `result`: the search (its time_s the whole run's), or null for --evaluate; `sliced_trials`:
 // those find_plan ran, or -1 without a target.
+// `contracted`: what --contract gave, or null.
 void print_result(const Options& o, const Loaded& loaded, const tn::SlicedPlan& plan, const tn::SlicedCost& sliced,
-                  const tn::SearchResult* result, std::int64_t sliced_trials = -1) {
+                  const tn::SearchResult* result, std::int64_t sliced_trials = -1, const Contracted* contracted = nullptr) {
+  const bool complex = contracted != nullptr && (contracted->dtype == tn::Dtype::complex64 || contracted->dtype == tn::Dtype::complex128);
   const tn::Network& network = loaded.network;
   const tn::ContractionCost cost = sliced.total();
   std::vector<std::string> sliced_names;
@@ -293,6 +438,23 @@ void print_result(const Options& o, const Loaded& loaded, const tn::SlicedPlan& 
       if (sliced_trials >= 0) line.add("sliced_trials", sliced_trials);
       line.add("status", kspin::to_string(result->status));
     }
+    if (contracted != nullptr) {
+      std::string values = "[";
+      for (std::size_t k = 0; k < contracted->values.size() && k < printed_values; ++k)
+        values += (k > 0 ? ", " : "") + value_text(contracted->values[k], complex);
+      values += ']';
+      line.add("dtype", tn::to_string(contracted->dtype))
+          .add("output_size", static_cast<std::int64_t>(contracted->values.size()))
+          .add_raw("values", values)
+          .add("values_complete", contracted->values.size() <= printed_values)
+          .add("slices_contracted", contracted->slices_done)
+          .add("contract_status", kspin::to_string(contracted->status))
+          .add_raw("contract_seconds", number(contracted->seconds))
+          .add_raw("gflops", number(contracted->gflops, 3))
+          .add_raw("permute_share", number(contracted->permute_share, 3))
+          .add("peak_bytes", contracted->peak_bytes)
+          .add("ranks", contracted->ranks);
+    }
     std::cout << line.str() << std::endl;
   } else {
     std::cout << "log10 F " << number(cost.log10_flops(), 4) << " (opt_einsum's cost: log10 "
@@ -308,10 +470,43 @@ void print_result(const Options& o, const Loaded& loaded, const tn::SlicedPlan& 
                 << " s of " << number(result->time_s, 3) << " s, " << result->trials << " trials, "
                 << kspin::to_string(result->status);
     std::cout << std::endl;
+    if (contracted != nullptr) {
+      std::cout << (contracted->values.size() == 1 ? "value " : "values ");
+      for (std::size_t k = 0; k < contracted->values.size() && k < 16; ++k)
+        std::cout << (k > 0 ? " " : "") << value_text(contracted->values[k], complex);
+      if (contracted->values.size() > 16) std::cout << " ... (" << contracted->values.size() << " in all; --json prints " << printed_values << ")";
+      std::cout << "\n" << tn::to_string(contracted->dtype) << ", " << contracted->slices_done << " slices in "
+                << number(contracted->seconds, 3) << " s on " << contracted->ranks << (contracted->ranks == 1 ? " rank" : " ranks")
+                << " x " << o.budget.threads << (o.budget.threads == 1 ? " thread, " : " threads, ") << number(contracted->gflops, 2)
+                << " GFLOP/s, " << number(100 * contracted->permute_share, 1) << "% of the time in permutations, peak "
+                << contracted->peak_bytes << " bytes, " << kspin::to_string(contracted->status) << std::endl;
+    }
   }
 }
 
+// Rank 0's plan on every rank.
+tn::SlicedPlan share_plan(tn::SlicedPlan plan) {
+  if (kspin::mpi::session().size == 1) return plan;
+  std::vector<Index> sizes = {static_cast<Index>(plan.path.steps.size()), static_cast<Index>(plan.sliced.size())};
+  kspin::mpi::broadcast(sizes, 0);
+  std::vector<Index> flat;
+  for (const tn::PathStep& step : plan.path.steps) flat.insert(flat.end(), step.begin(), step.end());
+  flat.insert(flat.end(), plan.sliced.begin(), plan.sliced.end());
+  flat.resize(static_cast<std::size_t>(2 * sizes[0] + sizes[1]));
+  kspin::mpi::broadcast(flat, 0);
+  plan.path.steps.resize(static_cast<std::size_t>(sizes[0]));
+  for (std::size_t k = 0; k < plan.path.steps.size(); ++k) plan.path.steps[k] = {flat[2 * k], flat[2 * k + 1]};
+  plan.sliced.assign(flat.begin() + 2 * sizes[0], flat.end());
+  return plan;
+}
+
 int run(const Options& o) {
+  // Ctrl-C from here on: the search returns its best path so far, a contraction the slices done,
+  // status interrupted (a second Ctrl-C ends the program at once).
+  kspin::install_interrupt_handler();
+  const kspin::mpi::Session& mpi = kspin::mpi::session();
+  if (mpi.size > 1 && !o.contract) bad_argument("under mpirun, kspin-tnco needs --contract (the ranks share the slices)");
+  const bool root = mpi.rank == 0;
   const Loaded loaded = load(o);
   const tn::Network& network = loaded.network;
   tn::validate(network, loaded.instance);
@@ -327,7 +522,14 @@ int run(const Options& o) {
                       : tn::linear_to_ssa(network.tensor_count(), tn::parse_linear_path(text, o.evaluate_path, network.tensor_count()),
                                           o.evaluate_path);
     }
-    print_result(o, loaded, plan, tn::sliced_cost(network, plan), nullptr);
+    const tn::SlicedCost cost = tn::sliced_cost(network, plan);
+    if (!o.contract) {
+      print_result(o, loaded, plan, cost, nullptr);
+      return 0;
+    }
+    std::ostream* progress = o.quiet || !root ? nullptr : (o.json ? &std::cerr : &std::cout);
+    const Contracted contracted = contract_plan(o, loaded, plan, progress);
+    if (root) print_result(o, loaded, plan, cost, nullptr, -1, &contracted);
     return 0;
   }
   tn::SliceTarget target;
@@ -336,7 +538,7 @@ int run(const Options& o) {
   target.slice_outputs = o.slice_outputs;
   tn::check_slice_target(network, target, loaded.instance);  // an impossible target ends here, before the search
   o.budget.validate("Budget");
-  std::ostream* progress_stream = o.quiet ? nullptr : (o.json ? &std::cerr : &std::cout);
+  std::ostream* progress_stream = o.quiet || !root ? nullptr : (o.json ? &std::cerr : &std::cout);
   if (progress_stream) {
     if (!loaded.note.empty()) *progress_stream << loaded.note << '\n';
     *progress_stream << loaded.instance << ": " << network.tensor_count() << " tensors, " << network.index_count()
@@ -348,9 +550,13 @@ int run(const Options& o) {
                        << ", min slices " << target.min_slices;
     *progress_stream << std::endl;
   }
-  kspin::install_interrupt_handler();  // Ctrl-C: the best path so far, status interrupted
-  const tn::PlanResult found =
-      tn::find_plan(network, o.method, o.budget, target, tn::SliceFinderParameters{}, o.minimize, Progress{progress_stream});
+  tn::PlanResult found;
+  if (root) found = tn::find_plan(network, o.method, o.budget, target, tn::SliceFinderParameters{}, o.minimize, Progress{progress_stream});
+  found.plan = share_plan(found.plan);
+  if (!root) {  // the other ranks contract their share of rank 0's plan
+    contract_plan(o, loaded, found.plan, nullptr);
+    return 0;
+  }
   if (progress_stream && target.active())
     *progress_stream << "sliced: " << slice_count_text(found.cost) << " slices, log10 F " << number(found.cost.log10_flops(), 4)
                      << " in all, width " << number(found.cost.log2_width(), 1) << "; " << found.sliced_trials
@@ -362,6 +568,11 @@ int run(const Options& o) {
   if (!o.plan_out.empty()) tn::write_plan_file(o.plan_out, network, found.plan, form);
   tn::SearchResult shown = found.search;
   shown.time_s = found.time_s;
+  if (o.contract) {
+    const Contracted contracted = contract_plan(o, loaded, found.plan, progress_stream);
+    print_result(o, loaded, found.plan, found.cost, &shown, target.active() ? found.sliced_trials : -1, &contracted);
+    return 0;
+  }
   print_result(o, loaded, found.plan, found.cost, &shown, target.active() ? found.sliced_trials : -1);
   return 0;
 }
@@ -372,5 +583,5 @@ int run(const Options& o) {
 // 2 bad input (a bad option, a malformed network or path file). The usage follows only a bad
 // option.
 int main(int argc, char** argv) {
-  return kspin::cli::parse_and_run("kspin-tnco", usage, [&] { return parse(argc, argv); }, run);
+  return kspin::mpi::finish(kspin::cli::parse_and_run("kspin-tnco", usage, [&] { return parse(argc, argv); }, run));
 }

@@ -53,8 +53,8 @@ if(KSPIN_BUILD_EXAMPLES)
   # The README's snippets (examples/quickstart/), one per family, in the order main.cpp runs them.
   add_test(NAME "quickstart: the README's snippets run" COMMAND kspin-quickstart)
   set_tests_properties("quickstart: the README's snippets run" PROPERTIES PASS_REGULAR_EXPRESSION
-    "replica 0 spins: +(1 +-1 +1 +-1|-1 +1 +-1 +1)\n.*max-cut: cut 12 of the Petersen graph \\(time_limit\\)\nqubo: f = 12, x = 1 0 1 0 1 0\ntnco: optimal, F = 64, opt_einsum path \\[\\[0, 1\\], \\[1, 0\\]\\]\nPPO\\+H: 1024 steps, H\\^ of the last segments -?[0-9.e+-]+\nmimo: sum-rate [0-9.]+ bit/s/Hz \\(WMMSE alone [0-9.]+\\)\n$")
-  foreach(snippet engine maxcut qubo tnco rl mimo)
+    "replica 0 spins: +(1 +-1 +1 +-1|-1 +1 +-1 +1)\n.*max-cut: cut 12 of the Petersen graph \\(time_limit\\)\nqubo: f = 12, x = 1 0 1 0 1 0\ntnco: optimal, F = 64, opt_einsum path \\[\\[0, 1\\], \\[1, 0\\]\\]\ncontract: 81 in 3 slices\nPPO\\+H: 1024 steps, H\\^ of the last segments -?[0-9.e+-]+\nmimo: sum-rate [0-9.]+ bit/s/Hz \\(WMMSE alone [0-9.]+\\)\n$")
+  foreach(snippet engine maxcut qubo tnco contract rl mimo)
     add_test(NAME "quickstart: README shows examples/quickstart/${snippet}.cpp verbatim"
       COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md -DNAME=${snippet}
               -DSOURCE=${PROJECT_SOURCE_DIR}/examples/quickstart/${snippet}.cpp

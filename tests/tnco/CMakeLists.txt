@@ -19,7 +19,8 @@ kspin_test_executable(kspin_tnco_tests PREFIX tnco SOURCES
   test_simplify.cpp
   test_slicing.cpp
   test_slice_finder.cpp
-  test_plan_io.cpp)
+  test_plan_io.cpp
+  test_executor.cpp)
 
 # The contraction-ordering command line on small embedded networks.
 if(KSPIN_BUILD_EXAMPLES)
@@ -86,6 +87,38 @@ if(KSPIN_BUILD_EXAMPLES)
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/k4.txt --evaluate ${TNCO_DATA}/k4_unknown.plan)
   kspin_cli_test("tnco-cli: --dtype needs --memory" 2 "kspin-tnco: --dtype is for --memory"
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/k4.txt --dtype float32)
+  # --contract: small.qsim's amplitude <101|C|000> from the closed network and as the last of the
+  # four amplitudes with qubits 0 and 2 open (the library's state-vector tests check the values).
+  kspin_cli_test("tnco-cli: --contract prints a circuit's amplitude" 0
+    "\"dtype\": \"complex128\", \"output_size\": 1, \"values\": \\[\\[0.33281971759095[0-9]*, -0.3203426201378[0-9]*\\]\\], .*\"contract_status\": \"completed\""
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/small.qsim --bitstring 101 --contract --dtype complex128 --json)
+  kspin_cli_test("tnco-cli: --open-qubits gives the 2^k amplitudes" 0
+    "\"output_size\": 4, \"values\": \\[\\[[^]]*\\], \\[[^]]*\\], \\[[^]]*\\], \\[0.33281971759095[0-9]*, -0.3203426201378[0-9]*\\]\\]"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/small.qsim --open-qubits 0,2 --contract --dtype complex128 --json)
+  # A 12-qubit, depth-8 random circuit: the same amplitude unsliced and in 4 slices on 2 threads.
+  kspin_cli_test("tnco-cli: a sliced contraction gives the unsliced amplitude" 0
+    "\nvalue \\[-0.006046828127019[0-9]*, -0.006145743317449[0-9]*\\]\ncomplex128, 1 slices in "
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/line12.qsim --bitstring 010011010110 --method greedy --contract --dtype complex128 --quiet
+    THEN $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/line12.qsim --bitstring 010011010110 --method greedy --max-width 6 --threads 2
+         --contract --dtype complex128 --quiet
+    THEN_REGEX "4 slices \\(q5.13 q8.15\\).*\nvalue \\[-0.006046828127019[0-9]*, -0.006145743317449[0-9]*\\]\ncomplex128, 4 slices in .* on 1 rank x 2 threads")
+  kspin_cli_test("tnco-cli: --evaluate PLAN --contract contracts a saved plan" 0 "; 4 slices \\(c e\\)"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --method optimal --min-slices 3 --plan ${CMAKE_CURRENT_BINARY_DIR}/ring6-contract.plan --quiet
+    THEN $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --evaluate ${CMAKE_CURRENT_BINARY_DIR}/ring6-contract.plan --contract --dtype float64 --json
+    THEN_REGEX "\"values\": \\[-0.028591727310871354\\], .*\"slices_contracted\": 4,")
+  kspin_cli_test("tnco-cli: a contraction beyond the machine's memory exits 2 before allocating" 2
+    "contract: the plan needs about [0-9]+ bytes on 1 thread, above memory_limit_bytes [0-9]+"
+    COMMAND $<TARGET_FILE:kspin-tnco> --tensor-ring 40 --method greedy --slice-outputs --max-width 10 --contract --quiet)
+  kspin_cli_test("tnco-cli: a circuit is not contracted in a real dtype" 2 "--dtype float64 would drop the imaginary parts"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/small.qsim --contract --dtype float64)
+  kspin_cli_test("tnco-cli: an open qubit outside the circuit exits 2" 2 "open qubit 3 outside \\[0, 3\\)"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/small.qsim --open-qubits 0,3)
+  if(KSPIN_WITH_MPI)
+    add_test(NAME "tnco-cli: 2 MPI ranks contract the slices of 2 threads, 4 ranks those of 4"
+      COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:kspin-tnco> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+              "-DARGUMENTS=${TNCO_DATA}/line12.qsim --method greedy --max-width 5 --dtype complex128"
+              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/mpi -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_contract_check.cmake)
+  endif()
   kspin_cli_test("tnco-cli: rejects a missing file" 1 "kspin-tnco: kspin: [^\n]*/nonexistent.json"
     COMMAND $<TARGET_FILE:kspin-tnco> /nonexistent.json)
   # Ctrl-C (SIGINT after 1 s of a 60 s partition search) gives back the best path, status interrupted.

@@ -6,6 +6,7 @@
 #include "kspin/tnco/formats.hpp"
 #include "kspin/tnco/network.hpp"
 #include "kspin/tnco/path.hpp"
+#include "kspin/tnco/qsim.hpp"
 
 #include <algorithm>
 #include <complex>
@@ -150,6 +151,55 @@ inline bool same_network_by_label(const Network& a, const Network& b, const std:
   for (std::size_t t = 0; t < a.tensors.size(); ++t)
     if (mapped(a.tensors[t]) != b.tensors[t]) return false;
   return mapped(a.output) == b.output;
+}
+
+// A state-vector simulation of a qsim circuit, written here to check the networks: the state
+// after the circuit, |0...0> in; qubit q is bit (n - 1 - q) of the basis index, so
+// that character q of a bitstring is qubit q (the most significant first).
+inline TensorValues state_vector(const QsimCircuit& circuit) {
+  const Index n = circuit.qubit_count;
+  TensorValues state(std::size_t{1} << n, 0.0);
+  state[0] = 1.0;
+  const auto bit_of = [&](Index q) { return std::size_t{1} << (n - 1 - q); };
+  for (const QsimGate& gate : circuit.gates) {
+    const TensorValues u = qsim_gate_matrix(gate);
+    TensorValues next(state.size(), 0.0);
+    for (std::size_t basis = 0; basis < state.size(); ++basis) {
+      if (gate.qubits.size() == 1) {
+        const std::size_t mask = bit_of(gate.qubits[0]);
+        const std::size_t in = (basis & mask) ? 1 : 0;
+        for (std::size_t out = 0; out < 2; ++out)
+          next[(basis & ~mask) | (out ? mask : 0)] += u[out * 2 + in] * state[basis];
+      } else {
+        const std::size_t ma = bit_of(gate.qubits[0]), mb = bit_of(gate.qubits[1]);
+        const std::size_t in = ((basis & ma) ? 2 : 0) + ((basis & mb) ? 1 : 0);
+        for (std::size_t out = 0; out < 4; ++out)
+          next[(basis & ~ma & ~mb) | ((out & 2) ? ma : 0) | ((out & 1) ? mb : 0)] += u[out * 4 + in] * state[basis];
+      }
+    }
+    state = std::move(next);
+  }
+  return state;
+}
+
+
+// A random Sycamore-like circuit on `qubits` qubits in a line: `depth` moments, each a random
+// square-root gate or rz on every qubit, then fSim gates on alternate neighbour pairs (moment m
+// pairs (q, q+1) with q = m mod 2, 2 + m mod 2, ...), qsim's text in file order.
+inline QsimCircuit random_circuit(Rng& rng, Index qubits, Index depth) {
+  QsimCircuit circuit;
+  circuit.qubit_count = qubits;
+  const char* const singles[] = {"x_1_2", "y_1_2", "hz_1_2", "rz"};
+  for (Index m = 0; m < depth; ++m) {
+    for (Index q = 0; q < qubits; ++q) {
+      QsimGate gate{2 * m, singles[uniform_index(rng, 4)], {q}, {}, 0};
+      if (gate.name == "rz") gate.parameters = {uniform(rng, -3.0, 3.0)};
+      circuit.gates.push_back(gate);
+    }
+    for (Index q = m % 2; q + 1 < qubits; q += 2)
+      circuit.gates.push_back({2 * m + 1, "fs", {q, q + 1}, {uniform(rng, 0.0, 3.0), uniform(rng, -3.0, 3.0)}, 0});
+  }
+  return circuit;
 }
 
 }  // namespace kspin::tnco::test

@@ -36,34 +36,6 @@ TensorValues qsim_test_product(const TensorValues& a, const TensorValues& b, int
   return c;
 }
 
-// The state after the circuit, |0...0> in; qubit q is bit (n - 1 - q) of the basis index, so
-// that character q of a bitstring is qubit q (the most significant first).
-TensorValues qsim_test_state_vector(const QsimCircuit& circuit) {
-  const Index n = circuit.qubit_count;
-  TensorValues state(std::size_t{1} << n, 0.0);
-  state[0] = 1.0;
-  const auto bit_of = [&](Index q) { return std::size_t{1} << (n - 1 - q); };
-  for (const QsimGate& gate : circuit.gates) {
-    const TensorValues u = qsim_gate_matrix(gate);
-    TensorValues next(state.size(), 0.0);
-    for (std::size_t basis = 0; basis < state.size(); ++basis) {
-      if (gate.qubits.size() == 1) {
-        const std::size_t mask = bit_of(gate.qubits[0]);
-        const std::size_t in = (basis & mask) ? 1 : 0;
-        for (std::size_t out = 0; out < 2; ++out)
-          next[(basis & ~mask) | (out ? mask : 0)] += u[out * 2 + in] * state[basis];
-      } else {
-        const std::size_t ma = bit_of(gate.qubits[0]), mb = bit_of(gate.qubits[1]);
-        const std::size_t in = ((basis & ma) ? 2 : 0) + ((basis & mb) ? 1 : 0);
-        for (std::size_t out = 0; out < 4; ++out)
-          next[(basis & ~ma & ~mb) | ((out & 2) ? ma : 0) | ((out & 1) ? mb : 0)] += u[out * 4 + in] * state[basis];
-      }
-    }
-    state = std::move(next);
-  }
-  return state;
-}
-
 // Contracts tensor 0 with 1, the result with 2, and so on: in the amplitude network's order this
 // is the state-vector evolution, so no intermediate has more than qubits + 2 legs.
 Complex qsim_test_contract_in_order(const NetworkWithValues& net) {
@@ -194,7 +166,7 @@ TEST_CASE("qsim: the parser reads the Sycamore layout and refuses bad lines with
 TEST_CASE("qsim: amplitudes of the network, plain and simplified, match a state-vector simulation",
           "[tnco][qsim]") {
   const QsimCircuit circuit = parse_qsim(qsim_test_circuit);
-  const TensorValues state = qsim_test_state_vector(circuit);
+  const TensorValues state = test::state_vector(circuit);
   double norm = 0;
   for (const Complex& a : state) norm += std::norm(a);
   CHECK(norm == Approx(1.0).epsilon(1e-12));
@@ -261,7 +233,7 @@ TEST_CASE("qsim: a five-qubit brickwork keeps rank-4 tensors and fuses repeated 
     }
   }
   const QsimCircuit circuit = parse_qsim(text, "brickwork");
-  const TensorValues state = qsim_test_state_vector(circuit);
+  const TensorValues state = test::state_vector(circuit);
   for (std::size_t basis = 0; basis < state.size(); basis += 5) {
     const NetworkWithValues net = qsim_amplitude_network(circuit, qsim_test_bits(basis, 5));
     CHECK(std::abs(qsim_test_contract_in_order(net) - state[basis]) < 1e-10);

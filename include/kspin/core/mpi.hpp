@@ -10,6 +10,7 @@
 // work).
 #pragma once
 
+#include <complex>
 #include <cstdint>
 #include <cstdlib>
 #include <stdexcept>
@@ -21,6 +22,11 @@
 #endif
 
 namespace kspin::mpi {
+
+namespace detail {
+template <class T> struct RealPart { using type = T; };
+template <class T> struct RealPart<std::complex<T>> { using type = T; };
+}  // namespace detail
 
 // The process's place in the job (rank 0 of 1 without one).
 struct Session {
@@ -106,6 +112,26 @@ inline std::int64_t sum(std::int64_t value) {
   }
 #endif
   return value;
+}
+
+// The element-wise sum of `values` over the ranks, into rank `root`'s `values` (the others' are
+// left as they were); float, double and std::complex of them (`values` has the same size on
+// every rank). One MPI_Reduce: the order of the additions is MPI's, fixed for a given job size.
+template <class T> void sum_to_root(std::vector<T>& values, int root) {
+  using Real = typename detail::RealPart<T>::type;
+  static_assert(std::is_same_v<Real, float> || std::is_same_v<Real, double>,
+                "kspin::mpi::sum_to_root sums float, double or std::complex of them");
+#if KSPIN_WITH_MPI
+  const Session& s = session();
+  if (s.active && s.size > 1) {
+    const int count = static_cast<int>(values.size() * (sizeof(T) / sizeof(Real)));
+    const MPI_Datatype type = std::is_same_v<Real, float> ? MPI_FLOAT : MPI_DOUBLE;
+    if (s.rank == root) MPI_Reduce(MPI_IN_PLACE, values.data(), count, type, MPI_SUM, root, MPI_COMM_WORLD);
+    else MPI_Reduce(values.data(), nullptr, count, type, MPI_SUM, root, MPI_COMM_WORLD);
+  }
+#endif
+  (void)values;
+  (void)root;
 }
 
 }  // namespace kspin::mpi

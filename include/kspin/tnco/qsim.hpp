@@ -239,9 +239,14 @@ struct NetworkWithValues {
 // every qubit, then one tensor per gate in file order (a one-qubit gate U has indices (out, in)
 // with entries U[out][in]; a two-qubit gate (a', b', a, b) with U[2a'+b'][2a+b]), then <b_q| on
 // every qubit. Character q of `bitstring` ('0' or '1') is qubit q's bit. Indices are wire
-// segments of dimension 2 named "q<qubit>.<segment>". Throws std::invalid_argument for a
-// bitstring of the wrong length or with other characters, or a gate outside the circuit.
-inline NetworkWithValues qsim_amplitude_network(const QsimCircuit& circuit, std::string_view bitstring) {
+// segments of dimension 2 named "q<qubit>.<segment>".
+// The qubits of `open_qubits` get no <b_q|: their last wire segments are the outputs, in the
+// list's order, and the network contracts to the 2^k amplitudes <b| C |0...0> over their bits
+// (the first listed qubit the slowest), the others fixed by `bitstring` (its characters at open
+// qubits are not used). Throws std::invalid_argument for a bitstring of the wrong length or with
+// other characters, a gate outside the circuit, or an open qubit outside it or listed twice.
+inline NetworkWithValues qsim_amplitude_network(const QsimCircuit& circuit, std::string_view bitstring,
+                                                const std::vector<Index>& open_qubits = {}) {
   constexpr std::string_view where = "qsim_amplitude_network";
   detail::require(circuit.qubit_count >= 1, where, "the circuit has no qubits");
   detail::require(static_cast<Index>(bitstring.size()) == circuit.qubit_count, where, "the bitstring has ",
@@ -285,7 +290,15 @@ inline NetworkWithValues qsim_amplitude_network(const QsimCircuit& circuit, std:
     network.tensors.push_back(std::move(outputs));
     result.values.push_back(qsim_gate_matrix(gate));
   }
+  std::vector<char> open(static_cast<std::size_t>(circuit.qubit_count), 0);
+  for (const Index q : open_qubits) {
+    detail::require(q >= 0 && q < circuit.qubit_count, where, "open qubit ", q, " outside [0, ", circuit.qubit_count, ")");
+    detail::require(!open[static_cast<std::size_t>(q)], where, "open qubit ", q, " is listed twice");
+    open[static_cast<std::size_t>(q)] = 1;
+    network.output.push_back(wire[static_cast<std::size_t>(q)]);
+  }
   for (Index q = 0; q < circuit.qubit_count; ++q) {
+    if (open[static_cast<std::size_t>(q)]) continue;
     network.tensors.push_back({wire[static_cast<std::size_t>(q)]});
     result.values.push_back(bitstring[static_cast<std::size_t>(q)] == '0' ? TensorValues{1.0, 0.0}
                                                                           : TensorValues{0.0, 1.0});

@@ -1,6 +1,7 @@
 // kspin/tnco/tnco.hpp - tensor-network contraction ordering (App. E): networks and their file
 // formats, exact contraction costs, a small dense contractor, qsim circuits as amplitude
-// networks, the optimizers that search for cheap paths, and sliced plans within a memory target.
+// networks, the optimizers that search for cheap paths, sliced plans within a memory target, and
+// the executor that contracts data along them.
 #pragma once
 
 #include "kspin/tnco/network.hpp"
@@ -21,3 +22,4 @@
 #include "kspin/tnco/slice_finder.hpp"
 #include "kspin/tnco/plan_io.hpp"
 #include "kspin/tnco/find_path.hpp"
+#include "kspin/tnco/executor.hpp"
