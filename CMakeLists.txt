@@ -59,6 +59,32 @@ if(KSPIN_BUILD_EXAMPLES OR KSPIN_BUILD_TESTS OR KSPIN_BUILD_BENCHMARKS)
   endif()
 endif()
 
+# The Python module `kspin` (python/: pybind11 bindings of the one-call entry points and a small
+# pure-Python package around them). ON when pybind11 and a Python interpreter with its development
+# files are found. The interpreter is Debian's /usr/bin/python3 unless -DPython_EXECUTABLE=...
+# names another (the first python3 on PATH may be a pyenv or conda shim without numpy); the tests
+# run with it.
+if(PROJECT_IS_TOP_LEVEL)
+  if(NOT DEFINED Python_EXECUTABLE AND NOT DEFINED Python_ROOT_DIR AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter of the kspin module and its tests")
+  endif()
+  find_package(Python 3.8 QUIET COMPONENTS Interpreter Development.Module)
+  set(kspin_python_found OFF)  # pybind11 is looked for only with Python, so its finding implies both
+  if(Python_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+    set(kspin_python_found ${pybind11_FOUND})
+  endif()
+  option(KSPIN_BUILD_PYTHON "Build the Python module kspin (pybind11)" ${kspin_python_found})
+  if(KSPIN_BUILD_PYTHON AND NOT kspin_python_found)
+    message(FATAL_ERROR "kspin: KSPIN_BUILD_PYTHON is ON but pybind11 or Python's development files were not found "
+                        "(Debian: apt-get install pybind11-dev python3-dev)")
+  elseif(NOT KSPIN_BUILD_PYTHON)
+    message(STATUS "kspin: the Python module is not built (Debian: pybind11-dev python3-dev; -DKSPIN_BUILD_PYTHON=ON)")
+  endif()
+else()
+  set(KSPIN_BUILD_PYTHON OFF)
+endif()
+
 # ---------------------------------------------------------------- library
 add_library(kspin INTERFACE)
 add_library(kspin::kspin ALIAS kspin)
@@ -109,6 +135,9 @@ if(KSPIN_WITH_MUJOCO AND (KSPIN_BUILD_EXAMPLES OR KSPIN_BUILD_TESTS OR KSPIN_BUI
 endif()
 if(KSPIN_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(KSPIN_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(KSPIN_BUILD_TESTS)
   enable_testing()

@@ -73,6 +73,9 @@ add_subdirectory(mimo)
 add_subdirectory(rl)
 add_subdirectory(tnco)
 add_subdirectory(fuzz)  # the readers' fuzz targets, their corpora replayed
+if(KSPIN_BUILD_PYTHON)
+  add_subdirectory(python)  # python/, the Python module (pytest)
+endif()
 if(KSPIN_WITH_MUJOCO)
   add_subdirectory(mujoco)  # examples/mujoco/, the MuJoCo adapter example
 endif()
