@@ -1,7 +1,7 @@
-# Tests of the Python module (python/): pytest with the module's interpreter, one CTest test per
-# file, the package imported from the build tree (PYTHONPATH=<build>/python). They need numpy,
-# pytest, networkx and scipy (Debian: python3-numpy python3-pytest python3-networkx python3-scipy);
-# the torch test skips itself without torch. They never read ../shared/data.
+# Tests of the Python module (python/): pytest with the module's interpreter, the package imported
+# from the build tree (PYTHONPATH=<build>/python). They need numpy, pytest, networkx and scipy
+# (Debian: python3-numpy python3-pytest python3-networkx python3-scipy); the torch test skips
+# itself without torch. They never read ../shared/data.
 execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy, pytest, networkx, scipy"
                 RESULT_VARIABLE kspin_python_test_modules OUTPUT_QUIET ERROR_QUIET)
 if(NOT kspin_python_test_modules EQUAL 0)
@@ -14,14 +14,12 @@ set(kspin_python_environment "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "KSPIN_RE
 if(TARGET kspin-maxcut)
   list(APPEND kspin_python_environment "KSPIN_MAXCUT_CLI=$<TARGET_FILE:kspin-maxcut>")
 endif()
-file(GLOB kspin_python_tests RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
-foreach(test_file IN LISTS kspin_python_tests)
-  string(REGEX REPLACE "^test_(.*)\\.py$" "\\1" name "${test_file}")
-  add_test(NAME "python: ${name}"
-           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/${test_file}
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties("python: ${name}" PROPERTIES ENVIRONMENT "${kspin_python_environment}")
-endforeach()
+# One pytest run for every file: the interpreter's start and its imports (numpy, scipy, networkx)
+# are most of the time of a file's tests (the suite: 6 s in one run, 11 s of CPU as one test a file).
+add_test(NAME "python: the module's tests (pytest tests/python)"
+         COMMAND ${Python_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties("python: the module's tests (pytest tests/python)" PROPERTIES ENVIRONMENT "${kspin_python_environment}")
 
 # `cmake --install` of the module alone into a scratch prefix, imported from there by a fresh
 # interpreter outside the build tree.
