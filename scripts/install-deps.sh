@@ -5,8 +5,12 @@ set -euo pipefail
 # ninja-build: CI builds with Ninja. gnuplot-nox: the RL plot script (scripts/plot_returns.sh) renders PNGs with it.
 # libmujoco-dev: the MuJoCo adapter example (examples/mujoco/); libmujoco-samples: its test on
 # Debian's sample humanoid. libopenmpi-dev + openmpi-bin: seed sweeps over MPI ranks (mpirun).
+# pybind11-dev + python3-dev: the Python module (python/); python3-numpy, -pytest, -networkx and
+# -scipy: its tests (38 s more here, 45 MB). python3-torch is left out: its test skips without it,
+# and it costs another 62 s (141 MB, 168 packages); install it for that test.
 packages=(cmake ninja-build g++ make libeigen3-dev catch2 libbenchmark-dev libnlopt-dev gnuplot-nox
-          libmujoco-dev libmujoco-samples libopenmpi-dev openmpi-bin)
+          libmujoco-dev libmujoco-samples libopenmpi-dev openmpi-bin
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-networkx python3-scipy)
 sudo=""
 if [ "$(id -u)" -ne 0 ]; then
   if ! command -v sudo >/dev/null 2>&1; then
