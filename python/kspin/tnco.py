@@ -43,8 +43,10 @@ class Plan:
     trials: int  # trials of the search
     status: str  # why the search ended: completed, iteration_limit, time_limit
     time_s: float  # wall time of the call
-    network: object = dataclasses.field(repr=False, compare=False)  # the kspin network planned
-    sliced_ids: tuple = dataclasses.field(repr=False, compare=False)  # the sliced indices' ids in it
+    # What an executor needs besides the arrays (a contract(plan, *arrays) is one call of it with
+    # network, ssa_path and sliced_ids): the network planned and the sliced indices' ids in it.
+    network: object = dataclasses.field(repr=False, compare=False)
+    sliced_ids: tuple = dataclasses.field(repr=False, compare=False)
 
 
 def _search(network, labels, method, time_limit, seed, threads, trials, minimize, max_log2_width=math.inf):

@@ -81,7 +81,10 @@ template <class Work> auto run_interruptible(Work&& work) -> decltype(work()) {
     });
     std::unique_lock lock(mutex);
     while (!finished.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; })) {
-      if (interrupted) continue;
+      if (interrupted) {
+        kspin::request_interrupt();  // again: another thread's search may have cleared the flag meanwhile
+        continue;
+      }
       lock.unlock();
       {
         py::gil_scoped_acquire acquire;
@@ -303,8 +306,11 @@ void bind_maxcut(py::module_& m) {
 }
 
 // ---------------------------------------------------------------- rl: the H-term
-// -lambda w^i_j of Eq. 5 (kspin/rl/hterm/h_gradient.hpp) for K x N' rewards, in the rewards'
-// column order (i K + j), with the rewards first corrected as `correction` says.
+// -lambda w^i_j of Eq. 5 for K x N' rewards, in the rewards' column order (i K + j): the
+// coefficients of h_term_log_prob_weights (kspin/rl/hterm/h_gradient.hpp), with the rewards first
+// corrected as `correction` says (corrected_segment_rewards). The uncorrected rewards are read in
+// place, and the weights written into the result once (at N' = 2048, K = 16 the copies through a
+// SegmentBatch took half the time).
 RealArray hterm_weights(const RealArray& rewards, double gamma, double lambda, const std::string& correction,
                         double ratio_clip, const std::optional<RealArray>& log_probs,
                         const std::optional<RealArray>& behaviour_log_probs) {
@@ -315,30 +321,31 @@ RealArray hterm_weights(const RealArray& rewards, double gamma, double lambda, c
   parameters.correction = parse_choice<kspin::rl::OffPolicyCorrection>(
       where, "correction", correction,
       {{"none", kspin::rl::OffPolicyCorrection::none}, {"clipped_importance", kspin::rl::OffPolicyCorrection::clipped_importance}});
+  parameters.validate();
   kspin::detail::require(rewards.ndim() == 2, where, "rewards must be a K x N' matrix");
-  kspin::detail::require_gamma(gamma, where);
   const auto matrix = [](const RealArray& a) {
     return Eigen::Map<const kspin::Matrix<double>>(a.data(), a.shape(0), a.ndim() == 2 ? a.shape(1) : 1);
   };
-  kspin::rl::SegmentBatch batch;
-  batch.rewards = matrix(rewards);
-  kspin::detail::require_finite(batch.rewards, where, "rewards");
-  kspin::Vector<double> current;
-  if (parameters.correction == kspin::rl::OffPolicyCorrection::clipped_importance) {
+  kspin::Matrix<double> weights;
+  if (parameters.correction == kspin::rl::OffPolicyCorrection::none) {
+    weights = kspin::hamiltonian_step_weights(matrix(rewards), gamma);  // checks gamma and NaN
+  } else {
     kspin::detail::require(log_probs && behaviour_log_probs, where,
                            "correction 'clipped_importance' needs log_probs and behaviour_log_probs");
+    kspin::rl::SegmentBatch batch;
+    batch.rewards = matrix(rewards);
     batch.log_probs = matrix(*behaviour_log_probs);
     kspin::detail::require(batch.log_probs.size() == batch.rewards.size() && log_probs->size() == batch.rewards.size(),
                            where, "log_probs and behaviour_log_probs must have the shape of rewards");
     batch.log_probs.resize(batch.rewards.rows(), batch.rewards.cols());
-    current = Eigen::Map<const kspin::Vector<double>>(log_probs->data(), log_probs->size());
+    const kspin::Vector<double> current = Eigen::Map<const kspin::Vector<double>>(log_probs->data(), log_probs->size());
     kspin::detail::require_finite(current, where, "log_probs");
     kspin::detail::require_finite(batch.log_probs, where, "behaviour_log_probs");
+    weights = kspin::hamiltonian_step_weights(kspin::rl::corrected_segment_rewards(batch, parameters, current), gamma);
   }
-  const kspin::Vector<double> weights = kspin::rl::detail::h_term_log_prob_weights(
-      kspin::rl::corrected_segment_rewards(batch, parameters, current), parameters, gamma);
   RealArray out(weights.size());
-  std::copy(weights.data(), weights.data() + weights.size(), out.mutable_data());
+  Eigen::Map<kspin::Vector<double>>(out.mutable_data(), weights.size()) =
+      -parameters.lambda * Eigen::Map<const kspin::Vector<double>>(weights.data(), weights.size());
   return out;
 }
 

@@ -91,9 +91,9 @@ def test_torch_agent_loss_gradient_equals_autograd_of_the_literal_eq5():
 
 def test_errors_name_the_field():
     rewards = np.ones((2, 3))
-    with pytest.raises(ValueError, match="kspin: kspin.rl.hterm_weights: gamma must lie in \\(0, 1\\]"):
+    with pytest.raises(ValueError, match="kspin: hamiltonian_step_weights: gamma must lie in \\(0, 1\\]"):
         rl.hterm_weights(rewards, 0.0)
-    with pytest.raises(ValueError, match="kspin: kspin.rl.hterm_weights: rewards contains NaN or Inf"):
+    with pytest.raises(ValueError, match="kspin: hamiltonian_step_weights: rewards contains NaN or Inf"):
         rl.hterm_weights(np.array([[1.0, np.nan]]), 0.9)
     with pytest.raises(ValueError, match="kspin: HTermParameters: lambda must be finite and > 0"):
         rl.hterm_weights(rewards, 0.9, lam=0)
