@@ -79,7 +79,7 @@ if(PROJECT_IS_TOP_LEVEL)
     message(FATAL_ERROR "kspin: KSPIN_BUILD_PYTHON is ON but pybind11 or Python's development files were not found "
                         "(Debian: apt-get install pybind11-dev python3-dev)")
   elseif(NOT KSPIN_BUILD_PYTHON)
-    message(STATUS "kspin: the Python module is not built (Debian: pybind11-dev python3-dev; -DKSPIN_BUILD_PYTHON=ON)")
+    message(STATUS "kspin: the Python module is not built (KSPIN_BUILD_PYTHON is OFF; it needs Debian's pybind11-dev and python3-dev)")
   endif()
 else()
   set(KSPIN_BUILD_PYTHON OFF)

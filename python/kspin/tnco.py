@@ -142,7 +142,13 @@ def einsum_path(eq, *arrays_or_shapes, method="auto", time_limit=1.0, seed=1, th
     shapes = [_shape(operand, k) for k, operand in enumerate(arrays_or_shapes)]
     network = _kspin.einsum_network(eq, shapes)
     found = _search(network, network.index_names, method, time_limit, seed, threads, trials, minimize)
-    return ["einsum_path", *found.path]
+    return ["einsum_path", *_einsum_steps(found)]
+
+
+def _einsum_steps(found):
+    """found.path as numpy and opt_einsum take it: a single tensor, which kspin contracts in no
+    pairwise step, is the one step (0,) (numpy returns the operand unreduced without it)."""
+    return found.path if found.network.tensor_count > 1 else [(0,)]
 
 
 def _optimizer_base():
@@ -185,7 +191,7 @@ class PathOptimizer(_optimizer_base()):
                              f"cannot be met without slicing: the narrowest path found has width {found.width:.3f}; "
                              "slice with kspin.tnco.plan(..., max_width=...)")
         self.best = found
-        return found.path
+        return _einsum_steps(found)
 
 
 def _width_bound(inputs, size_dict, memory_limit):

@@ -131,6 +131,16 @@ def test_plan_fields_and_paths():
     assert other.path == [(0, 1)]
 
 
+def test_a_single_tensor_is_one_step_for_numpy_and_opt_einsum():
+    # kspin contracts one tensor in no pairwise step; numpy needs the step (0,) to sum its indices.
+    a = np.arange(6.0).reshape(2, 3)
+    assert tnco.plan(["ab"], "a", {"a": 2, "b": 3}).path == []
+    path = tnco.einsum_path("ab->a", a)
+    assert path == ["einsum_path", (0,)]
+    np.testing.assert_array_equal(np.einsum("ab->a", a, optimize=path), a.sum(axis=1))
+    assert tnco.PathOptimizer()([frozenset("ab")], frozenset("a"), {"a": 2, "b": 3}) == [(0,)]
+
+
 def test_a_sliced_plan_adds_up_to_the_whole():
     rng = np.random.default_rng(7)
     equation, shapes = grid_network(5, 5)
