@@ -136,7 +136,7 @@ def einsum_path(eq, *arrays_or_shapes, method="auto", time_limit=1.0, seed=1, th
     """numpy's ``['einsum_path', (i, j), ...]`` for ``numpy.einsum(eq, *arrays, optimize=...)``:
     kspin's unsliced path for the equation (numpy's and opt_einsum's syntax; without '->' the
     output is every index that appears once, sorted) and the operands' shapes (arrays or shapes).
-    The options are plan's."""
+    The options are plan's search options; the path is unsliced (numpy contracts it as it is)."""
     if not isinstance(eq, str):
         raise TypeError(f"eq must be an einsum equation string, got {type(eq).__name__}")
     shapes = [_shape(operand, k) for k, operand in enumerate(arrays_or_shapes)]

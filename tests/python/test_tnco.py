@@ -116,6 +116,15 @@ def test_every_method_gives_a_path_numpy_contracts(method):
     assert found.trials >= 1 and found.status in ("completed", "iteration_limit")
 
 
+def test_a_trial_limit_gives_the_same_plan_on_any_number_of_threads():
+    rng = np.random.default_rng(5)
+    equation, shapes = random_network(rng, tensors=18)
+    inputs, output = split(equation)
+    sizes = {s: d for term, shape in zip(inputs, shapes) for s, d in zip(term, shape)}
+    one, two = (tnco.plan(inputs, output, sizes, trials=6, threads=t, seed=4) for t in (1, 2))
+    assert one.path == two.path and one.log10_flops == two.log10_flops and one.trials == two.trials == 6
+
+
 def test_plan_fields_and_paths():
     # A matrix chain A(2x3) B(3x4) C(4x5): the optimum contracts A B first, F = 24 + 40.
     found = tnco.plan(["ab", "bc", "cd"], "ad", {"a": 2, "b": 3, "c": 4, "d": 5})
