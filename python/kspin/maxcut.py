@@ -95,6 +95,8 @@ def _edges_of_array(edges, vertex_count):
 def _graph(graph, vertex_count, format):
     """(kspin Graph, node labels) of any of solve's graph forms."""
     nodes = None
+    if vertex_count is not None:
+        _checks.integer(vertex_count, "vertex_count", low=1)
     if isinstance(graph, (str, os.PathLike)):
         _checks.choice(format, "format", ("gset", "edges0", "edges1"))
         n, u, v, w = _kspin.read_graph(os.fspath(graph), format, 0 if vertex_count is None else vertex_count)
@@ -110,8 +112,6 @@ def _graph(graph, vertex_count, format):
     else:
         raise TypeError("graph must be a networkx graph, a scipy.sparse matrix, an (i, j, w) edge array or a file path, "
                         f"got {type(graph).__name__}")
-    if vertex_count is not None:
-        _checks.integer(vertex_count, "vertex_count", low=1)
     return _kspin.Graph(n, u, v, w), list(range(n)) if nodes is None else nodes
 
 

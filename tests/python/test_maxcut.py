@@ -157,5 +157,9 @@ def test_errors_name_the_field(tmp_path):
         maxcut.solve(nx.petersen_graph(), move_limit=-1)
     with pytest.raises(TypeError, match="seed must be an integer"):
         maxcut.solve(nx.petersen_graph(), seed=1.5)
+    with pytest.raises(TypeError, match="vertex_count must be an integer"):
+        maxcut.solve(os.path.join(DATA, "petersen-edges0.txt"), format="edges0", vertex_count=10.0)
+    with pytest.raises(ValueError, match="vertex_count must be >= 1"):
+        maxcut.solve(np.array([[0, 1]]), vertex_count=0)
     with pytest.raises(ValueError, match="kspin: make_adjacency: the graph has no vertices"):
         maxcut.solve(np.zeros((0, 3)))
