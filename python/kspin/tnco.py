@@ -5,7 +5,9 @@ searches (kspin/tnco/find_path.hpp), for numpy, opt_einsum and cotengra.
 - ``einsum_path(eq, *arrays_or_shapes, ...)``: numpy's ``['einsum_path', (i, j), ...]`` list, for
   ``numpy.einsum(eq, *arrays, optimize=...)``;
 - ``PathOptimizer``: an optimizer for ``opt_einsum.contract(..., optimize=PathOptimizer())``
-  (a subclass of ``opt_einsum.paths.PathOptimizer`` when opt_einsum is installed) and cotengra.
+  (a subclass of ``opt_einsum.paths.PathOptimizer`` when opt_einsum is installed) and cotengra;
+- ``contract(eq, *arrays, ...)``: ``numpy.einsum(eq, *arrays)`` by kspin's executor along kspin's
+  plan, sliced within ``max_width`` or ``memory_limit``, the slices over ``threads``.
 
 Costs are counted as kspin/tnco/cost.hpp counts them: ``log10_flops`` is log10 of F, the sum over
 the pairwise steps of the product of every dimension involved (cotengra's ``total_flops()``, no
@@ -18,6 +20,8 @@ import dataclasses
 import math
 import numbers
 from collections.abc import Mapping
+
+import numpy
 
 from . import _checks, _kspin
 
@@ -205,3 +209,44 @@ def _width_bound(inputs, size_dict, memory_limit):
     if not memory_limit >= 1:
         raise ValueError(f"memory_limit must be >= 1 element (or -1 for none), got {memory_limit!r}")
     return math.log2(memory_limit) + 1e-9
+
+
+def _contraction_dtype(arrays):
+    """The one element type the executor contracts the operands in: numpy's result type, with
+    integers and booleans as float64 and float16 as float32."""
+    dtype = numpy.result_type(*arrays)
+    if dtype.kind in "biu":
+        return numpy.dtype(numpy.float64)
+    if dtype == numpy.float16:
+        return numpy.dtype(numpy.float32)
+    if dtype.name not in DTYPES:
+        raise TypeError(f"kspin.tnco.contract contracts {', '.join(DTYPES)} (and integers as float64), got {dtype}")
+    return dtype
+
+
+def contract(eq, *arrays, max_width=None, memory_limit=None, threads=1, method="auto", time_limit=1.0, seed=1,
+             trials=None, minimize="flops"):
+    """``numpy.einsum(eq, *arrays)`` by kspin's executor (kspin/tnco/executor.hpp) along the plan of
+    ``plan(...)`` for the equation (numpy's syntax, no '...'), sliced so that every intermediate
+    of one slice has at most 2^max_width elements, or memory_limit bytes of the arrays' dtype.
+    The slices run on `threads` threads; the search options are plan's. The operands are read in
+    place when they are C-contiguous arrays of the common dtype (float32, float64, complex64 or
+    complex128; integers become float64), else converted once. Returns a numpy array over the
+    output indices (0-d for a full contraction). The GIL is released while it runs; Ctrl-C
+    raises KeyboardInterrupt."""
+    if not isinstance(eq, str):
+        raise TypeError(f"eq must be an einsum equation string, got {type(eq).__name__}")
+    arrays = [numpy.asarray(a) for a in arrays]
+    dtype = _contraction_dtype(arrays) if arrays else numpy.dtype(numpy.float64)
+    arrays = [numpy.ascontiguousarray(a, dtype=dtype) for a in arrays]
+    network = _kspin.einsum_network(eq, [list(a.shape) for a in arrays])
+    if max_width is not None and memory_limit is not None:
+        raise ValueError("give max_width or memory_limit, not both")
+    bound = math.inf
+    if max_width is not None:
+        bound = _checks.real(max_width, "max_width")
+    elif memory_limit is not None:
+        bound = _kspin.log2_width_for_memory(_checks.real(memory_limit, "memory_limit"), dtype.name)
+    threads = _checks.search_budget(time_limit, seed, threads, trials)[2]
+    found = _search(network, network.index_names, method, time_limit, seed, threads, trials, minimize, bound)
+    return _kspin.contract(network, found.ssa_path, list(found.sliced_ids), arrays, dtype.name, threads)

@@ -20,14 +20,19 @@
 #include <kspin/maxcut/solver.hpp>
 #include <kspin/rl/hterm/h_gradient.hpp>
 #include <kspin/tnco/einsum.hpp>
+#include <kspin/tnco/executor.hpp>
 #include <kspin/tnco/find_path.hpp>
 #include <kspin/tnco/slice_finder.hpp>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <pybind11/complex.h>
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <complex>
+#include <memory>
+#include <span>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -185,6 +190,44 @@ py::dict find_plan(const tn::Network& network, const std::string& method, double
   return result;
 }
 
+// The executor (kspin/tnco/executor.hpp) on numpy arrays of one element type T, read in place
+// (the package makes them C-contiguous of that type first); the output moves into the returned
+// array without a copy. The GIL is released while it runs; Ctrl-C raises KeyboardInterrupt.
+template <class T>
+py::array contract_typed(const tn::Network& network, const tn::SlicedPlan& plan, const std::vector<py::array>& arrays,
+                         int threads) {
+  std::vector<std::span<const T>> inputs;
+  for (std::size_t t = 0; t < arrays.size(); ++t) {
+    const py::array& array = arrays[t];
+    kspin::detail::require(py::isinstance<py::array_t<T>>(array) && (array.flags() & py::array::c_style), "kspin.tnco.contract",
+                           "operand ", t, " must be a C-contiguous array of the common dtype");
+    inputs.emplace_back(static_cast<const T*>(array.data()), static_cast<std::size_t>(array.size()));
+  }
+  tn::ExecutorParameters parameters;
+  parameters.threads = threads;
+  auto values = std::make_unique<std::vector<T>>(
+      run_interruptible([&] { return tn::contract(network, inputs, plan, parameters).values; }));
+  std::vector<py::ssize_t> shape;
+  for (const Index i : network.output) shape.push_back(static_cast<py::ssize_t>(network.dimensions[static_cast<std::size_t>(i)]));
+  T* data = values->data();
+  py::capsule owner(values.release(), [](void* held) { delete static_cast<std::vector<T>*>(held); });
+  return py::array_t<T>(shape, data, owner);
+}
+
+py::array contract(const tn::Network& network, const std::vector<std::pair<Index, Index>>& ssa_path,
+                   const std::vector<Index>& sliced, const std::vector<py::array>& arrays, const std::string& dtype, int threads) {
+  tn::SlicedPlan plan;
+  for (const auto& [a, b] : ssa_path) plan.path.steps.push_back({a, b});
+  plan.sliced = sliced;
+  switch (tn::parse_dtype(dtype)) {
+    case tn::Dtype::float32: return contract_typed<float>(network, plan, arrays, threads);
+    case tn::Dtype::float64: return contract_typed<double>(network, plan, arrays, threads);
+    case tn::Dtype::complex64: return contract_typed<std::complex<float>>(network, plan, arrays, threads);
+    case tn::Dtype::complex128: break;
+  }
+  return contract_typed<std::complex<double>>(network, plan, arrays, threads);
+}
+
 void bind_tnco(py::module_& m) {
   py::class_<tn::Network>(m, "Network", "A tensor network (kspin/tnco/network.hpp), validated on construction")
       .def(py::init(&make_network), py::arg("tensors"), py::arg("dimensions"), py::arg("output"))
@@ -202,6 +245,8 @@ void bind_tnco(py::module_& m) {
       py::arg("equation"), py::arg("shapes"), "The network of an einsum equation and its operands' shapes (tnco/einsum.hpp)");
   m.def("find_plan", &find_plan, py::arg("network"), py::arg("method"), py::arg("time_limit"), py::arg("trial_limit"),
         py::arg("threads"), py::arg("seed"), py::arg("max_log2_width"), py::arg("min_slices"), py::arg("minimize"));
+  m.def("contract", &contract, py::arg("network"), py::arg("ssa_path"), py::arg("sliced"), py::arg("arrays"),
+        py::arg("dtype"), py::arg("threads"));
   m.def(
       "log2_width_for_memory",
       [](double bytes, const std::string& dtype) { return tn::log2_width_for_memory(bytes, tn::parse_dtype(dtype)); },

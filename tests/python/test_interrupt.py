@@ -1,5 +1,6 @@
-"""The searches release the GIL, and Ctrl-C (SIGINT) ends them with KeyboardInterrupt within a
-second: a child interpreter starts a 60 s search, the test sends it SIGINT."""
+"""The searches and contractions release the GIL, and Ctrl-C (SIGINT) ends them with
+KeyboardInterrupt within a second: a child interpreter starts a 60 s search (or a longer
+contraction), the test sends it SIGINT."""
 
 import os
 import signal
@@ -26,6 +27,20 @@ SEARCHES = {
                     terms[n].append((r, c, n))
         sizes = {label: 2 for term in terms.values() for label in term}
         search = lambda: tnco.plan(list(terms.values()), [], sizes, time_limit=60)
+    """,
+    # An 8 x 8 lattice of bond 4 in slices of 2^8 elements: over a minute of slices.
+    "tnco.contract": """
+        import numpy as np, kspin.tnco as tnco
+        terms = {(r, c): [] for r in range(8) for c in range(8)}
+        for (r, c) in list(terms):
+            for n in ((r + 1, c), (r, c + 1)):
+                if n in terms:
+                    terms[(r, c)].append((r, c, n))
+                    terms[n].append((r, c, n))
+        letters = {}
+        equation = ",".join("".join(letters.setdefault(l, chr(0x100 + len(letters))) for l in t) for t in terms.values()) + "->"
+        arrays = [np.ones((4,) * len(t)) for t in terms.values()]
+        search = lambda: tnco.contract(equation, *arrays, max_width=8, method="greedy")
     """,
     "maxcut.solve": """
         import networkx as nx, kspin.maxcut as maxcut

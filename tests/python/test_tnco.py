@@ -309,3 +309,51 @@ def test_errors_name_the_field():
         tnco.einsum_path("ab,bc->ac", (2, 3), (3, 4), memory_limit=10)
     with pytest.raises(ValueError, match="method must be one of"):
         tnco.PathOptimizer(method="best")
+
+
+@pytest.mark.parametrize("dtype", ["float32", "float64", "complex64", "complex128"])
+@pytest.mark.parametrize("seed", range(4))
+def test_contract_equals_numpy_einsum_with_and_without_slicing(seed, dtype):
+    rng = np.random.default_rng(100 + seed)
+    equation, shapes = random_network(rng, tensors=5 + seed)
+    arrays = [a.astype(dtype) for a in operands(rng, shapes, dtype.startswith("complex"))]
+    expected = np.einsum(equation, *[a.astype(np.complex128) for a in arrays])
+    tolerance = 1e-4 if dtype in ("float32", "complex64") else 1e-11
+    whole = tnco.contract(equation, *arrays, trials=4)
+    assert whole.dtype == np.dtype(dtype) and whole.shape == expected.shape
+    np.testing.assert_allclose(whole, expected, rtol=tolerance, atol=tolerance * np.abs(expected).max())
+    # Sliced: every intermediate of one slice within 2^3 elements (at least the largest input's).
+    largest_input = max(math.log2(math.prod(shape)) for shape in shapes)
+    sliced = tnco.contract(equation, *arrays, max_width=max(3.0, largest_input), threads=2, trials=4)
+    np.testing.assert_allclose(sliced, expected, rtol=tolerance, atol=tolerance * np.abs(expected).max())
+
+
+def test_contract_reads_and_converts_operands():
+    rng = np.random.default_rng(5)
+    a, b = rng.standard_normal((6, 4)), rng.standard_normal((4, 5))
+    np.testing.assert_allclose(tnco.contract("ij,jk->ik", a, b), a @ b, rtol=1e-12)
+    # A transposed view and integers: converted (to C order, to float64), the same product.
+    np.testing.assert_allclose(tnco.contract("ji,jk->ik", a.T, b), a @ b, rtol=1e-12)
+    counts = np.arange(6).reshape(2, 3)
+    assert tnco.contract("ij,ij->", counts, counts).dtype == np.float64
+    assert tnco.contract("ij,ij->", counts, counts) == pytest.approx(55.0)
+    assert tnco.contract("ij,jk->ik", a.astype(np.float16), b.astype(np.float16)).dtype == np.float32
+    # A full contraction is a 0-d array; memory_limit in bytes of the dtype slices it.
+    ring = "ab,bc,cd,da->"
+    matrices = [np.ones((3, 3))] * 4
+    assert tnco.contract(ring, *matrices).shape == ()
+    assert float(tnco.contract(ring, *matrices, memory_limit=9 * 8)) == pytest.approx(81.0)
+
+
+def test_contract_errors_name_the_problem():
+    a = np.ones((2, 3))
+    with pytest.raises(TypeError, match="eq must be an einsum equation string"):
+        tnco.contract(3, a)
+    with pytest.raises(TypeError, match="contracts float32, float64, complex64, complex128"):
+        tnco.contract("ij->", np.array([["x", "y"]]))
+    with pytest.raises(ValueError):  # the equation has 2 terms, 1 operand: the library's message
+        tnco.contract("ij,jk->ik", a)
+    with pytest.raises(ValueError, match="give max_width or memory_limit, not both"):
+        tnco.contract("ij,jk->ik", a, a.T, max_width=3, memory_limit=64)
+    with pytest.raises(ValueError, match="above the target width"):  # an input larger than the width
+        tnco.contract("ij,jk->ik", a, a.T, max_width=1)
