@@ -75,11 +75,13 @@ if(KSPIN_BUILD_EXAMPLES)
   kspin_cli_test("maxcut-cli: --sense on a graph is refused" 2 "kspin-maxcut: --sense applies to QUBO formats only"
     COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --sense max)
   # Ctrl-C (SIGINT after 1 s of a 60 s run) gives back the best cut, status interrupted, exit 0.
+  # --foreground: without it, timeout signals the program and then its whole process group, two
+  # SIGINTs, and a second one ends a kspin program at once by design (kspin/core/interrupt.hpp).
   find_program(KSPIN_TIMEOUT timeout)
   if(KSPIN_TIMEOUT)
     kspin_cli_test("maxcut-cli: SIGINT gives back the best cut so far" 0
       "\"cut\": 12, .*\"status\": \"interrupted\"\\}"
-      COMMAND ${KSPIN_TIMEOUT} --preserve-status -s INT 1 $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt
+      COMMAND ${KSPIN_TIMEOUT} --foreground --preserve-status -s INT 1 $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt
               --time-limit 60 --json --quiet)
   endif()
   # A portfolio over 2 MPI ranks is the single process's 2 searches (tests/maxcut/mpi_portfolio_check.cmake).
@@ -89,5 +91,7 @@ if(KSPIN_BUILD_EXAMPLES)
               -DGRAPH=${MAXCUT_DATA}/random60.txt "-DOPTIONS=--polish local --start random --trial-limit 4 --seed 4"
               -DWORK=${CMAKE_CURRENT_BINARY_DIR}/mpi
               -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_portfolio_check.cmake)
+    # Alone: oversubscribed ranks poll at full speed while they wait.
+    set_tests_properties("maxcut-cli: 2 MPI ranks give the cut and partition of 2 threads" PROPERTIES RUN_SERIAL TRUE)
   endif()
 endif()

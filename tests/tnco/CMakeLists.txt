@@ -118,15 +118,19 @@ if(KSPIN_BUILD_EXAMPLES)
       COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:kspin-tnco> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
               "-DARGUMENTS=${TNCO_DATA}/line12.qsim --method greedy --max-width 5 --dtype complex128"
               -DWORK=${CMAKE_CURRENT_BINARY_DIR}/mpi -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_contract_check.cmake)
+    # Alone: oversubscribed ranks poll at full speed while they wait.
+    set_tests_properties("tnco-cli: 2 MPI ranks contract the slices of 2 threads, 4 ranks those of 4" PROPERTIES RUN_SERIAL TRUE)
   endif()
   kspin_cli_test("tnco-cli: rejects a missing file" 1 "kspin-tnco: kspin: [^\n]*/nonexistent.json"
     COMMAND $<TARGET_FILE:kspin-tnco> /nonexistent.json)
   # Ctrl-C (SIGINT after 1 s of a 60 s partition search) gives back the best path, status interrupted.
+  # --foreground: without it, timeout signals the program and then its whole process group, two
+  # SIGINTs, and a second one ends a kspin program at once by design (kspin/core/interrupt.hpp).
   find_program(KSPIN_TIMEOUT timeout)
   if(KSPIN_TIMEOUT)
     kspin_cli_test("tnco-cli: SIGINT gives back the best path so far" 0
       "\"log10_flops\": [0-9.]+, .*\"status\": \"interrupted\""
-      COMMAND ${KSPIN_TIMEOUT} --preserve-status -s INT 1 $<TARGET_FILE:kspin-tnco> --tensor-ring 300
+      COMMAND ${KSPIN_TIMEOUT} --foreground --preserve-status -s INT 1 $<TARGET_FILE:kspin-tnco> --tensor-ring 300
               --method partition --time-limit 60 --json --quiet)
   endif()
 endif()
