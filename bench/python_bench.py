@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The Python module's benchmarks (issue 24); prints markdown tables.
 
-    PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py [--tables overhead,hterm,einsum]
+    PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py [--tables overhead,contract,hterm,einsum]
         [--data DIR] [--binary build/examples/kspin-tnco] [--trials 16] [--time-limit 1] [--repeats 3]
         [--seed 1]
 
@@ -10,6 +10,11 @@
             seed and --trials partition trials on one thread, trials per second of each (the
             module's time is the whole call, the conversion of opt_einsum's arguments included;
             the program's its reported time_s, the search alone). The goal: within 5%.
+  contract  kspin.tnco.contract's executor call against kspin-tnco --contract on one sliced plan of
+            a closed L x L lattice of bond 4 (L = --lattice, 7 by default) within 2^24 elements
+            (--trials partition trials, seed --seed): the plan written as a cotengra network and
+            plan file, the program's contract_seconds (the executor alone) against the module's
+            call on numpy arrays (complex64, one thread). The goal: within 5%.
   hterm     kspin.rl.hterm_weights on 2048 segments of K = 16 against numpy: the literal Eq. 5
             vectorized (the nested sum over k >= j as an (N', K) x (K, K) product with the
             triangle, O(N' K^2)) and numpy's reward-to-go (a reversed cumulative sum, O(N' K)).
@@ -74,6 +79,57 @@ def overhead_table(args):
     cli_rate, module_rate = max(rates["kspin-tnco"]), max(rates["kspin.tnco.plan"])
     print(f"\nBest of {args.repeats}: kspin-tnco {cli_rate:.2f} trials/s, kspin.tnco.plan {module_rate:.2f} trials/s "
           f"({100 * (module_rate / cli_rate - 1):+.1f}%)\n")
+
+
+# ---------------------------------------------------------------- contract
+def lattice(size, bond):
+    """opt_einsum's (inputs, output, size_dict) of a closed size x size lattice, one letter-like
+    label per bond (numpy's einsum syntax needs single characters: code points from U+0100)."""
+    sites = [(r, c) for r in range(size) for c in range(size)]
+    labels = {}
+    inputs = [[] for _ in sites]
+    for k, (r, c) in enumerate(sites):
+        for other in ((r + 1, c), (r, c + 1)):
+            if other in sites:
+                label = chr(0x100 + len(labels))
+                labels[label] = bond
+                inputs[k].append(label)
+                inputs[sites.index(other)].append(label)
+    return ["".join(term) for term in inputs], "", labels
+
+
+def contract_table(args):
+    import tempfile
+    inputs, output, sizes = lattice(args.lattice, 4)
+    found = kspin.tnco.plan(inputs, output, sizes, method="partition", trials=args.trials, seed=args.seed,
+                            time_limit=1e6, max_width=24)
+    rng = np.random.default_rng(args.seed)
+    arrays = [(rng.standard_normal([4] * len(term)) + 1j * rng.standard_normal([4] * len(term))).astype(np.complex64)
+              for term in inputs]
+    with tempfile.TemporaryDirectory() as folder:
+        network_file, plan_file = os.path.join(folder, "lattice.json"), os.path.join(folder, "lattice.plan")
+        with open(network_file, "w") as file:
+            json.dump({"inputs": [list(term) for term in inputs], "output": [], "size_dict": sizes}, file)
+        with open(plan_file, "w") as file:
+            json.dump({"path": [list(step) for step in found.ssa_path], "sliced_indices": found.sliced_indices}, file)
+        print(f"### Binding overhead of contract: {args.lattice} x {args.lattice} lattice of bond 4, plan of width "
+              f"{found.width:.1f}, {found.slices} slices, log10 F {found.log10_flops:.3f}, complex64, one thread\n")
+        print("| run | executor s (kspin-tnco: contract_seconds; module: the whole call) |")
+        print("|---|---|")
+        times = {}
+        for run in range(args.repeats):
+            out = subprocess.run([args.binary, network_file, "--evaluate", plan_file, "--path-format", "ssa", "--contract",
+                                  "--json", "--quiet"], check=True, capture_output=True, text=True).stdout
+            cli = json.loads(out.strip().splitlines()[-1])
+            start = time.perf_counter()
+            kspin.tnco._kspin.contract(found.network, found.ssa_path, list(found.sliced_ids), arrays, "complex64", 1)
+            elapsed = time.perf_counter() - start
+            for name, seconds in (("kspin-tnco", cli["contract_seconds"]), ("kspin.tnco contract", elapsed)):
+                times.setdefault(name, []).append(seconds)
+                print(f"| {name} ({run + 1}) | {seconds:.3f} |")
+    program, module = min(times["kspin-tnco"]), min(times["kspin.tnco contract"])
+    print(f"\nBest of {args.repeats}: kspin-tnco {program:.3f} s, the module {module:.3f} s "
+          f"({100 * (module / program - 1):+.1f}%)\n")
 
 
 # ---------------------------------------------------------------- hterm
@@ -180,7 +236,8 @@ def einsum_table(args):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--tables", default="overhead,hterm,einsum")
+    parser.add_argument("--tables", default="overhead,contract,hterm,einsum")
+    parser.add_argument("--lattice", type=int, default=7)
     parser.add_argument("--data", default=os.path.join(ROOT, "..", "shared", "data", "sycamore"))
     parser.add_argument("--binary", default=os.path.join(ROOT, "build", "examples", "kspin-tnco"))
     parser.add_argument("--trials", type=int, default=16)
@@ -188,10 +245,10 @@ def main():
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--seed", type=int, default=1)
     args = parser.parse_args()
-    tables = {"overhead": overhead_table, "hterm": hterm_table, "einsum": einsum_table}
+    tables = {"overhead": overhead_table, "contract": contract_table, "hterm": hterm_table, "einsum": einsum_table}
     for name in args.tables.split(","):
         if name not in tables:
-            sys.exit(f"python_bench.py: unknown table '{name}' (overhead, hterm, einsum)")
+            sys.exit(f"python_bench.py: unknown table '{name}' (overhead, contract, hterm, einsum)")
         tables[name](args)
 
 

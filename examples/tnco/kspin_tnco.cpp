@@ -17,6 +17,7 @@
 #include <kspin/tnco/plan_io.hpp>
 #include <kspin/tnco/simplify.hpp>
 #include <kspin/tnco/executor.hpp>
+#include <kspin/tnco/npy_io.hpp>
 #include <kspin/core/text_io.hpp>
 
 #include <cmath>
@@ -74,9 +75,12 @@ const char* const usage =
     "  --plan OUT           write the plan as JSON, {\"path\": [...], \"sliced_indices\": [...]}; the\n"
     "                       path in the --path-format form, the indices by the network's names\n"
     "  --contract           contract the network along the plan in --dtype: a qsim circuit's amplitude(s),\n"
-    "                       other networks with random entries drawn from --seed (uniform in [-1, 1], both\n"
-    "                       parts when complex); slices over --threads, and over the ranks of mpirun -n R\n"
+    "                       other networks with the entries of --npy, or random ones drawn from --seed\n"
+    "                       (uniform in [-1, 1], both parts when complex); slices over --threads, and over\n"
+    "                       the ranks of mpirun -n R\n"
     "                       (rank 0 finds the plan, every rank contracts its share, one sum to rank 0)\n"
+    "  --npy DIR            --contract: tensor t's entries from DIR/<t>.npy (t from 0, the network's order;\n"
+    "                       the shape its dimensions in index order; float32/64 or complex64/128, C order)\n"
     "  --json               print one final JSON line (progress goes to stderr)\n"
     "  --quiet              no progress lines\n"
     "Costs: log10 F (F = sum of the products of all dimensions of each pairwise step, no factor 2),\n"
@@ -91,6 +95,7 @@ struct Options {
   std::string format;
   std::string bitstring;
   std::vector<Index> open_qubits;
+  std::string npy;
   Index train = 0;
   Index ring = 0;
   tn::Method method = tn::Method::automatic;
@@ -137,6 +142,8 @@ Options parse(int argc, char** argv) {
       o.format = value;
     } else if (flag == "--bitstring") {
       o.bitstring = value;
+    } else if (flag == "--npy") {
+      o.npy = value;
     } else if (flag == "--open-qubits") {
       o.open_qubits.clear();
       std::size_t start = 0;
@@ -199,8 +206,8 @@ Options parse(int argc, char** argv) {
   const bool qsim = o.format == "qsim" || (o.format.empty() && o.file.ends_with(".qsim"));
   if (!o.bitstring.empty() && !qsim) bad_argument("--bitstring is for qsim circuits");
   if (!o.open_qubits.empty() && !qsim) bad_argument("--open-qubits is for qsim circuits");
-  if (o.contract && qsim && (o.dtype == "float32" || o.dtype == "float64"))
-    bad_argument("--dtype " + o.dtype + " would drop the imaginary parts of a circuit's gates; contract it in complex64 or complex128");
+  if (!o.npy.empty() && !o.contract) bad_argument("--npy is for --contract");
+  if (!o.npy.empty() && qsim) bad_argument("--npy is for networks without entries (a qsim circuit has its gates)");
   if (o.memory > 0 && std::isfinite(o.max_width)) bad_argument("give --max-width or --memory, not both");
   if (!o.dtype.empty() && o.memory == 0 && !o.contract) bad_argument("--dtype is for --memory and --contract");
   if (!o.evaluate_path.empty() && (o.memory > 0 || std::isfinite(o.max_width) || o.min_slices > 1 || !o.plan_out.empty()))
@@ -227,10 +234,36 @@ std::string format_of(const Options& o) {
 
 struct Loaded {
   tn::Network network;
-  tn::NetworkValues values;  // a qsim circuit's gate entries; empty for the other formats
+  tn::NetworkValues values;  // a qsim circuit's gate entries or --npy's; empty for random entries
+  bool complex_entries = false;  // some entry has an imaginary part (a gate, a complex .npy)
   std::string instance;
   std::string note;  // what the qsim simplification left, for the progress stream
 };
+
+// Tensor t's entries from DIR/<t>.npy, its shape checked against the network's dimensions.
+void load_npy(const Options& o, Loaded& loaded) {
+  const tn::Network& network = loaded.network;
+  for (std::size_t t = 0; t < network.tensors.size(); ++t) {
+    const std::filesystem::path file = std::filesystem::path(o.npy) / (std::to_string(t) + ".npy");
+    tn::NpyArray array = tn::read_npy_file(file);
+    std::vector<std::int64_t> expected;
+    for (const Index i : network.tensors[t]) expected.push_back(network.dimensions[static_cast<std::size_t>(i)]);
+    if (array.shape != expected) {
+      const auto text = [](const std::vector<std::int64_t>& dims) {
+        std::string out = "(";
+        for (std::size_t k = 0; k < dims.size(); ++k) {  // not ", " + to_string: GCC 12 warns falsely on it
+          if (k > 0) out += ", ";
+          out += std::to_string(dims[k]);
+        }
+        return out + ")";
+      };
+      kspin::detail::fail(file.string(), "the array has the shape ", text(array.shape), ", tensor ", t, " of the network ",
+                          text(expected));
+    }
+    loaded.complex_entries = loaded.complex_entries || array.dtype == "complex64" || array.dtype == "complex128";
+    loaded.values.push_back(std::move(array.values));
+  }
+}
 
 Loaded load(const Options& o) {
   Loaded loaded;
@@ -259,6 +292,7 @@ Loaded load(const Options& o) {
     tn::SimplifiedNetwork simplified = tn::simplify(amplitude.network, amplitude.values);
     loaded.network = simplified.network;
     loaded.values = std::move(simplified.values);
+    loaded.complex_entries = true;
     std::ostringstream note;
     note << "qsim amplitude network: " << simplified.report.tensors_before << " tensors, "
          << simplified.report.indices_before << " indices; simplified to " << simplified.report.tensors_after
@@ -440,8 +474,10 @@ void print_result(const Options& o, const Loaded& loaded, const tn::SlicedPlan& 
     }
     if (contracted != nullptr) {
       std::string values = "[";
-      for (std::size_t k = 0; k < contracted->values.size() && k < printed_values; ++k)
-        values += (k > 0 ? ", " : "") + value_text(contracted->values[k], complex);
+      for (std::size_t k = 0; k < contracted->values.size() && k < printed_values; ++k) {
+        if (k > 0) values += ", ";
+        values += value_text(contracted->values[k], complex);
+      }
       values += ']';
       line.add("dtype", tn::to_string(contracted->dtype))
           .add("output_size", static_cast<std::int64_t>(contracted->values.size()))
@@ -507,9 +543,13 @@ int run(const Options& o) {
   const kspin::mpi::Session& mpi = kspin::mpi::session();
   if (mpi.size > 1 && !o.contract) bad_argument("under mpirun, kspin-tnco needs --contract (the ranks share the slices)");
   const bool root = mpi.rank == 0;
-  const Loaded loaded = load(o);
+  Loaded loaded = load(o);
   const tn::Network& network = loaded.network;
   tn::validate(network, loaded.instance);
+  if (!o.npy.empty()) load_npy(o, loaded);
+  if (o.contract && loaded.complex_entries && (o.dtype == "float32" || o.dtype == "float64"))
+    bad_argument("--dtype " + o.dtype + " would drop the imaginary parts of " +
+                 (o.npy.empty() ? "a circuit's gates" : "the complex entries of --npy") + "; contract in complex64 or complex128");
   const tn::PathForm form = o.path_format == "ssa" ? tn::PathForm::ssa : tn::PathForm::linear;
   if (!o.evaluate_path.empty()) {
     const std::string text = kspin::detail::read_text_file(o.evaluate_path);

@@ -1,5 +1,5 @@
 // Fuzz targets of kspin/tnco/'s readers: einsum equations, cotengra JSON, RLSolver adjacency
-// lists, linear and SSA paths, qsim circuits. See targets.hpp.
+// lists, linear and SSA paths, qsim circuits, .npy arrays. See targets.hpp.
 #include "targets.hpp"
 
 #include <kspin/tnco/tnco.hpp>
@@ -64,6 +64,17 @@ void qsim(std::string_view bytes) {
   }
 }
 
+// A .npy file that parses has as many values as its shape calls for.
+void npy(std::string_view bytes) {
+  const tn::NpyArray array = tn::parse_npy(bytes, "fuzz");
+  std::int64_t count = 1;
+  for (const std::int64_t d : array.shape) {
+    KSPIN_FUZZ_CHECK(d >= 1);
+    count *= d;
+  }
+  KSPIN_FUZZ_CHECK(static_cast<std::int64_t>(array.values.size()) == count);
+}
+
 }  // namespace
 
 void add_tnco_targets(std::vector<NamedTarget>& targets) {
@@ -72,7 +83,8 @@ void add_tnco_targets(std::vector<NamedTarget>& targets) {
                                  {"rlsolver", rlsolver},
                                  {"linear_path", linear_path},
                                  {"ssa_path", ssa_path},
-                                 {"qsim", qsim}});
+                                 {"qsim", qsim},
+                                 {"npy", npy}});
 }
 
 }  // namespace kspin::fuzz

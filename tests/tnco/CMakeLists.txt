@@ -20,7 +20,8 @@ kspin_test_executable(kspin_tnco_tests PREFIX tnco SOURCES
   test_slicing.cpp
   test_slice_finder.cpp
   test_plan_io.cpp
-  test_executor.cpp)
+  test_executor.cpp
+  test_npy_io.cpp)
 
 # The contraction-ordering command line on small embedded networks.
 if(KSPIN_BUILD_EXAMPLES)
@@ -106,6 +107,13 @@ if(KSPIN_BUILD_EXAMPLES)
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --method optimal --min-slices 3 --plan ${CMAKE_CURRENT_BINARY_DIR}/ring6-contract.plan --quiet
     THEN $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --evaluate ${CMAKE_CURRENT_BINARY_DIR}/ring6-contract.plan --contract --dtype float64 --json
     THEN_REGEX "\"values\": \\[-0.028591727310871354\\], .*\"slices_contracted\": 4,")
+  # chain.einsum with its tensors from .npy files (float64, float32, complex128; made by numpy:
+  # the expected values are numpy.einsum's, 90+45i first).
+  kspin_cli_test("tnco-cli: --npy contracts the entries of .npy files" 0
+    "\"values\": \\[\\[90, 45\\], \\[102, 51\\], \\[114, 57\\], \\[126, 63\\], \\[138, 69\\], \\[360, 180\\], \\[408, 204\\], \\[456, 228\\], \\[504, 252\\], \\[552, 276\\]\\]"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/chain.einsum --contract --npy ${TNCO_DATA}/chain-npy --dtype complex128 --json)
+  kspin_cli_test("tnco-cli: --npy of the wrong shape exits 2" 2 "0.npy: the array has the shape \\(2, 3\\), tensor 0 of the network \\(2, 2, 2\\)"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/k4.txt --contract --npy ${TNCO_DATA}/chain-npy)
   kspin_cli_test("tnco-cli: a contraction beyond the machine's memory exits 2 before allocating" 2
     "contract: the plan needs about [0-9]+ bytes on 1 thread, above memory_limit_bytes [0-9]+"
     COMMAND $<TARGET_FILE:kspin-tnco> --tensor-ring 40 --method greedy --slice-outputs --max-width 10 --contract --quiet)

@@ -63,6 +63,17 @@ TEST_CASE("cotengra JSON: malformed input is refused with the line", "[tnco][for
   REQUIRE_INVALID(parse("{\"inputs\": [[\"a\"] [\"b\"]]}"), "net.json:1:", "expected ',' or ']'");
   REQUIRE_INVALID(parse("{\"inputs\": [], \"size_dict\": {}} x"), "after the JSON value");
   REQUIRE_INVALID(parse("{\"inputs\": [],\n \"inputs\": []}"), "net.json:2:", "repeats the key \"inputs\"");
+  {  // A large object: its first 16 keys compared one by one, the others through a hash set.
+    std::string inputs = "\"a\"", many;
+    for (int k = 0; k < 40; ++k) {
+      inputs += ", \"i" + std::to_string(k) + "\"";
+      many += "\"i" + std::to_string(k) + "\": 1, ";
+    }
+    many = "{\"inputs\": [[" + inputs + "]], \"size_dict\": {" + many;
+    CHECK(parse(many + "\"a\": 2}}").index_count() == 41);
+    REQUIRE_INVALID(parse(many + "\"i3\": 2}}"), "repeats the key \"i3\"");   // met in the first 16
+    REQUIRE_INVALID(parse(many + "\"i30\": 2}}"), "repeats the key \"i30\"");  // and beyond
+  }
   REQUIRE_INVALID(parse("[1, 2]"), "expected a JSON object", "found an array");
   REQUIRE_INVALID(parse("{\"size_dict\": {}}"), "has no \"inputs\"");
   REQUIRE_INVALID(parse("{\"inputs\": [[\"a\"]]}"), "has no \"size_dict\"");

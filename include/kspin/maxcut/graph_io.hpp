@@ -153,7 +153,9 @@ inline Graph parse_graph(std::istream& in, std::string_view source, const GraphR
         detail::fail_at(source, line_number, "m = ", m, " edges cannot fit a simple graph on n = ", n, " vertices");
       graph.vertex_count = static_cast<Index>(n);
       declared_edges = m;
-      graph.edges.reserve(static_cast<std::size_t>(std::min<long long>(m, 1 << 24)));
+      // The header alone reserves at most 2^16 edges (1.5 MB): a short file that declares many
+      // edges must not allocate for them; a long one grows the list as it reads.
+      graph.edges.reserve(static_cast<std::size_t>(std::min<long long>(m, 1 << 16)));
       continue;
     }
     if (gset && static_cast<long long>(graph.edges.size()) == declared_edges)

@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -95,12 +96,18 @@ class JsonParser {
       ++position_;
       skip_space();
       if (consume("}")) return value;
+      // Repeated keys: the first members compared one by one, then a hash set (a size_dict can
+      // have a key per index: comparing each with all before it would be quadratic).
+      constexpr std::size_t compared_one_by_one = 16;
+      std::unordered_set<std::string> seen;
       while (true) {
         skip_space();
         if (position_ == text_.size() || text_[position_] != '"') fail_here("expected a string key in the object");
         const std::size_t key_line = line_;
         std::string key = parse_string();
-        if (value.find(key) != nullptr) fail_at(source_, key_line, "the object repeats the key \"", key, "\"");
+        if (value.member_names.size() == compared_one_by_one) seen.insert(value.member_names.begin(), value.member_names.end());
+        const bool repeated = value.member_names.size() < compared_one_by_one ? value.find(key) != nullptr : !seen.insert(key).second;
+        if (repeated) fail_at(source_, key_line, "the object repeats the key \"", key, "\"");
         skip_space();
         if (!consume(":")) fail_here("expected ':' after the key \"", key, "\"");
         skip_space();

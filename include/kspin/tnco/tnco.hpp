@@ -23,3 +23,4 @@
 #include "kspin/tnco/plan_io.hpp"
 #include "kspin/tnco/find_path.hpp"
 #include "kspin/tnco/executor.hpp"
+#include "kspin/tnco/npy_io.hpp"
