@@ -95,12 +95,7 @@ int executor_table(const std::filesystem::path& circuit_file, const std::vector<
   const tn::QsimCircuit circuit = tn::read_qsim_file(circuit_file);
   const tn::NetworkWithValues amplitude = tn::qsim_amplitude_network(circuit, std::string(static_cast<std::size_t>(circuit.qubit_count), '0'));
   const tn::SimplifiedNetwork simple = tn::simplify(amplitude.network, amplitude.values);
-  std::vector<std::vector<Complex>> inputs;
-  for (const tn::TensorValues& tensor : simple.values) {
-    std::vector<Complex> converted;
-    for (const std::complex<double>& v : tensor) converted.emplace_back(static_cast<float>(v.real()), static_cast<float>(v.imag()));
-    inputs.push_back(std::move(converted));
-  }
+  const std::vector<std::vector<Complex>> inputs = tn::entries_as<Complex>(simple.values);
   std::printf("%s, amplitude <0...0|C|0...0> in complex64, %d thread(s), plans from find_plan (partition, %g s, seed 1, min slices %d)\n\n",
               circuit_file.filename().string().c_str(), threads, time_limit, threads);
   std::printf("| target width | plan width | slices | log10 F | seconds | GFLOP/s | Eigen GEMM GFLOP/s, same shapes | ratio |"

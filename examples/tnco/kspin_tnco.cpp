@@ -351,27 +351,24 @@ struct ContractionLines {
   }
 };
 
+// The entries to contract: the circuit's or --npy's, else uniform in [-1, 1] (both parts when
+// complex) from --seed, the same on every rank.
 template <class T> std::vector<std::vector<T>> contraction_inputs(const Options& o, const Loaded& loaded) {
+  if (!loaded.values.empty()) return tn::entries_as<T>(loaded.values);
   const tn::Network& network = loaded.network;
   std::vector<std::vector<T>> inputs(network.tensors.size());
-  kspin::Rng rng(o.budget.seed);  // the same entries on every rank
+  kspin::Rng rng(o.budget.seed);
   for (std::size_t t = 0; t < inputs.size(); ++t) {
     std::int64_t size = 1;
     for (const Index i : network.tensors[t]) size *= network.dimensions[static_cast<std::size_t>(i)];
     inputs[t].reserve(static_cast<std::size_t>(size));
     for (std::int64_t e = 0; e < size; ++e) {
       if constexpr (std::is_floating_point_v<T>) {
-        inputs[t].push_back(loaded.values.empty() ? static_cast<T>(kspin::uniform(rng, -1, 1))
-                                                  : static_cast<T>(loaded.values[t][static_cast<std::size_t>(e)].real()));
+        inputs[t].push_back(static_cast<T>(kspin::uniform(rng, -1, 1)));
       } else {
         using Real = typename T::value_type;
-        if (loaded.values.empty()) {
-          const double re = kspin::uniform(rng, -1, 1), im = kspin::uniform(rng, -1, 1);
-          inputs[t].emplace_back(static_cast<Real>(re), static_cast<Real>(im));
-        } else {
-          const std::complex<double> v = loaded.values[t][static_cast<std::size_t>(e)];
-          inputs[t].emplace_back(static_cast<Real>(v.real()), static_cast<Real>(v.imag()));
-        }
+        const double re = kspin::uniform(rng, -1, 1), im = kspin::uniform(rng, -1, 1);
+        inputs[t].emplace_back(static_cast<Real>(re), static_cast<Real>(im));
       }
     }
   }

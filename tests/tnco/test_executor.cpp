@@ -23,19 +23,6 @@ using namespace kspin::tnco;
 
 namespace {
 
-template <class T> std::vector<std::vector<T>> executor_test_inputs(const NetworkValues& values) {
-  std::vector<std::vector<T>> inputs;
-  for (const TensorValues& tensor : values) {
-    std::vector<T> converted;
-    for (const std::complex<double>& v : tensor) {
-      if constexpr (std::is_same_v<T, float> || std::is_same_v<T, double>) converted.push_back(static_cast<T>(v.real()));
-      else converted.push_back(T(static_cast<typename T::value_type>(v.real()), static_cast<typename T::value_type>(v.imag())));
-    }
-    inputs.push_back(std::move(converted));
-  }
-  return inputs;
-}
-
 // The largest |x - y| relative to the largest |y|, y the reference in double precision.
 template <class T> double executor_test_error(const std::vector<T>& x, const TensorValues& reference, bool real_only) {
   REQUIRE(x.size() == reference.size());
@@ -75,7 +62,7 @@ template <class T> void executor_test_check_types(const Network& network, const 
       for (std::complex<double>& v : tensor) v = {v.real(), 0.0};
     expected = contract_directly(network, real_values).values;
   }
-  const ContractionResult<T> result = contract(network, executor_test_inputs<T>(values), plan, parameters);
+  const ContractionResult<T> result = contract(network, entries_as<T>(values), plan, parameters);
   CHECK(result.status == Status::completed);
   CHECK(executor_test_error(result.values, expected, real) < tolerance);
 }
@@ -133,7 +120,7 @@ TEST_CASE("contract: matrix-product steps in every layout, and a plan's multiply
     const NetworkValues values = test::random_values(rng, network);
     const DenseTensor reference = contract_along(network, values, path);
     const ContractionResult<std::complex<double>> result =
-        contract(network, executor_test_inputs<std::complex<double>>(values), SlicedPlan{path, {}}, ExecutorParameters{});
+        contract(network, entries_as<std::complex<double>>(values), SlicedPlan{path, {}}, ExecutorParameters{});
     CHECK(executor_test_error(result.values, reference.values, false) < 1e-11);
     CHECK(result.multiply_adds == Approx(contraction_cost(network, path).flops.to_double()));
     CHECK(result.slices == 1);
@@ -166,7 +153,7 @@ TEST_CASE("contract: slicing, threads and workers give the same values; the peak
   const NetworkValues values = test::random_values(rng, network);
   const SsaPath path = greedy_path(network);
   const TensorValues reference = contract_along(network, values, path).values;
-  const auto inputs = executor_test_inputs<std::complex<double>>(values);
+  const auto inputs = entries_as<std::complex<double>>(values);
   const double full_width = contraction_cost(network, path).log2_width;
   double largest_input = 0;
   for (const std::vector<Index>& tensor : network.tensors) largest_input = std::max(largest_input, static_cast<double>(tensor.size()));
@@ -225,7 +212,7 @@ TEST_CASE("contract: circuit amplitudes equal a state-vector simulation, sliced 
     const NetworkWithValues amplitude = qsim_amplitude_network(circuit, bits);
     const SimplifiedNetwork simple = simplify(amplitude.network, amplitude.values);
     const SsaPath path = greedy_path(simple.network);
-    const auto inputs = executor_test_inputs<std::complex<double>>(simple.values);
+    const auto inputs = entries_as<std::complex<double>>(simple.values);
     const std::complex<double> expected = state[basis];
     for (const int threads : {1, 2}) {
       ExecutorParameters parameters;
@@ -254,7 +241,7 @@ TEST_CASE("contract: circuit amplitudes equal a state-vector simulation, sliced 
     ExecutorParameters parameters;
     parameters.threads = 2;
     const ContractionResult<std::complex<float>> amplitudes =
-        contract(simple_batch.network, executor_test_inputs<std::complex<float>>(simple_batch.values), plan, parameters);
+        contract(simple_batch.network, entries_as<std::complex<float>>(simple_batch.values), plan, parameters);
     REQUIRE(amplitudes.values.size() == 8);
     for (std::size_t b = 0; b < 8; ++b) {
       std::string full = bits;
@@ -281,7 +268,7 @@ TEST_CASE("contract: progress, a callback's stop and an interrupt end it between
   SlicedPlan plan{path, {}};
   for (Index i = 0; i < network.index_count() && plan.sliced.size() < 6; ++i)
     if (std::find(network.output.begin(), network.output.end(), i) == network.output.end()) plan.sliced.push_back(i);
-  const auto inputs = executor_test_inputs<double>(values);
+  const auto inputs = entries_as<double>(values);
   struct Counting {
     int begins = 0, steps = 0, ends = 0;
     std::uint64_t last_done = 0;
@@ -319,7 +306,7 @@ TEST_CASE("contract: progress, a callback's stop and an interrupt end it between
 TEST_CASE("contract: refuses wrong inputs, bad parameters and a plan above the memory limit", "[tnco][executor]") {
   const Network network = test::chain_of_three();
   Rng rng(2);
-  const auto inputs = executor_test_inputs<double>(test::random_values(rng, network));
+  const auto inputs = entries_as<double>(test::random_values(rng, network));
   const SlicedPlan plan{SsaPath{{{0, 1}, {3, 2}}}, {}};
   CHECK(contract(network, inputs, plan, ExecutorParameters{}).values.size() == 10);
   auto short_input = inputs;

@@ -33,6 +33,7 @@
 #include "kspin/core/clock.hpp"
 #include "kspin/core/worker_pool.hpp"
 #include "kspin/tnco/common.hpp"
+#include "kspin/tnco/contract.hpp"
 #include "kspin/tnco/network.hpp"
 #include "kspin/tnco/path.hpp"
 #include "kspin/tnco/slicing.hpp"
@@ -338,6 +339,13 @@ inline StepKernel compile_step(Index a, Index b, const std::vector<Index>& layou
     return both ? (keep ? batch : contracted) : (keep ? free : summed);
   };
   const auto dim = [&](Index i) { return dimensions[static_cast<std::size_t>(i)]; };
+  // The indices of `layout` of role r (against `other`), in the layout's order.
+  const auto with_role = [&](const std::vector<Index>& layout, const std::vector<Index>& other, Role r) {
+    std::vector<Index> chosen;
+    for (const Index i : layout)
+      if (role(i, other) == r) chosen.push_back(i);
+    return chosen;
+  };
   // A small Y against a large X: the strided kernel, X read where it lies.
   {
     std::int64_t k = 1, n = 1, y_batch = 1, x_size = 1;
@@ -359,13 +367,8 @@ inline StepKernel compile_step(Index a, Index b, const std::vector<Index>& layou
       step.n = n;
       std::vector<std::int64_t> x_strides(lx.size(), 1);
       for (std::size_t p = lx.size(); p-- > 1;) x_strides[p - 1] = x_strides[p] * dim(lx[p]);
-      std::vector<Index> batch_order, contracted_order, y_free;
-      for (const Index i : lx) {
-        if (role(i, ly) == batch) batch_order.push_back(i);
-        if (role(i, ly) == contracted) contracted_order.push_back(i);
-      }
-      for (const Index i : ly)
-        if (role(i, lx) == free) y_free.push_back(i);
+      const std::vector<Index> batch_order = with_role(lx, ly, batch), contracted_order = with_role(lx, ly, contracted);
+      const std::vector<Index> y_free = with_role(ly, lx, free);
       std::vector<Index> y_target = batch_order;
       y_target.insert(y_target.end(), contracted_order.begin(), contracted_order.end());
       y_target.insert(y_target.end(), y_free.begin(), y_free.end());
@@ -460,16 +463,10 @@ inline StepKernel compile_step(Index a, Index b, const std::vector<Index>& layou
     }
   }
   if (!in_place) {  // permute X to [batch][free][contracted]
-    prefix.clear();
-    x_free_block.clear();
-    contracted_order.clear();
     step.x_transposed = false;
-    for (const Index i : lx)
-      if (role(i, ly) == batch) prefix.push_back(i);
-    for (const Index i : lx)
-      if (role(i, ly) == free) x_free_block.push_back(i);
-    for (const Index i : lx)
-      if (role(i, ly) == contracted) contracted_order.push_back(i);
+    prefix = with_role(lx, ly, batch);
+    x_free_block = with_role(lx, ly, free);
+    contracted_order = with_role(lx, ly, contracted);
     std::vector<Index> target = prefix;
     target.insert(target.end(), x_free_block.begin(), x_free_block.end());
     target.insert(target.end(), contracted_order.begin(), contracted_order.end());
@@ -477,11 +474,7 @@ inline StepKernel compile_step(Index a, Index b, const std::vector<Index>& layou
     step.x_gather = make_gather(lx, target, dimensions, no_fixed);
   }
   // Y: [batch in X's order][K][F_y] or [batch][F_y][K], else permuted to the first.
-  std::vector<Index> batch_order, y_free;
-  for (const Index i : prefix)
-    if (role(i, ly) == batch) batch_order.push_back(i);
-  for (const Index i : ly)
-    if (role(i, lx) == free) y_free.push_back(i);
+  const std::vector<Index> batch_order = with_role(prefix, ly, batch), y_free = with_role(ly, lx, free);
   std::vector<Index> y_kn = batch_order, y_nk = batch_order;
   y_kn.insert(y_kn.end(), contracted_order.begin(), contracted_order.end());
   y_kn.insert(y_kn.end(), y_free.begin(), y_free.end());
@@ -697,9 +690,8 @@ inline ExecutionProgram compile_program(const Network& network, const SlicedPlan
   program.dimensions = network.dimensions;
   program.sliced = plan.sliced;
   const std::size_t index_count = network.dimensions.size();
-  std::vector<char> is_sliced(index_count, 0), is_output(index_count, 0), no_fixed(index_count, 0);
+  std::vector<char> is_sliced(index_count, 0), no_fixed(index_count, 0);
   for (const Index i : plan.sliced) is_sliced[static_cast<std::size_t>(i)] = 1;
-  for (const Index i : network.output) is_output[static_cast<std::size_t>(i)] = 1;
   const std::optional<std::uint64_t> slices = exact_slice_count(network, plan.sliced);
   require(slices.has_value(), where, "the plan has 2^64 slices or more");
   program.slice_count = *slices;
@@ -707,7 +699,6 @@ inline ExecutionProgram compile_program(const Network& network, const SlicedPlan
   // the offsets into the inputs and the output; the layouts below leave it out.
   std::vector<std::int64_t> slice_dimensions = network.dimensions;
   for (const Index i : plan.sliced) slice_dimensions[static_cast<std::size_t>(i)] = 1;
-  std::vector<Index> multiplicity(index_count, 0);
   std::vector<std::vector<Index>> layouts;
   layouts.reserve(2 * network.tensors.size());
   for (const std::vector<Index>& tensor : network.tensors) {
@@ -724,7 +715,6 @@ inline ExecutionProgram compile_program(const Network& network, const SlicedPlan
         strides[static_cast<std::size_t>(at)] = row[k];
       } else {
         layout.push_back(i);
-        ++multiplicity[static_cast<std::size_t>(i)];
       }
     }
     program.input_sizes.push_back(layout_size(tensor, network.dimensions, where));
@@ -742,22 +732,20 @@ inline ExecutionProgram compile_program(const Network& network, const SlicedPlan
   program.predicted_peak_elements = live;
   std::vector<char> owned(layouts.size(), 0);
   for (std::size_t t = 0; t < layouts.size(); ++t) owned[t] = program.input_extracted[t];
+  // Which indices a step keeps, and its multiply-adds: the cost model's rule (cost.hpp), on one
+  // slice's network (the sliced indices of dimension 1, so the counts are one slice's).
+  ContractionState state(slice_network(network, plan.sliced));
   std::vector<char> kept(index_count, 0);
   for (const PathStep& pair : plan.path.steps) {
     const Index a = pair[0], b = pair[1];
     const std::vector<Index>& la = layouts[static_cast<std::size_t>(a)];
     const std::vector<Index>& lb = layouts[static_cast<std::size_t>(b)];
-    // An index stays when it is an output or a live tensor other than a and b carries it.
+    program.multiply_adds_per_slice += state.union_product(a, b).to_double();
     for (const std::vector<Index>* layout : {&la, &lb})
-      for (const Index i : *layout) {
-        const Index carriers = static_cast<Index>(std::count(la.begin(), la.end(), i) + std::count(lb.begin(), lb.end(), i));
-        kept[static_cast<std::size_t>(i)] = is_output[static_cast<std::size_t>(i)] || multiplicity[static_cast<std::size_t>(i)] > carriers;
-      }
+      for (const Index i : *layout) kept[static_cast<std::size_t>(i)] = 0;
+    for (const Index i : state.indices(state.contract(a, b))) kept[static_cast<std::size_t>(i)] = 1;
     std::vector<Index> result;
     StepKernel step = compile_step(a, b, la, lb, kept, slice_dimensions, no_fixed, result);
-    for (const std::vector<Index>* layout : {&la, &lb})
-      for (const Index i : *layout) --multiplicity[static_cast<std::size_t>(i)];
-    for (const Index i : result) ++multiplicity[static_cast<std::size_t>(i)];
     const std::int64_t result_size = layout_size(result, slice_dimensions, where);
     std::int64_t temporaries = result_size;
     if (step.permute_x) temporaries += step.x_gather.size;
@@ -766,13 +754,6 @@ inline ExecutionProgram compile_program(const Network& network, const SlicedPlan
     for (const Index id : {a, b})
       if (owned[static_cast<std::size_t>(id)]) live -= program.tensor_sizes[static_cast<std::size_t>(id)];
     live += result_size;
-    std::int64_t union_product = result_size;
-    for (const Index i : la)
-      if (!kept[static_cast<std::size_t>(i)]) union_product *= slice_dimensions[static_cast<std::size_t>(i)];
-    for (const Index i : lb)
-      if (!kept[static_cast<std::size_t>(i)] && std::find(la.begin(), la.end(), i) == la.end())
-        union_product *= slice_dimensions[static_cast<std::size_t>(i)];
-    program.multiply_adds_per_slice += static_cast<double>(union_product);
     program.steps.push_back(std::move(step));
     program.tensor_sizes.push_back(result_size);
     owned.push_back(1);
@@ -851,6 +832,27 @@ template <class T> class BufferPool {
 };
 
 }  // namespace detail
+
+// `values` (contract.hpp's complex<double> entries, as qsim.hpp and simplify.hpp give them) as
+// the executor's element type T: the real parts for float and double.
+template <ContractionScalar T> std::vector<std::vector<T>> entries_as(const NetworkValues& values) {
+  std::vector<std::vector<T>> entries;
+  entries.reserve(values.size());
+  for (const TensorValues& tensor : values) {
+    std::vector<T> converted;
+    converted.reserve(tensor.size());
+    for (const std::complex<double>& v : tensor) {
+      if constexpr (std::is_floating_point_v<T>) {
+        converted.push_back(static_cast<T>(v.real()));
+      } else {
+        using Real = typename T::value_type;
+        converted.emplace_back(static_cast<Real>(v.real()), static_cast<Real>(v.imag()));
+      }
+    }
+    entries.push_back(std::move(converted));
+  }
+  return entries;
+}
 
 // Elements alive at the peak of one slice of `plan` (extracted inputs, intermediates and the
 // permuted copies of a step's operands; the inputs themselves are read in place): the memory a
