@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # A fuzzing campaign over kspin's readers (tests/fuzz/targets.hpp), in the background:
-#     bash bench/fuzz_campaign.sh [--seconds 1800] [--targets gset,qubo_coo,...] [--out runs/fuzz]
+#     bash bench/fuzz_campaign.sh [--seconds 1800] [--runs 10000000] [--targets gset,qubo_coo,...] [--out runs/fuzz]
 # Builds build-fuzz/ with clang (-DKSPIN_FUZZ=ON: libFuzzer + AddressSanitizer + UBSan), then runs
-# each target for --seconds (default 1800) on its corpus OUT/corpus/<target>, seeded from
-# tests/fuzz/corpus/<target> and kept between runs, so a second run resumes from what the first
+# each target for --seconds (default 1800) or --runs executions (default 10^7), whichever ends
+# first, on its corpus OUT/corpus/<target>, seeded from tests/fuzz/corpus/<target> and kept between runs, so a second run resumes from what the first
 # found. Crashes, check failures and sanitizer reports land in OUT/findings/<target>/; each
 # target's libFuzzer log in OUT/logs/<target>.log; the table (target, executions, seconds,
 # coverage edges, findings) in OUT/table.md. A target whose log already ends its run is skipped.
@@ -11,13 +11,15 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=1800
-targets="gset,edge_list,partition,qubo_orlib,qubo_mqlib,qubo_qbsolv,qubo_coo,assignment,einsum,cotengra_json,rlsolver,linear_path,ssa_path,qsim,rl_config_ppo,rl_config_ddpg"
+runs=10000000
+targets="gset,edge_list,partition,qubo_orlib,qubo_mqlib,qubo_qbsolv,qubo_coo,assignment,einsum,cotengra_json,rlsolver,linear_path,ssa_path,qsim,npy,sliced_plan,rl_config_ppo,rl_config_ddpg"
 out=runs/fuzz
 while [ $# -gt 0 ]; do
   case "$1" in
     --seconds) seconds="$2"; shift 2 ;;
     --targets) targets="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
+    --runs) runs="$2"; shift 2 ;;
     *) echo "fuzz_campaign.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -31,7 +33,7 @@ for target in ${targets//,/ }; do
   mkdir -p "$out/corpus/$target" "$out/findings/$target"
   cp -n tests/fuzz/corpus/"$target"/* "$out/corpus/$target/" 2>/dev/null || true
   echo "== $target for $seconds s"
-  KSPIN_FUZZ_TARGET="$target" build-fuzz/tests/fuzz/kspin_fuzz "$out/corpus/$target" -max_total_time="$seconds" \
+  KSPIN_FUZZ_TARGET="$target" build-fuzz/tests/fuzz/kspin_fuzz "$out/corpus/$target" -max_total_time="$seconds" -runs="$runs" \
     -artifact_prefix="$out/findings/$target/" -print_final_stats=1 -max_len=65536 > "$log" 2>&1 || true
 done
 {

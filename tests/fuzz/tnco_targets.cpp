@@ -4,6 +4,8 @@
 
 #include <kspin/tnco/tnco.hpp>
 
+#include <cmath>
+#include <cstdint>
 #include <string>
 
 namespace kspin::fuzz {
@@ -75,6 +77,23 @@ void npy(std::string_view bytes) {
   KSPIN_FUZZ_CHECK(static_cast<std::int64_t>(array.values.size()) == count);
 }
 
+// A sliced plan (plan_io.hpp) for a fixed network with named indices, hyperedge and output
+// included: a plan that parses is written and read back to the same path and sliced indices,
+// and its cost recount is finite, at least the unsliced cost's, with as many slices as the
+// product of the sliced dimensions.
+void sliced_plan(std::string_view bytes) {
+  static const tn::Network network = tn::parse_einsum("ab,bcx,cdx,de,ea->ae", {{3, 2}, {2, 4, 2}, {4, 5, 2}, {5, 3}, {3, 3}});
+  const tn::SlicedPlan plan = tn::parse_plan_json(bytes, network, "fuzz", tn::PathForm::linear, /*allow_output=*/true);
+  const std::string text = tn::format_plan_json(network, plan);
+  const tn::SlicedPlan back = tn::parse_plan_json(text, network, "round trip", tn::PathForm::linear, true);
+  KSPIN_FUZZ_CHECK(back.path.steps == plan.path.steps && back.sliced == plan.sliced);
+  const tn::SlicedCost cost = tn::sliced_cost(network, plan);
+  KSPIN_FUZZ_CHECK(std::isfinite(cost.log10_flops()) && cost.overhead() >= 1.0 - 1e-12);
+  std::uint64_t slices = 1;
+  for (const Index i : plan.sliced) slices *= static_cast<std::uint64_t>(network.dimensions[static_cast<std::size_t>(i)]);
+  KSPIN_FUZZ_CHECK(cost.slice_count && *cost.slice_count == slices);
+}
+
 }  // namespace
 
 void add_tnco_targets(std::vector<NamedTarget>& targets) {
@@ -84,7 +103,8 @@ void add_tnco_targets(std::vector<NamedTarget>& targets) {
                                  {"linear_path", linear_path},
                                  {"ssa_path", ssa_path},
                                  {"qsim", qsim},
-                                 {"npy", npy}});
+                                 {"npy", npy},
+                                 {"sliced_plan", sliced_plan}});
 }
 
 }  // namespace kspin::fuzz
