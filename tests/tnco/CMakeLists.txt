@@ -102,7 +102,7 @@ if(KSPIN_BUILD_EXAMPLES)
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/line12.qsim --bitstring 010011010110 --method greedy --contract --dtype complex128 --quiet
     THEN $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/line12.qsim --bitstring 010011010110 --method greedy --max-width 6 --threads 2
          --contract --dtype complex128 --quiet
-    THEN_REGEX "4 slices \\(q5.13 q8.15\\).*\nvalue \\[-0.006046828127019[0-9]*, -0.006145743317449[0-9]*\\]\ncomplex128, 4 slices in .* on 1 rank x 2 threads")
+    THEN_REGEX "([2-9]|[1-9][0-9]+) slices \\(q[0-9.]+( q[0-9.]+)*\\).*\nvalue \\[-0.006046828127019[0-9]*, -0.006145743317449[0-9]*\\]\ncomplex128, ([2-9]|[1-9][0-9]+) slices in .* on 1 rank x 2 threads")
   kspin_cli_test("tnco-cli: --evaluate PLAN --contract contracts a saved plan" 0 "; 4 slices \\(c e\\)"
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --method optimal --min-slices 3 --plan ${CMAKE_CURRENT_BINARY_DIR}/ring6-contract.plan --quiet
     THEN $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --evaluate ${CMAKE_CURRENT_BINARY_DIR}/ring6-contract.plan --contract --dtype float64 --json

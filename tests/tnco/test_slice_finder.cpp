@@ -1,8 +1,9 @@
 // Tests for kspin/tnco/slice_finder.hpp and find_plan (find_path.hpp): every plan meets its
 // target (width, min_slices, outputs only when allowed) and needs each of its slices, more
 // repeats never cost more, the same seed gives the same plan, slice_and_reconfigure's path still
-// contracts the network to the right tensor, memory targets in bytes, and the impossible
-// targets refused with their reason.
+// contracts the network to the right tensor, anneal_while_slicing's plans meet their target and
+// beat a fixed tree's on a lattice, memory targets in bytes, and the impossible targets refused
+// with their reason.
 #include "support/helpers.hpp"
 #include "tnco/support.hpp"
 
@@ -181,6 +182,88 @@ TEST_CASE("slice_and_reconfigure meets the target and its path still contracts t
   }
 }
 
+TEST_CASE("anneal_while_slicing meets the target, its path contracts the network, the same seed the same plan",
+          "[tnco][slicing]") {
+  Rng rng(2027);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Index tensors = 6 + static_cast<Index>(uniform_index(rng, 4));  // small enough to contract directly
+    const Network network = test::random_network(rng, tensors, 3, 2, static_cast<Index>(uniform_index(rng, 2)));
+    const SsaPath path = test::random_ssa_path(rng, tensors);
+    SliceTarget target;
+    target.max_log2_width =
+        std::max({largest_input(network), static_cast<double>(network.output.size()), contraction_cost(network, path).log2_width - 3});
+    target.min_slices = trial % 3 == 0 ? 4 : 1;
+    SliceFinderParameters parameters;
+    parameters.slicing_anneal.levels = 40;
+    parameters.slicing_anneal.sweeps = 4;
+    parameters.swap_slices = trial % 2 == 0;
+    parameters.slice_every = 1 + trial % 3;
+    INFO("trial " << trial);
+    Rng a(static_cast<std::uint64_t>(trial)), b(static_cast<std::uint64_t>(trial));
+    const SlicedPlan plan = anneal_while_slicing(network, path, target, parameters, a, [] { return false; });
+    CHECK(meets_target(sliced_cost(network, plan), target));
+    CHECK_FALSE(slices_an_output(network, plan));
+    const NetworkValues values = test::random_values(rng, network);
+    CHECK(test::relative_difference(contract_along(network, values, plan.path), contract_directly(network, values)) < 1e-10);
+    const SlicedPlan again = anneal_while_slicing(network, path, target, parameters, b, [] { return false; });
+    CHECK(again.path.steps == plan.path.steps);
+    CHECK(again.sliced == plan.sliced);
+    // Stopped at once: no annealing, yet the finish meets the target.
+    Rng c(static_cast<std::uint64_t>(trial));
+    CHECK(meets_target(sliced_cost(network, anneal_while_slicing(network, path, target, parameters, c, [] { return true; })), target));
+  }
+  // Output slicing only where allowed.
+  // A ring of 8 matrices (2 x 2), each with an open leg of 2: inputs of log2 3, the output of 8.
+  Network open;
+  for (Index t = 0; t < 8; ++t) open.tensors.push_back({t, (t + 1) % 8, 8 + t});
+  open.dimensions.assign(16, 2);
+  for (Index t = 0; t < 8; ++t) open.output.push_back(8 + t);
+  SliceTarget outputs;
+  outputs.max_log2_width = 3;
+  REQUIRE_INVALID(anneal_while_slicing(open, greedy_path(open), outputs, {}, rng, [] { return false; }), "the output has log2 size");
+  outputs.slice_outputs = true;
+  CHECK(meets_target(sliced_cost(open, anneal_while_slicing(open, greedy_path(open), outputs, {}, rng, [] { return false; })), outputs));
+  SliceFinderParameters bad;
+  bad.slice_every = 0;
+  REQUIRE_INVALID(bad.validate(), "slice_every must be >= 1");
+}
+
+TEST_CASE("anneal_while_slicing slices a grid network with fewer flops than slicing its greedy tree", "[tnco][slicing]") {
+  // A 6 x 6 lattice of bond dimension 2 has a greedy tree of width about 8; sliced to width 4
+  // the fixed tree must slice more than the tree that anneals while it slices. Deterministic:
+  // fixed seeds, checked once to hold with a margin (the numbers in the INFO).
+  Network grid;
+  const Index side = 6;
+  auto bond = [&](Index a, Index b) { return std::min(a, b) * side * side + std::max(a, b); };
+  std::vector<Index> ids;
+  for (Index r = 0; r < side; ++r)
+    for (Index c = 0; c < side; ++c) {
+      std::vector<Index> tensor;
+      const Index v = r * side + c;
+      for (const Index u : {r > 0 ? v - side : -1, r + 1 < side ? v + side : -1, c > 0 ? v - 1 : -1, c + 1 < side ? v + 1 : -1})
+        if (u >= 0) tensor.push_back(bond(u, v));
+      grid.tensors.push_back(tensor);
+    }
+  std::vector<Index> relabel(static_cast<std::size_t>(side * side * side * side), -1);
+  for (auto& tensor : grid.tensors)
+    for (Index& i : tensor) {
+      if (relabel[static_cast<std::size_t>(i)] < 0) {
+        relabel[static_cast<std::size_t>(i)] = static_cast<Index>(grid.dimensions.size());
+        grid.dimensions.push_back(2);
+      }
+      i = relabel[static_cast<std::size_t>(i)];
+    }
+  const SsaPath path = greedy_path(grid);
+  SliceTarget target;
+  target.max_log2_width = 4;
+  Rng a(1), b(1);
+  const SlicedCost fixed = sliced_cost(grid, slice_and_reconfigure(grid, path, target, {}, a));
+  const SlicedCost annealed = sliced_cost(grid, anneal_while_slicing(grid, path, target, {}, b, [] { return false; }));
+  INFO("fixed tree: log10 F " << fixed.log10_flops() << ", annealed while slicing: " << annealed.log10_flops());
+  CHECK(annealed.log2_width() <= 4 + 1e-9);
+  CHECK(annealed.log10_flops() < fixed.log10_flops());
+}
+
 TEST_CASE("find_plan returns a plan within the target, or the unsliced search when there is none", "[tnco][slicing]") {
   Rng rng(9);
   const Network network = test::random_network(rng, 30, 25, 2, 2);
@@ -202,7 +285,7 @@ TEST_CASE("find_plan returns a plan within the target, or the unsliced search wh
   CHECK(sliced.search.cost.flops == free.search.cost.flops);  // the same search
   // Never worse than slicing greedy's path the same way.
   Rng stream(mix_seed(budget.seed, 0x511ce));
-  slice_and_reconfigure(network, sliced.search.path, target, {}, stream);
+  anneal_while_slicing(network, sliced.search.path, target, {}, stream, [] { return false; });
   const SlicedPlan greedy = slice_and_reconfigure(network, greedy_path(network), target, {}, stream);
   CHECK(sliced.cost.total_flops() <= sliced_cost(network, greedy).total_flops());
 }
@@ -229,7 +312,7 @@ TEST_CASE("find_plan with the partition search shares its trials with sliced tri
   CHECK(two.best_sliced_trial == one.best_sliced_trial);
   // Never worse than the search's own path sliced (the same stream as find_plan's).
   Rng stream(mix_seed(budget.seed, 0x511ce));
-  const SlicedPlan searched = slice_and_reconfigure(network, one.search.path, target, {}, stream);
+  const SlicedPlan searched = anneal_while_slicing(network, one.search.path, target, {}, stream, [] { return false; });
   CHECK(one.cost.total_flops() <= sliced_cost(network, searched).total_flops());
   SliceFinderParameters none;
   none.sliced_trial_share = 0;

@@ -275,6 +275,73 @@ TEST_CASE("local annealing on bit sets walks as the general path does, to the bi
   }
 }
 
+TEST_CASE("local annealing with dimensions of 1 and a soft width penalty walks the same on bit sets and lists",
+          "[tnco][tree]") {
+  // anneal_while_slicing's walk: every fifth index sliced (dimension 1, weight 0: the bit count
+  // skips it), the width above a target paid for in dE rather than refused.
+  Rng networks(46);
+  for (int trial = 0; trial < 6; ++trial) {
+    Network network = test::random_network(networks, 40 + 8 * trial, 35, 2 + trial % 2, trial % 2 == 0 ? 0 : 3);
+    for (Index i = 0; i < network.index_count(); i += 5) network.dimensions[static_cast<std::size_t>(i)] = 1;
+    Rng noise(static_cast<std::uint64_t>(trial));
+    const SsaPath start = greedy_path(network, GreedyParameters{1.0, 1.0}, noise);
+    const double width = ContractionTree(network, start).log2_width();
+    auto run = [&](bool bit_sets, double weight) {
+      ContractionTree tree(network, start);
+      LocalAnnealParameters parameters = short_schedule();
+      parameters.bit_sets = bit_sets;
+      parameters.width_target = width - 3;
+      parameters.width_weight = weight;
+      Rng rng(500 + static_cast<std::uint64_t>(trial));
+      const std::int64_t accepted = tree.local_anneal(rng, parameters, no_stop);
+      double excess = 0;  // the penalty's energy: the log2 units above the target, summed over the intermediates
+      for (Index id = tree.leaf_count(); id < 2 * tree.leaf_count() - 1; ++id) excess += std::max(0.0, tree.log2_size(id) - (width - 3));
+      return std::make_tuple(tree.ssa_path().steps, accepted, tree.log2_flops(), tree.log2_width(), excess);
+    };
+    for (const double weight : {0.0, 0.5, 50.0}) {
+      INFO("trial " << trial << ", weight " << weight);
+      const auto fast = run(true, weight);
+      const auto general = run(false, weight);
+      CHECK(std::get<0>(fast) == std::get<0>(general));
+      CHECK(std::get<1>(fast) == std::get<1>(general));
+      CHECK(std::get<2>(fast) == std::get<2>(general));
+      CHECK(std::get<3>(fast) == std::get<3>(general));
+      CHECK(std::get<4>(fast) == std::get<4>(general));
+      REQUIRE_NOTHROW(validate_ssa_path(network.tensor_count(), SsaPath{std::get<0>(fast)}));
+      CHECK(contraction_cost(network, SsaPath{std::get<0>(fast)}).flops.log2() == Approx(std::get<2>(fast)).epsilon(1e-12));
+    }
+  }
+  // Where flops and width disagree the penalty decides: the chain A (2 x 4), B (4 x 64),
+  // C (64 x 4) with output p s. (AB)C costs 2*4*64 + 2*64*4 = 1024 with a 2 x 64 intermediate
+  // (log2 7), A(BC) costs 4*64*4 + 2*4*4 = 1056 with a 4 x 4 one (log2 4). Nearly frozen
+  // (beta 1000), the walk keeps the cheaper tree without a penalty and the narrow one with it.
+  const Network chain{{{0, 1}, {1, 2}, {2, 3}}, {2, 4, 64, 4}, {0, 3}, {}};
+  for (const bool bit_sets : {true, false}) {
+    for (const SsaPath& start : {SsaPath{{{0, 1}, {3, 2}}}, SsaPath{{{1, 2}, {0, 3}}}}) {
+      auto anneal = [&](double weight) {
+        ContractionTree tree(chain, start);
+        LocalAnnealParameters parameters{.levels = 2, .sweeps = 20, .beta_start = 1000, .beta_end = 1000};
+        parameters.bit_sets = bit_sets;
+        parameters.width_target = 4;
+        parameters.width_weight = weight;
+        Rng rng(7);
+        tree.local_anneal(rng, parameters, no_stop);
+        return std::make_pair(tree.log2_width(), tree.log2_flops());
+      };
+      CHECK(anneal(0.0).first == 7.0);
+      CHECK(anneal(0.0).second == Approx(10.0));
+      CHECK(anneal(1.0).first == 4.0);
+      CHECK(anneal(1.0).second == Approx(std::log2(1056.0)));
+    }
+  }
+  LocalAnnealParameters bad;
+  bad.width_weight = -1;
+  REQUIRE_INVALID(bad.validate(), "width_weight must be finite and >= 0");
+  bad.width_weight = 1;
+  bad.width_target = std::nan("");
+  REQUIRE_INVALID(bad.validate(), "width_target must be >= 0 (or infinite)");
+}
+
 TEST_CASE("local annealing leaves the bit sets for the index lists where they would take too much memory", "[tnco][tree]") {
   // m20-sized: 761 nodes x 12 words. A 12000-core train: 23999 nodes x 375 words, 72 MB.
   Rng networks(45);

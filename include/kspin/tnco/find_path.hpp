@@ -8,9 +8,9 @@
 // (random_greedy, kspin_order_search, partition_search, optimal_path, greedy_path).
 //
 // With a memory target, find_plan returns a sliced plan (slicing.hpp) that meets it: the
-// search's best path and greedy's, each sliced by slice_and_reconfigure (slice_finder.hpp), and
-// with the partition search also partition trees sliced as they are built; the cheapest in total
-// F kept and annealed within the target.
+// search's best path and greedy's, sliced (slice_finder.hpp), and with the partition search
+// also partition trees, each sliced inside its annealing; the cheapest in total F kept and
+// annealed within the target.
 #pragma once
 
 #include "kspin/core/budget.hpp"
@@ -116,9 +116,9 @@ struct SlicedTrials {
 // Sliced partition trials under `budget`: trial t builds a partition tree with knobs drawn
 // uniformly from Rng(mix_seed(seed, 0x511ced0000000000 + t)), always locally annealed (of 8 m20
 // trees sliced to width 30, the annealed ones gave log10 F 19.5 to 24.1, the others 22.5 to
-// 28.2), slices it by slice_and_reconfigure
-// from the same stream and scores it by total F (of equal totals the lowest trial wins, so a
-// trial limit gives the same plan for every thread count).
+// 28.2), slices it by anneal_while_slicing from the same stream (both cut short at the
+// deadline) and scores it by total F (of equal totals the lowest trial wins, so a trial limit
+// gives the same plan for every thread count).
 inline SlicedTrials sliced_trials(const Network& network, const Budget& budget, const SliceTarget& target,
                                   const SliceFinderParameters& finder, Objective objective) {
   const Stopwatch clock;
@@ -133,8 +133,9 @@ inline SlicedTrials sliced_trials(const Network& network, const Budget& budget, 
     Rng rng(mix_seed(budget.seed, 0x511ced0000000000ULL + static_cast<std::uint64_t>(t)));
     PartitionTrialParameters parameters = knob_parameters(search, uniform_knobs(rng));
     parameters.local_anneal = search.local_anneal;  // always annealed: the trees that slice best on Sycamore m20 were
-    const SsaPath path = partition_trial(network, parameters, rng, objective, [&token] { return token.deadline_passed(); });
-    SlicedPlan plan = slice_and_reconfigure(network, path, target, finder, rng);
+    const auto deadline = [&token] { return token.deadline_passed(); };
+    const SsaPath path = partition_trial(network, parameters, rng, objective, deadline);
+    SlicedPlan plan = anneal_while_slicing(network, path, target, finder, rng, deadline);
     const ScaledNumber total = sliced_cost(network, plan).total_flops();
     std::lock_guard lock(mutex);
     ++trials.finished;
@@ -154,13 +155,14 @@ inline SlicedTrials sliced_trials(const Network& network, const Budget& budget, 
 //     budget (of its trial limit, else of its time limit) goes to sliced trials (partition trees
 //     sliced as they are built, scored by total F: the trees that slice well are rarely the
 //     cheapest unsliced ones) and the rest to find_path;
-//   - the search's best path and greedy's are sliced by slice_and_reconfigure(finder, drawing
-//     from mix_seed(budget.seed, 0x511ce));
+//   - the search's best path is sliced by anneal_while_slicing, greedy's by
+//     slice_and_reconfigure (finder, both drawing from mix_seed(budget.seed, 0x511ce));
 //   - the lowest total F of these is kept (ties: the search's, greedy's, the trials'), then
 //     refined by anneal_sliced_plan (finder.anneal_rounds rounds, 0 = none).
 // An impossible target throws std::invalid_argument with the reason (check_slice_target) before
-// the search starts. The callbacks see the unsliced search only. A sliced trial is not cut short
-// by the time limit once its tree is built (slicing takes about 2 s on Sycamore m20).
+// the search starts. The callbacks see the unsliced search only. The slicing of the search's
+// path and the final annealing come after the search's share of the time (on Sycamore m20
+// about 3.5 s and 1.5 s), the sliced trials take what is left.
 template <class... Callbacks>
 PlanResult find_plan(const Network& network, Method method, const Budget& budget, const SliceTarget& target,
                      const SliceFinderParameters& finder, Objective objective, Callbacks&&... callbacks) {
@@ -188,7 +190,7 @@ PlanResult find_plan(const Network& network, Method method, const Budget& budget
   }
   result.search = find_path(network, method, search_budget, objective, callbacks...);
   Rng rng(mix_seed(budget.seed, 0x511ce));
-  result.plan = slice_and_reconfigure(network, result.search.path, target, finder, rng);
+  result.plan = anneal_while_slicing(network, result.search.path, target, finder, rng, [] { return false; });
   ScaledNumber best = sliced_cost(network, result.plan).total_flops();
   SlicedPlan greedy = slice_and_reconfigure(network, greedy_path(network), target, finder, rng);
   if (const ScaledNumber total = sliced_cost(network, greedy).total_flops(); total < best) {

@@ -10,6 +10,9 @@
 //       halving the largest intermediate (or reaching the target), the tree's subtrees
 //       re-contracted optimally for the sliced network (ContractionTree::reconfigure) between
 //       rounds; the reconfigured tree may widen, so rounds go on until the target holds.
+//   anneal_while_slicing: slicing inside the local annealing (TreeSA's way): one index at a
+//       time between annealing levels that penalize the width above the target, slices swapped
+//       once it is met, so the tree adapts to its slices; finished by slice_and_reconfigure.
 //   anneal_sliced_plan: local annealing of a sliced plan's tree within the target, kept where
 //       it lowers the total F.
 // A target (SliceTarget) is in log2 elements per intermediate of one slice, or in bytes of a
@@ -104,8 +107,19 @@ struct SliceFinderParameters {
   // 30, 8 rounds took about 1.5 s and lowered log10 F by 0.1 to 0.8 (4 rounds: 0.7 s, a little less).
   Index anneal_rounds = 8;
   LocalAnnealParameters anneal{.levels = 100, .sweeps = 10, .beta_start = 1.0};
+  // anneal_while_slicing (find_plan slices its trees this way; sweeps = 0: not at all): at each
+  // of its levels the tree is annealed on the sliced network with the width above the target as
+  // a penalty (width_weight per log2 unit), then one more index is sliced while the width is
+  // above the target, or the slices the tree no longer needs are unsliced. The defaults were chosen on Sycamore m20 at width 30 (development runs, bench/README.md):
+  // 1000 levels of 50 sweeps, beta 1 to 15, a penalty of 0.2 per log2 unit, a slice added at
+  // most every 4 levels, and the swap on (about 3.5 s per tree there).
+  LocalAnnealParameters slicing_anneal{.levels = 1000, .sweeps = 50, .beta_start = 1.0, .width_weight = 0.2};
+  Index slice_every = 4;     // levels between two added slices (>= 1)
+  // Once the width is met, unslice the slice whose removal widens the least, for the next
+  // levels to anneal around (and slice again where they must): a walk over the slice sets.
+  bool swap_slices = true;
   // find_plan with the partition search: the share of the budget (of its trial limit, else of
-  // its time limit) spent on sliced trials, partition trees each sliced by slice_and_reconfigure
+  // its time limit) spent on sliced trials, partition trees each sliced by anneal_while_slicing
   // and scored by their total F, in [0, 1); the search has the rest.
   double sliced_trial_share = 0.5;
 
@@ -114,6 +128,8 @@ struct SliceFinderParameters {
     detail::require(anneal_rounds >= 0, where, "anneal_rounds must be >= 0");
     detail::require(sliced_trial_share >= 0 && sliced_trial_share < 1, where, "sliced_trial_share must lie in [0, 1)");
     detail::validate_nested(anneal, where, "anneal");
+    detail::validate_nested(slicing_anneal, where, "slicing_anneal");
+    detail::require(slice_every >= 1, where, "slice_every must be >= 1");
     detail::require(repeats >= 1, where, "repeats must be >= 1");
     detail::require(std::isfinite(temperature) && temperature >= 0, where, "temperature must be finite and >= 0");
     detail::require(subtree_size == 0 || (subtree_size >= 3 && subtree_size <= 12), where,
@@ -365,13 +381,14 @@ inline SlicedPlan slice_path(const Network& network, const SsaPath& path, const 
 // each to half the current width (or the target), with the subtrees of the tree re-contracted
 // for the sliced network between rounds (parameters.subtree_size; 0 = none), until `target`
 // holds. The returned plan's path is the reconfigured one. Errors as slice_path.
-inline SlicedPlan slice_and_reconfigure(const Network& network, const SsaPath& path, const SliceTarget& target,
+// The same from a plan already sliced (its slices kept unless the target no longer needs them;
+// they must be sliceable under the target).
+inline SlicedPlan slice_and_reconfigure(const Network& network, SlicedPlan plan, const SliceTarget& target,
                                         const SliceFinderParameters& parameters, Rng& rng) {
   check_slice_target(network, target, "slice_and_reconfigure");
   detail::validate_nested(parameters, "slice_and_reconfigure", "parameters");
-  validate_ssa_path(network.tensor_count(), path, "slice_and_reconfigure: path");
+  validate_plan(network, plan, target.slice_outputs, "slice_and_reconfigure: plan");
   const std::vector<char> sliceable = detail::sliceable_indices(network, target.slice_outputs);
-  SlicedPlan plan{path, {}};
   while (true) {
     detail::SliceModel model(network, plan.path, plan.sliced);
     if (model.meets(target)) {
@@ -396,6 +413,110 @@ inline SlicedPlan slice_and_reconfigure(const Network& network, const SsaPath& p
       plan.path = tree.ssa_path();
     }
   }
+}
+
+inline SlicedPlan slice_and_reconfigure(const Network& network, const SsaPath& path, const SliceTarget& target,
+                                        const SliceFinderParameters& parameters, Rng& rng) {
+  validate_ssa_path(network.tensor_count(), path, "slice_and_reconfigure: path");
+  return slice_and_reconfigure(network, SlicedPlan{path, {}}, target, parameters, rng);
+}
+
+// Slicing inside the annealing (TreeSA's way; cotengra's slice_and_reconfigure re-optimizes
+// between slices too): parameters.slicing_anneal.levels times, anneal the tree on the network
+// with the current slices (one level of local annealing at that level's inverse temperature,
+// the width above target.max_log2_width a penalty of width_weight per log2 unit), then
+//   - while the width is above the target, slice one more index every slice_every levels (of
+//     the indices of the over-target intermediates, the one that leaves the least total F, as
+//     slice_path picks);
+//   - once it is met, unslice the slices the tree no longer needs (latest first), note the plan
+//     when its total F is the lowest so far, and with swap_slices unslice the slice whose
+//     removal widens the least, for the next levels to anneal around (or slice again).
+// The tree thus adapts to its slices as they are chosen, instead of slicing a tree built
+// without them. The lowest plan noted (or the last, if lower or none was noted) is finished by
+// slice_and_reconfigure, so the result meets `target` (width and min_slices) as a hard bound.
+// `stop()` cuts the levels short (the finish still runs). Errors as slice_path.
+template <class Stop>
+SlicedPlan anneal_while_slicing(const Network& network, const SsaPath& path, const SliceTarget& target,
+                                const SliceFinderParameters& parameters, Rng& rng, Stop&& stop) {
+  check_slice_target(network, target, "anneal_while_slicing");
+  detail::validate_nested(parameters, "anneal_while_slicing", "parameters");
+  validate_ssa_path(network.tensor_count(), path, "anneal_while_slicing: path");
+  SlicedPlan plan{path, {}};
+  const LocalAnnealParameters& schedule = parameters.slicing_anneal;
+  if (network.tensor_count() >= 3 && schedule.sweeps > 0 && target.max_log2_width < std::numeric_limits<double>::infinity()) {
+    const std::vector<char> sliceable = detail::sliceable_indices(network, target.slice_outputs);
+    Network sliced = network;
+    SlicedPlan best_plan;
+    double best_total = 0;
+    bool have_best = false;
+    for (Index level = 0; level < schedule.levels && !stop(); ++level) {
+      ContractionTree tree(sliced, plan.path);
+      LocalAnnealParameters one = schedule;
+      one.levels = 1;
+      one.beta_start = one.beta_end = schedule.beta(level);
+      one.width_target = target.max_log2_width;
+      tree.local_anneal(rng, one, stop);
+      plan.path = tree.ssa_path();
+      detail::SliceModel model(network, plan.path, plan.sliced);
+      if (model.log2_width() > target.max_log2_width + width_tolerance) {
+        if (level % parameters.slice_every != 0) continue;  // time for the tree to adapt to the last slice
+        std::vector<Index> candidates;
+        for (const Index i : model.indices_above(target.max_log2_width))
+          if (sliceable[static_cast<std::size_t>(i)]) candidates.push_back(i);
+        if (candidates.empty()) continue;  // check_slice_target rules this out
+        const auto [top, sum] = model.step_scale();
+        Index pick = candidates.front();
+        double best = std::numeric_limits<double>::infinity();
+        for (const Index i : candidates) {
+          if (const double total = model.log2_total_with(i, top, sum); total < best) {
+            best = total;
+            pick = i;
+          }
+        }
+        model.slice(pick);
+        sliced.dimensions[static_cast<std::size_t>(pick)] = 1;
+      } else {
+        const std::vector<Index> current = model.sliced_indices();
+        for (auto it = current.rbegin(); it != current.rend(); ++it) {
+          model.unslice(*it);
+          if (model.log2_width() > target.max_log2_width + width_tolerance) {
+            model.slice(*it);
+          } else {
+            sliced.dimensions[static_cast<std::size_t>(*it)] = network.dimensions[static_cast<std::size_t>(*it)];
+          }
+        }
+        if (model.meets(target) && (!have_best || model.log2_total() < best_total - 1e-12)) {
+          best_plan = {plan.path, model.sliced_indices()};
+          best_total = model.log2_total();
+          have_best = true;
+        }
+        if (parameters.swap_slices && !model.sliced_indices().empty() && level + 1 < schedule.levels) {
+          // Swap: unslice the slice whose removal widens the least; the next level anneals
+          // the tree around it, and slices again if it must.
+          Index drop = -1;
+          double least = std::numeric_limits<double>::infinity();
+          const std::vector<Index> now = model.sliced_indices();
+          for (const Index i : now) {
+            model.unslice(i);
+            const double w = model.log2_width();
+            model.slice(i);
+            if (w < least) {
+              least = w;
+              drop = i;
+            }
+          }
+          model.unslice(drop);
+          sliced.dimensions[static_cast<std::size_t>(drop)] = network.dimensions[static_cast<std::size_t>(drop)];
+        }
+      }
+      plan.sliced = model.sliced_indices();
+    }
+    if (have_best) {
+      detail::SliceModel last(network, plan.path, plan.sliced);
+      if (!last.meets(target) || last.log2_total() > best_total) plan = std::move(best_plan);
+    }
+  }
+  return slice_and_reconfigure(network, std::move(plan), target, parameters, rng);
 }
 
 // Refines a plan that meets `target`: parameters.anneal_rounds times, anneal its tree locally

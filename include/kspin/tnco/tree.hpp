@@ -106,6 +106,12 @@ struct LocalAnnealParameters {
   // Proposals that make an intermediate larger than 2^max_log2_size are refused (> 0, may be
   // infinite): the width objective sets it to the tree's width, so annealing never widens it.
   double max_log2_size = std::numeric_limits<double>::infinity();
+  // A soft bound instead (TreeSA's sc_target and sc_weight): a proposal whose new intermediate
+  // lies above 2^width_target adds width_weight x its change of the excess (log2 units above
+  // the target) to dE, so the walk may cross wide trees but pays for staying there (>= 0,
+  // finite; 0 = no penalty). anneal_while_slicing (slice_finder.hpp) sets it.
+  double width_target = std::numeric_limits<double>::infinity();
+  double width_weight = 0.0;
   // Run on bit sets of the kept indices where the network allows it (no index on three or more
   // tensors unless open) and they take at most ContractionTree::max_bit_set_bytes (one set of
   // all indices per node: 73 KB on Sycamore m20, 200 MB on a 20000-core train); false forces the
@@ -126,6 +132,8 @@ struct LocalAnnealParameters {
     detail::require(std::isfinite(beta_start) && std::isfinite(beta_end) && beta_start > 0 && beta_start <= beta_end, where,
                     "beta_start and beta_end must satisfy 0 < beta_start <= beta_end (finite)");
     detail::require(!std::isnan(max_log2_size) && max_log2_size > 0, where, "max_log2_size must be > 0");
+    detail::require(!std::isnan(width_target) && width_target >= 0, where, "width_target must be >= 0 (or infinite)");
+    detail::require(std::isfinite(width_weight) && width_weight >= 0, where, "width_weight must be finite and >= 0");
   }
 };
 
@@ -459,6 +467,8 @@ class ContractionTree {
     std::int64_t accepted = 0;
     std::vector<Index> order, stack;
     const bool limited = parameters.max_log2_size < std::numeric_limits<double>::infinity();
+    const bool penalized = parameters.width_weight > 0 && parameters.width_target < std::numeric_limits<double>::infinity();
+    const auto excess = [&](double log2_size) { return std::max(0.0, log2_size - parameters.width_target); };
     for (Index level = 0; level < parameters.levels; ++level) {
       const double beta = parameters.beta(level);
       for (Index sweep = 0; sweep < parameters.sweeps; ++sweep) {
@@ -476,7 +486,9 @@ class ContractionTree {
           const double new_x_step = sets.merge(stays, y);
           if (limited && sets.scratch_weight() > parameters.max_log2_size) continue;
           const double new_top_step = sets.with_scratch(moved);
-          const double delta = detail::log2_add(new_top_step, new_x_step) - detail::log2_add(sets.step(top), sets.step(x));
+          double delta = detail::log2_add(new_top_step, new_x_step) - detail::log2_add(sets.step(top), sets.step(x));
+          // Only X's intermediate changes (P keeps its leaves, so its result).
+          if (penalized) delta += parameters.width_weight * (excess(sets.scratch_weight()) - excess(sets.size(x)));
           if (delta <= 0 || uniform01(rng) < std::exp(-beta * delta)) {
             sets.rotate(top, x, stays, y, moved, new_x_step, new_top_step);
             ++accepted;
@@ -494,6 +506,7 @@ class ContractionTree {
     Index left(Index id) const { return tree.left(id); }
     Index right(Index id) const { return tree.right(id); }
     double step(Index id) const { return tree.log2_step_cost(id); }
+    double size(Index id) const { return tree.log2_size(id); }
     double merge(Index a, Index b) { return tree.merge_into(tree.node(a), tree.node(b), indices, counts); }
     double scratch_weight() const { return tree.weight(indices); }
     double with_scratch(Index m) const { return tree.union_weight(indices, tree.node(m).indices); }
@@ -519,12 +532,22 @@ class ContractionTree {
         if (tree.is_output_[i] != 0) open_mask_[i / 64] |= bit(i);
         else if (tree.multiplicity_[i] == 2) pair_mask_[i / 64] |= bit(i);
       }
-      // Equal power-of-two dimensions (Sycamore's 2): a weight is a bit count times one integer
-      // log2 dimension, the same double as the lists' sum; else the bits' weights are summed in
-      // index order, as the lists sum them.
-      unit_ = tree.log2_dimensions_.empty() ? 0.0 : tree.log2_dimensions_.front();
+      // Equal power-of-two dimensions (Sycamore's 2), and dimensions of 1 (sliced indices): a
+      // weight is the count of the weighted bits times one integer log2 dimension, the same
+      // double as the lists' sum; else the bits' weights are summed in index order, as the
+      // lists sum them.
+      weighted_mask_.assign(words_, 0);
+      for (const double w : tree.log2_dimensions_)
+        if (w != 0) {
+          unit_ = w;
+          break;
+        }
       uniform_ = unit_ == std::floor(unit_);
-      for (const double w : tree.log2_dimensions_) uniform_ = uniform_ && w == unit_;
+      for (std::size_t i = 0; i < tree.log2_dimensions_.size(); ++i) {
+        const double w = tree.log2_dimensions_[i];
+        uniform_ = uniform_ && (w == unit_ || w == 0);
+        if (w != 0) weighted_mask_[i / 64] |= bit(i);
+      }
       for (std::size_t id = 0; id < tree.nodes_.size(); ++id)
         for (const Index i : tree.nodes_[id].indices) set_of(static_cast<Index>(id))[static_cast<std::size_t>(i) / 64] |= bit(static_cast<std::size_t>(i));
       for (std::size_t id = 0; id < tree.nodes_.size(); ++id) {
@@ -544,6 +567,10 @@ class ContractionTree {
       return weight([&](std::size_t w) { return a_[w] | b_[w]; });
     }
     double scratch_weight() const { return weight([&](std::size_t w) { return scratch_[w]; }); }
+    double size(Index id) const {
+      const std::uint64_t* set = set_of(id);
+      return weight([&](std::size_t w) { return set[w]; });
+    }
     double with_scratch(Index m) const {
       const std::uint64_t* other = set_of(m);
       return weight([&](std::size_t w) { return scratch_[w] | other[w]; });
@@ -580,7 +607,7 @@ class ContractionTree {
     template <class WordAt> double weight(WordAt&& word_at) const {
       if (uniform_) {
         int bits = 0;
-        for (std::size_t w = 0; w < words_; ++w) bits += detail::bit_count(word_at(w));
+        for (std::size_t w = 0; w < words_; ++w) bits += detail::bit_count(word_at(w) & weighted_mask_[w]);
         return unit_ * bits;
       }
       double total = 0;
@@ -592,7 +619,7 @@ class ContractionTree {
 
     ContractionTree& tree_;
     std::size_t words_;
-    std::vector<std::uint64_t> sets_, pair_mask_, open_mask_, scratch_;
+    std::vector<std::uint64_t> sets_, pair_mask_, open_mask_, scratch_, weighted_mask_;
     std::vector<Index> left_, right_, parent_;
     std::vector<double> step_;
     const std::uint64_t* a_ = nullptr;
