@@ -208,6 +208,11 @@ TEST_CASE("anneal_while_slicing meets the target, its path contracts the network
     const SlicedPlan again = anneal_while_slicing(network, path, target, parameters, b, [] { return false; });
     CHECK(again.path.steps == plan.path.steps);
     CHECK(again.sliced == plan.sliced);
+    // Going on from the plan (find_plan's continuation): its target still met.
+    Rng d(static_cast<std::uint64_t>(trial));
+    const SlicedPlan onward = anneal_while_slicing(network, plan, target, parameters, d, [] { return false; });
+    CHECK(meets_target(sliced_cost(network, onward), target));
+    CHECK(test::relative_difference(contract_along(network, values, onward.path), contract_directly(network, values)) < 1e-10);
     // Stopped at once: no annealing, yet the finish meets the target.
     Rng c(static_cast<std::uint64_t>(trial));
     CHECK(meets_target(sliced_cost(network, anneal_while_slicing(network, path, target, parameters, c, [] { return true; })), target));
@@ -226,6 +231,13 @@ TEST_CASE("anneal_while_slicing meets the target, its path contracts the network
   SliceFinderParameters bad;
   bad.slice_every = 0;
   REQUIRE_INVALID(bad.validate(), "slice_every must be >= 1");
+  bad.slice_every = 1;
+  bad.continuation_share = 1;
+  REQUIRE_INVALID(bad.validate(), "continuation_share must lie in [0, 1)");
+  // A start plan that slices an output index where the target does not allow it.
+  REQUIRE_INVALID(anneal_while_slicing(open, SlicedPlan{greedy_path(open), {8}}, SliceTarget{.max_log2_width = 8}, {}, rng,
+                                       [] { return false; }),
+                  "is an output index");
 }
 
 TEST_CASE("anneal_while_slicing slices a grid network with fewer flops than slicing its greedy tree", "[tnco][slicing]") {

@@ -157,8 +157,10 @@ inline SlicedTrials sliced_trials(const Network& network, const Budget& budget, 
 //     cheapest unsliced ones) and the rest to find_path;
 //   - the search's best path is sliced by anneal_while_slicing, greedy's by
 //     slice_and_reconfigure (finder, both drawing from mix_seed(budget.seed, 0x511ce));
-//   - the lowest total F of these is kept (ties: the search's, greedy's, the trials'), then
-//     refined by anneal_sliced_plan (finder.anneal_rounds rounds, 0 = none).
+//   - the lowest total F of these is kept (ties: the search's, greedy's, the trials'), its walk
+//     continued by anneal_while_slicing from it (finder.continuation_share of the time after the
+//     search, in rounds until the time limit; one round under a trial limit), then refined by
+//     anneal_sliced_plan (finder.anneal_rounds rounds, 0 = none).
 // An impossible target throws std::invalid_argument with the reason (check_slice_target) before
 // the search starts. The callbacks see the unsliced search only. The slicing of the search's
 // path and the final annealing come after the search's share of the time (on Sycamore m20
@@ -197,8 +199,10 @@ PlanResult find_plan(const Network& network, Method method, const Budget& budget
     result.plan = std::move(greedy);
     best = total;
   }
+  const auto over = [&] { return budget.trial_limit == 0 && clock.elapsed_s() >= budget.time_limit_s; };
   if (trials && (budget.trial_limit == 0 || trial_budget.trial_limit > 0)) {
-    if (budget.trial_limit == 0) trial_budget.time_limit_s = std::max(1e-3, budget.time_limit_s - clock.elapsed_s());
+    if (budget.trial_limit == 0)
+      trial_budget.time_limit_s = std::max(1e-3, (budget.time_limit_s - clock.elapsed_s()) * (1 - finder.continuation_share));
     detail::SlicedTrials sliced = detail::sliced_trials(network, trial_budget, target, finder, objective);
     result.sliced_trials = sliced.finished;
     if (sliced.best >= 0 && sliced.total < best) {
@@ -206,7 +210,24 @@ PlanResult find_plan(const Network& network, Method method, const Budget& budget
       result.best_sliced_trial = sliced.best;
     }
   }
-  if (finder.anneal_rounds > 0) result.plan = anneal_sliced_plan(network, std::move(result.plan), target, finder, rng);
+  if (finder.continuation_share > 0) {
+    // The walk goes on from the best plan (a warm start), in rounds until the time limit.
+    SliceFinderParameters warm = finder;
+    warm.slicing_anneal = finder.continuation_anneal;
+    Rng continuation(mix_seed(budget.seed, 0xc0471e));
+    ScaledNumber total = sliced_cost(network, result.plan).total_flops();
+    do {
+      SlicedPlan next = anneal_while_slicing(network, result.plan, target, warm, continuation, over);
+      if (const ScaledNumber next_total = sliced_cost(network, next).total_flops(); next_total < total) {
+        result.plan = std::move(next);
+        total = next_total;
+      }
+    } while (budget.trial_limit == 0 && !over());
+  }
+  if (finder.anneal_rounds > 0) {
+    // Its first round always runs; the others while the time limit allows.
+    result.plan = anneal_sliced_plan(network, std::move(result.plan), target, finder, rng, over);
+  }
   result.cost = sliced_cost(network, result.plan);
   result.time_s = clock.elapsed_s();
   return result;

@@ -118,6 +118,13 @@ struct SliceFinderParameters {
   // Once the width is met, unslice the slice whose removal widens the least, for the next
   // levels to anneal around (and slice again where they must): a walk over the slice sets.
   bool swap_slices = true;
+  // find_plan's continuation of its best plan: anneal_while_slicing from that plan with this
+  // schedule, in rounds until the time limit (once under a trial limit), each kept where it
+  // lowers the total F; continuation_share of the time left after the search goes to it, the
+  // rest to the sliced trials (0 = no continuation, in [0, 1)). Chosen on m20 (development
+  // runs, bench/README.md): a share of 0.3 from beta 1 (from beta 4 it found nothing).
+  LocalAnnealParameters continuation_anneal{.levels = 1000, .sweeps = 50, .beta_start = 1.0, .width_weight = 0.2};
+  double continuation_share = 0.3;
   // find_plan with the partition search: the share of the budget (of its trial limit, else of
   // its time limit) spent on sliced trials, partition trees each sliced by anneal_while_slicing
   // and scored by their total F, in [0, 1); the search has the rest.
@@ -130,6 +137,8 @@ struct SliceFinderParameters {
     detail::validate_nested(anneal, where, "anneal");
     detail::validate_nested(slicing_anneal, where, "slicing_anneal");
     detail::require(slice_every >= 1, where, "slice_every must be >= 1");
+    detail::validate_nested(continuation_anneal, where, "continuation_anneal");
+    detail::require(continuation_share >= 0 && continuation_share < 1, where, "continuation_share must lie in [0, 1)");
     detail::require(repeats >= 1, where, "repeats must be >= 1");
     detail::require(std::isfinite(temperature) && temperature >= 0, where, "temperature must be finite and >= 0");
     detail::require(subtree_size == 0 || (subtree_size >= 3 && subtree_size <= 12), where,
@@ -435,17 +444,19 @@ inline SlicedPlan slice_and_reconfigure(const Network& network, const SsaPath& p
 // without them. The lowest plan noted (or the last, if lower or none was noted) is finished by
 // slice_and_reconfigure, so the result meets `target` (width and min_slices) as a hard bound.
 // `stop()` cuts the levels short (the finish still runs). Errors as slice_path.
+// From a plan already sliced (`start`, its slices sliceable under the target) the walk goes on
+// from its tree and slices: find_plan's continuation of its best plan.
 template <class Stop>
-SlicedPlan anneal_while_slicing(const Network& network, const SsaPath& path, const SliceTarget& target,
+SlicedPlan anneal_while_slicing(const Network& network, SlicedPlan start, const SliceTarget& target,
                                 const SliceFinderParameters& parameters, Rng& rng, Stop&& stop) {
   check_slice_target(network, target, "anneal_while_slicing");
   detail::validate_nested(parameters, "anneal_while_slicing", "parameters");
-  validate_ssa_path(network.tensor_count(), path, "anneal_while_slicing: path");
-  SlicedPlan plan{path, {}};
+  validate_plan(network, start, target.slice_outputs, "anneal_while_slicing: plan");
+  SlicedPlan plan = std::move(start);
   const LocalAnnealParameters& schedule = parameters.slicing_anneal;
   if (network.tensor_count() >= 3 && schedule.sweeps > 0 && target.max_log2_width < std::numeric_limits<double>::infinity()) {
     const std::vector<char> sliceable = detail::sliceable_indices(network, target.slice_outputs);
-    Network sliced = network;
+    Network sliced = slice_network(network, plan.sliced);
     SlicedPlan best_plan;
     double best_total = 0;
     bool have_best = false;
@@ -519,20 +530,29 @@ SlicedPlan anneal_while_slicing(const Network& network, const SsaPath& path, con
   return slice_and_reconfigure(network, std::move(plan), target, parameters, rng);
 }
 
+template <class Stop>
+SlicedPlan anneal_while_slicing(const Network& network, const SsaPath& path, const SliceTarget& target,
+                                const SliceFinderParameters& parameters, Rng& rng, Stop&& stop) {
+  validate_ssa_path(network.tensor_count(), path, "anneal_while_slicing: path");
+  return anneal_while_slicing(network, SlicedPlan{path, {}}, target, parameters, rng, stop);
+}
+
 // Refines a plan that meets `target`: parameters.anneal_rounds times, anneal its tree locally
 // on the sliced network (ContractionTree::local_anneal, TreeSA's rotations) with every
 // intermediate held within the target width (a hard bound), reconfigure it (kept only where the
 // target still holds), unslice the indices the new tree no longer needs, and keep the result when
 // its total F is lower. The slices stay those of `plan` or fewer; the target holds throughout.
-inline SlicedPlan anneal_sliced_plan(const Network& network, SlicedPlan plan, const SliceTarget& target,
-                                     const SliceFinderParameters& parameters, Rng& rng) {
+// `stop()`, checked before every round but the first, ends the rounds early.
+template <class Stop>
+SlicedPlan anneal_sliced_plan(const Network& network, SlicedPlan plan, const SliceTarget& target,
+                              const SliceFinderParameters& parameters, Rng& rng, Stop&& stop) {
   detail::validate_nested(parameters, "anneal_sliced_plan", "parameters");
   validate_plan(network, plan, target.slice_outputs, "anneal_sliced_plan: plan");
   detail::require(meets_target(sliced_cost(network, plan), target), "anneal_sliced_plan", "the plan does not meet the target");
   if (network.tensor_count() < 3) return plan;
   const auto never = [] { return false; };
   double best = detail::SliceModel(network, plan.path, plan.sliced).log2_total();
-  for (Index round = 0; round < parameters.anneal_rounds; ++round) {
+  for (Index round = 0; round < parameters.anneal_rounds && (round == 0 || !stop()); ++round) {
     ContractionTree tree(slice_network(network, plan.sliced), plan.path);
     LocalAnnealParameters anneal = parameters.anneal;
     anneal.max_log2_size = std::min(anneal.max_log2_size, std::max(target.max_log2_width, tree.log2_width()) + width_tolerance);
@@ -555,6 +575,11 @@ inline SlicedPlan anneal_sliced_plan(const Network& network, SlicedPlan plan, co
     }
   }
   return plan;
+}
+
+inline SlicedPlan anneal_sliced_plan(const Network& network, SlicedPlan plan, const SliceTarget& target,
+                                     const SliceFinderParameters& parameters, Rng& rng) {
+  return anneal_sliced_plan(network, std::move(plan), target, parameters, rng, [] { return false; });
 }
 
 }  // namespace kspin::tnco
