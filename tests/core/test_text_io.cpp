@@ -1,4 +1,5 @@
-// Tests for kspin/core/text_io.hpp: whole-file reads and writes, their errors, and fail_at.
+// Tests for kspin/core/text_io.hpp: whole-file reads and writes (replaced atomically), their
+// errors, and fail_at.
 #include "support/helpers.hpp"
 
 #include <kspin/core/text_io.hpp>
@@ -23,6 +24,31 @@ TEST_CASE("text io: a file written is read back byte for byte", "[core][io]") {
   CHECK_FALSE(fs::exists(dir / "b.txt.tmp"));
   detail::write_text_file(dir / "a.txt", "shorter");  // truncates
   CHECK(detail::read_text_file(dir / "a.txt") == "shorter");
+  fs::remove_all(dir);
+}
+
+TEST_CASE("text io: a write replaces the file atomically, special files in place", "[core][io]") {
+  const fs::path dir = fs::temp_directory_path() / "kspin-test-text-io-atomic";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path file = dir / "result.txt";
+  detail::write_text_file(file, "old result\n");
+  // A hard link keeps the old file's inode: a write in place would change what it reads, a new
+  // file renamed onto the name does not.
+  fs::create_hard_link(file, dir / "link.txt");
+  detail::write_text_file(file, "new result\n");
+  CHECK(detail::read_text_file(file) == "new result\n");
+  CHECK(detail::read_text_file(dir / "link.txt") == "old result\n");
+  CHECK_FALSE(fs::exists(dir / "result.txt.tmp"));
+  // Not a regular file: written in place, nothing created beside it.
+  REQUIRE_NOTHROW(detail::write_text_file("/dev/null", "discarded"));
+  CHECK_FALSE(fs::exists("/dev/null.tmp"));
+  // A directory in the way: the error names the file asked for, and no temporary is left.
+  fs::create_directories(dir / "taken");
+  CHECK_THROWS_WITH(detail::write_text_file(dir / "taken", "x"), Catch::Contains("taken") && !Catch::Contains(".tmp"));
+  CHECK_FALSE(fs::exists(dir / "taken.tmp"));
+  const fs::path missing = dir / "no-such-folder" / "x.txt";
+  CHECK_THROWS_WITH(detail::write_text_file(missing, "x"), Catch::Contains("x.txt: cannot open the file for writing"));
   fs::remove_all(dir);
 }
 

@@ -141,8 +141,8 @@ TEST_CASE("a model file that cannot be opened or written is an I/O error", "[mim
   REQUIRE_RUNTIME_ERROR(load_learned_beamformer(missing), "load_learned_beamformer", "cannot open '" + missing + "'");
   const LearnedBeamformer model = LearnedBeamformer::untrained(2, 2, LinkBudget{}, 2);
   const std::string unwritable = temporary_path("no_such_directory/model.txt");
-  REQUIRE_RUNTIME_ERROR(save_learned_beamformer(model, unwritable), "save_learned_beamformer",
-                        "cannot open '" + unwritable + "' for writing");
+  REQUIRE_RUNTIME_ERROR(save_learned_beamformer(model, unwritable), unwritable + ": save_learned_beamformer",
+                        "cannot open the file for writing");
   // A bad model is still bad input, before any file is touched.
   LearnedBeamformer bad = model;
   bad.extrapolation.resize(1);

@@ -52,27 +52,51 @@ inline std::string read_text_file(const std::filesystem::path& path,
   return text.str();
 }
 
-// Writes `text` to `path`, replacing the file. std::runtime_error "<path>: <what>" on failure.
-inline void write_text_file(const std::filesystem::path& path, std::string_view text,
-                            std::string_view what = "cannot open the file for writing") {
-  const std::string name = path.string();
+namespace text_io_detail {
+// Errors name `name`, the file the caller asked for (not its temporary).
+inline void write_in_place(const std::filesystem::path& path, const std::string& name, std::string_view text,
+                           std::string_view what) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) fail_io(name, what);
   out.write(text.data(), static_cast<std::streamsize>(text.size()));
   out.flush();
   if (!out) fail_io(name, what, ": write error");
 }
+}  // namespace text_io_detail
 
-// Writes `text` to "<path>.tmp" and renames it onto `path`, so a reader (or a run killed
-// mid-write) sees the old file or the new one, never half of one.
-inline void write_text_file_atomically(const std::filesystem::path& path, std::string_view text,
-                                       std::string_view what = "cannot open the file for writing") {
+// Writes `text` to `path`, replacing the file so that a reader, or a run killed mid-write
+// (kill -9, a full disk), sees the old file or the new one, never half of one (issue 26): the
+// text goes to "<path>.tmp" in the same folder, is flushed and renamed onto `path`. A path that
+// exists and is not a regular file (/dev/stdout, /dev/null, a pipe) is written in place.
+// std::runtime_error "<path>: <what>" on failure (the temporary file removed).
+inline void write_text_file(const std::filesystem::path& path, std::string_view text,
+                            std::string_view what = "cannot open the file for writing") {
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    text_io_detail::write_in_place(path, path.string(), text, what);
+    return;
+  }
   std::filesystem::path temporary = path;
   temporary += ".tmp";
-  write_text_file(temporary, text, what);
-  std::error_code error;
+  try {
+    text_io_detail::write_in_place(temporary, path.string(), text, what);
+  } catch (...) {
+    std::filesystem::remove(temporary, error);
+    throw;
+  }
   std::filesystem::rename(temporary, path, error);
-  if (error) fail_io(path.string(), "cannot rename the file into place (", error.message(), ")");
+  if (error) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    fail_io(path.string(), "cannot rename the file into place (", error.message(), ")");
+  }
+}
+
+// The same (every write_text_file replaces its file atomically); the name says so where it matters.
+inline void write_text_file_atomically(const std::filesystem::path& path, std::string_view text,
+                                       std::string_view what = "cannot open the file for writing") {
+  write_text_file(path, text, what);
 }
 
 }  // namespace kspin::detail

@@ -20,6 +20,7 @@
 #include <istream>
 #include <limits>
 #include <ostream>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -289,14 +290,13 @@ inline void write_partition(std::ostream& out, const Spins& spins) {
   for (const std::int8_t s : spins) out << (s > 0 ? "1\n" : "-1\n");
 }
 
-// write_partition into the file at `path` (replaced if it exists); std::runtime_error when it
-// cannot be opened (e.g. its folder does not exist) or the write fails (e.g. the disk is full).
+// write_partition into the file at `path` (replaced atomically if it exists: write_text_file);
+// std::runtime_error when it cannot be opened (e.g. its folder does not exist) or the write
+// fails (e.g. the disk is full).
 inline void write_partition_file(const std::string& path, const Spins& spins) {
-  std::ofstream out(path);
-  if (!out) detail::fail_io(path, "cannot open the file for writing");
+  std::ostringstream out;
   write_partition(out, spins);
-  out.close();
-  if (!out) detail::fail_io(path, "write error");
+  detail::write_text_file(path, out.str());
 }
 
 }  // namespace kspin::maxcut

@@ -28,6 +28,7 @@
 
 #include "kspin/core/finite_difference.hpp"
 #include "kspin/core/optimize.hpp"
+#include "kspin/core/text_io.hpp"
 #include "kspin/mimo/baselines.hpp"
 #include "kspin/mimo/common.hpp"
 #include "kspin/mimo/objective.hpp"
@@ -419,8 +420,7 @@ inline constexpr int learned_file_version = 1;
 
 inline void save_learned_beamformer(const LearnedBeamformer& model, const std::string& path) {
   model.validate();
-  std::ofstream out(path);
-  if (!out) detail::fail_io("save_learned_beamformer", "cannot open '", path, "' for writing");
+  std::ostringstream out;  // written whole and replaced atomically (write_text_file)
   out << std::setprecision(17);
   out << "kspin-mimo-learned " << learned_file_version << '\n';
   out << "antennas " << model.antennas << '\n' << "users " << model.users << '\n';
@@ -431,8 +431,7 @@ inline void save_learned_beamformer(const LearnedBeamformer& model, const std::s
   out << "\nextrapolation";
   for (Index k = 0; k < model.steps(); ++k) out << ' ' << model.extrapolation[k];
   out << '\n';
-  out.close();
-  if (out.fail()) detail::fail_io("save_learned_beamformer", "writing '", path, "' failed");
+  detail::write_text_file(path, out.str(), "save_learned_beamformer: cannot open the file for writing");
 }
 
 namespace detail {

@@ -159,7 +159,8 @@ inline SlicedTrials sliced_trials(const Network& network, const Budget& budget, 
 //     slice_and_reconfigure (finder, both drawing from mix_seed(budget.seed, 0x511ce));
 //   - the lowest total F of these is kept (ties: the search's, greedy's, the trials'), its walk
 //     continued by anneal_while_slicing from it (finder.continuation_share of the time after the
-//     search, in rounds until the time limit; one round under a trial limit), then refined by
+//     search, in rounds until the time limit with the sliced trials; one round under a trial
+//     limit or without them), then refined by
 //     anneal_sliced_plan (finder.anneal_rounds rounds, 0 = none).
 // An impossible target throws std::invalid_argument with the reason (check_slice_target) before
 // the search starts. The callbacks see the unsliced search only. The slicing of the search's
@@ -222,7 +223,7 @@ PlanResult find_plan(const Network& network, Method method, const Budget& budget
         result.plan = std::move(next);
         total = next_total;
       }
-    } while (budget.trial_limit == 0 && !over());
+    } while (trials && budget.trial_limit == 0 && !over());  // a method without trials (greedy, optimal): once
   }
   if (finder.anneal_rounds > 0) {
     // Its first round always runs; the others while the time limit allows.

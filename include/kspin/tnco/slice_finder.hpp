@@ -119,10 +119,11 @@ struct SliceFinderParameters {
   // levels to anneal around (and slice again where they must): a walk over the slice sets.
   bool swap_slices = true;
   // find_plan's continuation of its best plan: anneal_while_slicing from that plan with this
-  // schedule, in rounds until the time limit (once under a trial limit), each kept where it
-  // lowers the total F; continuation_share of the time left after the search goes to it, the
-  // rest to the sliced trials (0 = no continuation, in [0, 1)). Chosen on m20 (development
-  // runs, bench/README.md): a share of 0.3 from beta 1 (from beta 4 it found nothing).
+  // schedule, in rounds until the time limit (once under a trial limit or where the method has
+  // no sliced trials), each kept where it lowers the total F; continuation_share of the time
+  // left after the search goes to it, the rest to the sliced trials (0 = no continuation, in
+  // [0, 1)). Chosen on m20 (development runs, bench/README.md): a share of 0.3 from beta 1
+  // (from beta 4 it found nothing).
   LocalAnnealParameters continuation_anneal{.levels = 1000, .sweeps = 50, .beta_start = 1.0, .width_weight = 0.2};
   double continuation_share = 0.3;
   // find_plan with the partition search: the share of the budget (of its trial limit, else of

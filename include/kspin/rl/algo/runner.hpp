@@ -477,8 +477,7 @@ std::vector<SeedResult> run_seeds(MakeTrainer&& make_trainer, const Env& env, co
 // mean, std (population), min and max of the seeds' returns (what the plot script draws).
 inline void write_curve_csv(const std::vector<SeedResult>& results, const std::filesystem::path& path) {
   detail::require(!results.empty(), "write_curve_csv", "no results");
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) detail::fail_io(path.string(), "cannot write the curve");
+  std::ostringstream out;  // written whole and replaced atomically (write_text_file)
   out << "environment_steps,mean_return,std_return,min_return,max_return,seeds\n" << std::setprecision(10);
   const std::size_t count = results.front().evaluations.size();
   for (std::size_t k = 0; k < count; ++k) {
@@ -496,8 +495,7 @@ inline void write_curve_csv(const std::vector<SeedResult>& results, const std::f
     out << static_cast<std::int64_t>(std::llround(steps / n)) << ',' << mean << ','
         << std::sqrt(std::max(0.0, squares / n - mean * mean)) << ',' << low << ',' << high << ',' << results.size() << '\n';
   }
-  out.close();
-  if (!out) detail::fail_io(path.string(), "cannot write the curve");
+  detail::write_text_file(path, out.str(), "cannot write the curve");
 }
 
 }  // namespace kspin::rl

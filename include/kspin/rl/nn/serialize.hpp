@@ -14,6 +14,7 @@
 // architecture to equal the given network's.
 #pragma once
 
+#include "kspin/core/text_io.hpp"
 #include "kspin/rl/common.hpp"
 #include "kspin/rl/nn/mlp.hpp"
 
@@ -45,12 +46,11 @@ template <class S> void write_mlp(std::ostream& out, const Mlp<S>& mlp) {
   out << "end\n";
 }
 
+// Replaces the file atomically (write_text_file).
 template <class S> void save_mlp(const Mlp<S>& mlp, const std::string& path) {
-  std::ofstream file(path);
-  if (!file) detail::fail_io("save_mlp", "cannot open '", path, "' for writing");
-  write_mlp(file, mlp);
-  file.flush();
-  if (!file) detail::fail_io("save_mlp", "writing '", path, "' failed");
+  std::ostringstream text;
+  write_mlp(text, mlp);
+  detail::write_text_file(path, text.str(), "save_mlp: cannot open the file for writing");
 }
 
 namespace detail {
