@@ -314,7 +314,8 @@ def run(args):
             max_time=args.time,
             parallel=parse_parallel(args.parallel),
             optlib=optlib,
-            optlib_opts={"seed": args.seed},
+            # optuna takes its seed through its sampler (create_study has no seed argument).
+            optlib_opts=({"sampler_opts": {"seed": args.seed}} if optlib == "optuna" else {"seed": args.seed}),
             progbar=False,
             **kw,
         )
