@@ -3,10 +3,12 @@
 #     bash bench/fuzz_campaign.sh [--seconds 1800] [--runs 10000000] [--targets gset,qubo_coo,...] [--out runs/fuzz]
 # Builds build-fuzz/ with clang (-DKSPIN_FUZZ=ON: libFuzzer + AddressSanitizer + UBSan), then runs
 # each target for --seconds (default 1800) or --runs executions (default 10^7), whichever ends
-# first, on its corpus OUT/corpus/<target>, seeded from tests/fuzz/corpus/<target> and kept between runs, so a second run resumes from what the first
-# found. Crashes, check failures and sanitizer reports land in OUT/findings/<target>/; each
-# target's libFuzzer log in OUT/logs/<target>.log; the table (target, executions, seconds,
-# coverage edges, findings) in OUT/table.md. A target whose log already ends its run is skipped.
+# first, on its corpus OUT/corpus/<target>, seeded from tests/fuzz/corpus/<target> and kept
+# between runs, so a second run resumes from what the first found. Crashes, check failures and
+# sanitizer reports land in OUT/findings/<target>/; each target's libFuzzer log in
+# OUT/logs/<target>.log; the table (target, executions, seconds, coverage edges, findings) in
+# OUT/table.md. A target whose log already ends its run ("Done") is
+# skipped; an interrupted one runs again from its corpus.
 # A finding is fixed by saving its input under tests/fuzz/corpus/<target>/, which ctest replays.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,7 +31,8 @@ cmake --build build-fuzz --target kspin_fuzz
 mkdir -p "$out/logs" "$out/corpus" "$out/findings"
 for target in ${targets//,/ }; do
   log="$out/logs/$target.log"
-  if [ -f "$log" ] && grep -q "stat::number_of_executed_units" "$log"; then continue; fi
+  # Done (runs or time reached), not an interrupted run, which also prints its final stats.
+  if [ -f "$log" ] && grep -q "^Done [0-9]* runs in" "$log"; then continue; fi
   mkdir -p "$out/corpus/$target" "$out/findings/$target"
   cp -n tests/fuzz/corpus/"$target"/* "$out/corpus/$target/" 2>/dev/null || true
   echo "== $target for $seconds s"
