@@ -279,6 +279,21 @@ class SliceModel {
     return {top, sum};
   }
 
+  // Unslices each of `candidates` (sliced indices, a copy: it may be this model's own list),
+  // latest first, whose removal leaves `holds(*this)` true; returns the ones unsliced.
+  template <class Holds> std::vector<Index> unslice_unneeded(std::vector<Index> candidates, Holds&& holds) {
+    std::vector<Index> dropped;
+    for (auto it = candidates.rbegin(); it != candidates.rend(); ++it) {
+      unslice(*it);
+      if (holds(*this)) {
+        dropped.push_back(*it);
+      } else {
+        slice(*it);
+      }
+    }
+    return dropped;
+  }
+
   void slice(Index i) { shift(i, -1); }
   void unslice(Index i) { shift(i, +1); }
 
@@ -346,10 +361,7 @@ inline void greedy_slices(SliceModel& model, const SliceTarget& target, const st
     model.slice(pick);
   }
   const std::vector<Index> added(model.sliced_indices().begin() + static_cast<std::ptrdiff_t>(before), model.sliced_indices().end());
-  for (auto it = added.rbegin(); it != added.rend(); ++it) {
-    model.unslice(*it);
-    if (!model.meets(target)) model.slice(*it);
-  }
+  model.unslice_unneeded(added, [&](const SliceModel& m) { return m.meets(target); });
 }
 
 // The best of `repeats` greedy runs from `model` (the first without noise): the lowest log2
@@ -403,10 +415,7 @@ inline SlicedPlan slice_and_reconfigure(const Network& network, SlicedPlan plan,
     detail::SliceModel model(network, plan.path, plan.sliced);
     if (model.meets(target)) {
       // The last reconfiguration may have left earlier slices unneeded: unslice them, latest first.
-      for (auto it = plan.sliced.rbegin(); it != plan.sliced.rend(); ++it) {
-        model.unslice(*it);
-        if (!model.meets(target)) model.slice(*it);
-      }
+      model.unslice_unneeded(plan.sliced, [&](const detail::SliceModel& m) { return m.meets(target); });
       plan.sliced = model.sliced_indices();
       return plan;
     }
@@ -488,15 +497,9 @@ SlicedPlan anneal_while_slicing(const Network& network, SlicedPlan start, const 
         model.slice(pick);
         sliced.dimensions[static_cast<std::size_t>(pick)] = 1;
       } else {
-        const std::vector<Index> current = model.sliced_indices();
-        for (auto it = current.rbegin(); it != current.rend(); ++it) {
-          model.unslice(*it);
-          if (model.log2_width() > target.max_log2_width + width_tolerance) {
-            model.slice(*it);
-          } else {
-            sliced.dimensions[static_cast<std::size_t>(*it)] = network.dimensions[static_cast<std::size_t>(*it)];
-          }
-        }
+        const auto within_width = [&](const detail::SliceModel& m) { return m.log2_width() <= target.max_log2_width + width_tolerance; };
+        for (const Index i : model.unslice_unneeded(model.sliced_indices(), within_width))
+          sliced.dimensions[static_cast<std::size_t>(i)] = network.dimensions[static_cast<std::size_t>(i)];
         if (model.meets(target) && (!have_best || model.log2_total() < best_total - 1e-12)) {
           best_plan = {plan.path, model.sliced_indices()};
           best_total = model.log2_total();
@@ -566,10 +569,7 @@ SlicedPlan anneal_sliced_plan(const Network& network, SlicedPlan plan, const Sli
     }
     detail::SliceModel model(network, candidate.path, candidate.sliced);
     if (!model.meets(target)) continue;
-    for (auto it = candidate.sliced.rbegin(); it != candidate.sliced.rend(); ++it) {
-      model.unslice(*it);
-      if (!model.meets(target)) model.slice(*it);
-    }
+    model.unslice_unneeded(candidate.sliced, [&](const detail::SliceModel& m) { return m.meets(target); });
     if (model.log2_total() < best - 1e-12) {
       best = model.log2_total();
       plan = {std::move(candidate.path), model.sliced_indices()};
