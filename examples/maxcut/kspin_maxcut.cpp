@@ -71,18 +71,20 @@ const char* const usage =
     "  --no-reduce          search the whole graph (default: the kernel without degree <= 2 vertices)\n"
     "  --path P             auto (default), sparse or dense: the search's data structure (dense: an\n"
     "                       n x n matrix, O(n) per flip; auto takes it from 40% of the pairs as edges)\n"
+    "  --no-dense-integer   the dense path keeps integer weights as floats too (default: an int8/16/32\n"
+    "                       matrix and 8-lane integer kernels; the same moves either way)\n"
     "  --restart-after N    end a tabu run after N local optima without a new best; the next starts\n"
     "                       from a crossover of the elite pool (default 100000; 0 = one run)\n"
     "  --restart-after-min N  draw each run's limit log-uniformly from [N, --restart-after]\n"
     "                       (default 20000; 0 = always --restart-after)\n"
     "  --pool N             elite pool size, >= 2 (default 10)\n"
-    "Breakout Local Search (see include/kspin/maxcut/search.hpp):\n"
+    "Breakout Local Search, on both search paths (see include/kspin/maxcut/search.hpp):\n"
     "  --bls-paper          the settings of Benlic & Hao 2013 (set before the options below)\n"
     "  --jump F             initial jump L0 as a fraction of n (default 0.01)\n"
     "  --max-jump F         strong-perturbation jump Lmax as a fraction of n (default 0.1)\n"
     "  --stagnation N       T: non-improving local optima before a strong perturbation (default 1000)\n"
     "  --directed P         P0: least probability of a directed perturbation (default 0.8)\n"
-    "  --tenure F           largest tabu tenure as a fraction of n (default 0.15)\n"
+    "  --tenure F           largest tabu tenure as a fraction of n (default 0.15; 0.08 on the dense path)\n"
     "  --min-tenure F       lower end of the log-uniform tenure portfolio (default 0.01; 0 = fixed)\n"
     "  --tabu-descent-below N  the descent respects the tabu list on kernels of fewer than N vertices\n"
     "                       only (default 10000; 0 = never, as in Benlic & Hao)\n";
@@ -118,8 +120,12 @@ Options parse(int argc, char** argv) {
     kspin::cli::exit_with_usage_on_help(flag, usage);
     if (flag == "--json") { o.json = true; continue; }
     if (flag == "--quiet") { o.quiet = true; continue; }
-    if (flag == "--bls-paper") { o.solver.breakout = mc::BreakoutParameters::benlic_hao_2013(); continue; }
+    if (flag == "--bls-paper") {
+      o.solver.breakout = o.solver.dense_breakout = mc::BreakoutParameters::benlic_hao_2013();
+      continue;
+    }
     if (flag == "--no-reduce") { o.solver.reduce = false; continue; }
+    if (flag == "--no-dense-integer") { o.solver.dense_integer = false; continue; }
     if (!kspin::cli::ArgumentCursor::is_flag(flag)) {
       if (!o.file.empty()) bad_argument("more than one graph file: '" + o.file + "' and '" + flag + "'");
       o.file = flag;
@@ -127,6 +133,11 @@ Options parse(int argc, char** argv) {
     }
     const std::string value = arguments.value_of(flag);
     mc::MaxCutSolverParameters& s = o.solver;
+    // A Breakout Local Search option sets the tabu phase of both search paths.
+    const auto both_paths = [&s](auto&& set) {
+      set(s.breakout);
+      set(s.dense_breakout);
+    };
     if (flag == "--format") {
       if (value != "gset" && value != "edges0" && value != "edges1" && !is_qubo_format(value))
         bad_argument("--format must be gset, edges0, edges1, orlib, mqlib, qubo or coo, got '" + value + "'");
@@ -182,13 +193,17 @@ Options parse(int argc, char** argv) {
     } else if (flag == "--gamma") {
       s.relaxation.gamma = parse_real(flag, value, 1e-12, 1.0);
     } else if (flag == "--jump") {
-      s.breakout.initial_jump_fraction = parse_real(flag, value, 1e-9, 1.0);
+      const auto parsed = parse_real(flag, value, 1e-9, 1.0);
+      both_paths([&](mc::BreakoutParameters& b) { b.initial_jump_fraction = parsed; });
     } else if (flag == "--max-jump") {
-      s.breakout.max_jump_fraction = parse_real(flag, value, 1e-9, 1.0);
+      const auto parsed = parse_real(flag, value, 1e-9, 1.0);
+      both_paths([&](mc::BreakoutParameters& b) { b.max_jump_fraction = parsed; });
     } else if (flag == "--stagnation") {
-      s.breakout.stagnation_limit = static_cast<kspin::Index>(parse_integer(flag, value, 1, 1LL << 40));
+      const auto parsed = static_cast<kspin::Index>(parse_integer(flag, value, 1, 1LL << 40));
+      both_paths([&](mc::BreakoutParameters& b) { b.stagnation_limit = parsed; });
     } else if (flag == "--directed") {
-      s.breakout.min_directed_probability = parse_real(flag, value, 0.0, 1.0);
+      const auto parsed = parse_real(flag, value, 0.0, 1.0);
+      both_paths([&](mc::BreakoutParameters& b) { b.min_directed_probability = parsed; });
     } else if (flag == "--restart-after") {
       s.restart_after = parse_integer(flag, value, 0, std::numeric_limits<long long>::max());
     } else if (flag == "--restart-after-min") {
@@ -196,11 +211,14 @@ Options parse(int argc, char** argv) {
     } else if (flag == "--pool") {
       s.pool_size = static_cast<kspin::Index>(parse_integer(flag, value, 2, 1000000));
     } else if (flag == "--min-tenure") {
-      s.breakout.min_tenure_fraction = parse_real(flag, value, 0.0, 1.0);
+      const auto parsed = parse_real(flag, value, 0.0, 1.0);
+      both_paths([&](mc::BreakoutParameters& b) { b.min_tenure_fraction = parsed; });
     } else if (flag == "--tabu-descent-below") {
-      s.breakout.tabu_descent_below_vertices = static_cast<kspin::Index>(parse_integer(flag, value, 0, 1LL << 40));
+      const auto parsed = static_cast<kspin::Index>(parse_integer(flag, value, 0, 1LL << 40));
+      both_paths([&](mc::BreakoutParameters& b) { b.tabu_descent_below_vertices = parsed; });
     } else if (flag == "--tenure") {
-      s.breakout.max_tabu_tenure_fraction = parse_real(flag, value, 0.0, 1.0);
+      const auto parsed = parse_real(flag, value, 0.0, 1.0);
+      both_paths([&](mc::BreakoutParameters& b) { b.max_tabu_tenure_fraction = parsed; });
     } else {
       bad_argument("unknown option " + flag + " (see --help)");
     }
@@ -424,7 +442,8 @@ int run_qubo(const Options& o) {
         .add("seed", o.solver.budget.seed).add("replicas", o.solver.relaxation.replicas)
         .add("threads", o.solver.budget.threads).add("ranks", kspin::mpi::session().size)
         .add("moves", result.search.moves).add("trials", result.search.trials)
-        .add("path", result.search.dense ? "dense" : "sparse").add("start", mc::to_string(result.search.start))
+        .add("path", result.search.dense ? "dense" : "sparse").add("dense_integer", result.search.dense_integer)
+        .add("start", mc::to_string(result.search.start))
         .add("exchanges", exchange.rounds).add("status", kspin::to_string(result.search.status));
     std::cout << line.str() << std::endl;
   } else {
@@ -477,7 +496,8 @@ int run(const Options& o) {
         .add("polish", mc::to_string(o.solver.polish)).add("start", mc::to_string(result.start))
         .add("moves", result.moves).add("trials", result.trials).add("kernel_n", result.kernel_vertices)
         .add("kernel_m", result.kernel_edges).add("tabu_descent", result.tabu_descent)
-        .add("path", result.dense ? "dense" : "sparse").add("exchanges", exchange.rounds)
+        .add("path", result.dense ? "dense" : "sparse").add("dense_integer", result.dense_integer)
+        .add("exchanges", exchange.rounds)
         .add("status", kspin::to_string(result.status));
     std::cout << line.str() << std::endl;
   } else {

@@ -19,7 +19,8 @@ kspin_test_executable(kspin_core_tests PREFIX core SOURCES
   test_worker_pool.cpp
   test_json.cpp
   test_text_io.cpp
-  test_schedule.cpp)
+  test_schedule.cpp
+  test_cpu.cpp)
 
 # Replaces global operator new and makes Eigen throw on heap allocation: its own executable.
 if(KSPIN_ALLOCATION_TESTS)

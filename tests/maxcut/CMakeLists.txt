@@ -10,7 +10,8 @@ kspin_test_executable(kspin_maxcut_tests PREFIX maxcut SOURCES
   test_qubo.cpp
   test_qubo_io.cpp
   test_qubo_generators.cpp
-  test_dense_cut.cpp)
+  test_dense_cut.cpp
+  test_dense_integer.cpp)
 
 kspin_compile_fail_test(qubo_callback_with_wrong_hook qubo_callback_with_wrong_hook.cpp
   "a solve_qubo callback needs at least one of")
@@ -19,7 +20,7 @@ kspin_compile_fail_test(qubo_callback_with_wrong_hook qubo_callback_with_wrong_h
 if(KSPIN_BUILD_EXAMPLES)
   set(MAXCUT_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
   kspin_cli_test("maxcut-cli: solves the Petersen graph with --json" 0
-    "\\{\"instance\": \"petersen\", \"n\": 10, \"m\": 15, \"cut\": 12, \"time_s\": [0-9.e-]+, .*\"seed\": 7.*\"kernel_n\": 10, \"kernel_m\": 15, \"tabu_descent\": false, \"path\": \"sparse\", \"exchanges\": 0, \"status\": \"iteration_limit\"\\}"
+    "\\{\"instance\": \"petersen\", \"n\": 10, \"m\": 15, \"cut\": 12, \"time_s\": [0-9.e-]+, .*\"seed\": 7.*\"kernel_n\": 10, \"kernel_m\": 15, \"tabu_descent\": false, \"path\": \"sparse\", \"dense_integer\": false, \"exchanges\": 0, \"status\": \"iteration_limit\"\\}"
     COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --json --seed 7 --time-limit 5 --move-limit 2000)
   kspin_cli_test("maxcut-cli: prints progress then the final cut" 0
     "best cut [0-9]+ at [0-9.]+ s\n.*cut 12 \\(best found at"
@@ -77,7 +78,7 @@ if(KSPIN_BUILD_EXAMPLES)
   # Palubeckis's generator (kspin/maxcut/qubo_generators.hpp): 12:100:31000 has maximum 508 and 65
   # couplings, 14:50:5 maximum 982 (brute force over 2^12 and 2^14, by a separate script).
   kspin_cli_test("maxcut-cli: --palubeckis solves a generated QUBO on the dense path" 0
-    "\\{\"instance\": \"palubeckis:12:100:31000\", \"format\": \"palubeckis\", \"n\": 12, \"couplings\": 65, \"sense\": \"maximize\", \"objective\": 508, .*\"path\": \"dense\", \"start\": \"random\", \"exchanges\": 0, \"status\": \"iteration_limit\"\\}"
+    "\\{\"instance\": \"palubeckis:12:100:31000\", \"format\": \"palubeckis\", \"n\": 12, \"couplings\": 65, \"sense\": \"maximize\", \"objective\": 508, .*\"path\": \"dense\", \"dense_integer\": true, \"start\": \"random\", \"exchanges\": 0, \"status\": \"iteration_limit\"\\}"
     COMMAND $<TARGET_FILE:kspin-maxcut> --palubeckis 12:100:31000 --json --time-limit 5 --move-limit 3000)
   kspin_cli_test("maxcut-cli: --write-problem writes what --format mqlib reads back" 0 "objective 982 "
     COMMAND $<TARGET_FILE:kspin-maxcut> --palubeckis 14:50:5 --time-limit 5 --move-limit 3000 --path sparse
@@ -99,8 +100,12 @@ if(KSPIN_BUILD_EXAMPLES)
   kspin_cli_test("maxcut-cli: a bad --path is refused" 2 "kspin-maxcut: --path must be auto, sparse or dense, got 'fast'"
     COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --path fast)
   kspin_cli_test("maxcut-cli: --path dense solves the Petersen graph" 0
-    "\"cut\": 12, .*\"path\": \"dense\""
+    "\"cut\": 12, .*\"path\": \"dense\", \"dense_integer\": true"
     COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --json --path dense --time-limit 5 --move-limit 2000)
+  kspin_cli_test("maxcut-cli: --no-dense-integer keeps the dense path on floats" 0
+    "\"cut\": 12, .*\"path\": \"dense\", \"dense_integer\": false"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --json --path dense --no-dense-integer
+            --time-limit 5 --move-limit 2000)
   kspin_cli_test("maxcut-cli: --sense on a graph is refused" 2 "kspin-maxcut: --sense applies to QUBO formats only"
     COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --sense max)
   # Ctrl-C (SIGINT after 1 s of a 60 s run) gives back the best cut, status interrupted, exit 0.

@@ -333,6 +333,16 @@ TEST_CASE("solver: the dense path finds the brute-force maximum cut and is taken
         CHECK(result.cut == Approx(optimum).margin(1e-9));
         CHECK(result.cut == Approx(cut_value(graph, result.spins)).margin(1e-12));
         CHECK(result.dense == (path != SearchPath::sparse));  // 90% of the pairs: automatic is dense
+        // Integer weights take the integer matrix, and it makes the float matrix's moves.
+        CHECK(result.dense_integer == (result.dense && weights != testing::Weights::reals));
+        if (result.dense_integer) {
+          MaxCutSolverParameters floats = p;
+          floats.dense_integer = false;
+          const MaxCutResult on_floats = solve_max_cut(graph, floats);
+          CHECK_FALSE(on_floats.dense_integer);
+          CHECK(on_floats.spins == result.spins);
+          CHECK(on_floats.moves == result.moves);
+        }
         // automatic starts the dense path from random partitions, the sparse one from K-spin trials.
         CHECK(result.start == (path == SearchPath::sparse ? StartKind::kspin : StartKind::random));
         CHECK(result.status == Status::iteration_limit);
@@ -350,6 +360,18 @@ TEST_CASE("solver: the dense path finds the brute-force maximum cut and is taken
   CHECK(solve_max_cut(graph, p).dense);
   p.dense_max_bytes = 30 * 30 * 4 - 1;
   CHECK_FALSE(solve_max_cut(graph, p).dense);
+  // Each path searches with its own Breakout parameters (result.tabu_descent reads them).
+  {
+    MaxCutSolverParameters on_dense = deterministic(3000);
+    on_dense.path = SearchPath::dense;
+    CHECK(solve_max_cut(graph, on_dense).tabu_descent);
+    on_dense.dense_breakout.tabu_descent = false;
+    const MaxCutResult without = solve_max_cut(graph, on_dense);
+    CHECK(without.dense);
+    CHECK_FALSE(without.tabu_descent);
+    on_dense.path = SearchPath::sparse;
+    CHECK(solve_max_cut(graph, on_dense).tabu_descent);  // breakout still has it
+  }
   // A forced K-spin start runs on the dense path too.
   p = deterministic(2000);
   p.path = SearchPath::dense;
@@ -388,6 +410,11 @@ TEST_CASE("solver: bad path parameters are refused by name", "[maxcut][solver][d
   p = MaxCutSolverParameters{};
   p.dense_max_bytes = -1;
   REQUIRE_INVALID(p.validate(), "dense_max_bytes must be >= 0");
+  p = MaxCutSolverParameters{};
+  p.dense_breakout.stagnation_limit = 0;
+  REQUIRE_INVALID(p.validate(), "MaxCutSolverParameters: dense_breakout: BreakoutParameters: stagnation_limit must be >= 1");
+  CHECK(MaxCutSolverParameters{}.dense_breakout.max_tabu_tenure_fraction == 0.08);
+  CHECK(MaxCutSolverParameters{}.breakout.max_tabu_tenure_fraction == 0.15);
   CHECK(to_string(SearchPath::automatic) == "auto");
   CHECK(to_string(SearchPath::dense) == "dense");
   CHECK(to_string(StartKind::automatic) == "auto");

@@ -21,6 +21,7 @@
 #include "kspin/core/random.hpp"
 #include "kspin/core/entropy.hpp"
 #include "kspin/core/clock.hpp"
+#include "kspin/core/cpu.hpp"
 #include "kspin/core/budget.hpp"
 #include "kspin/core/worker_pool.hpp"
 #include "kspin/core/interrupt.hpp"

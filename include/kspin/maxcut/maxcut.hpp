@@ -7,6 +7,7 @@
 #include "kspin/maxcut/graph_io.hpp"
 #include "kspin/maxcut/cut.hpp"
 #include "kspin/maxcut/dense_cut.hpp"
+#include "kspin/maxcut/dense_integer.hpp"
 #include "kspin/maxcut/search.hpp"
 #include "kspin/maxcut/elite.hpp"
 #include "kspin/maxcut/reduction.hpp"

@@ -6,6 +6,7 @@
 #include "kspin/maxcut/common.hpp"
 #include "kspin/maxcut/cut.hpp"
 #include "kspin/maxcut/dense_cut.hpp"
+#include "kspin/maxcut/dense_integer.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -185,6 +186,55 @@ template <class State = CutState> class ScanGainIndex {
   std::vector<double> block_tops_;  // best_under_tabu's scratch
 };
 
+// The scan index of the integer dense path: the same choices as the generic scan (the lowest index
+// among the largest allowed gains), made by the 8-lane kernels of dense_integer.hpp on the int32
+// fields; tabu times are int32 too (Breakout Local Search keeps them relative to a base that it
+// moves before they could overflow).
+template <> class ScanGainIndex<DenseIntegerCutState> {
+ public:
+  static constexpr bool needs_updates = false;
+  using tabu_time = std::int32_t;
+  ScanGainIndex(const DenseIntegerCutState& state, Index /*max_abs_gain*/, std::uint64_t /*seed*/) : state_(&state) {}
+  void update(Index, double, double) {}
+  template <class Allowed> Index best(Allowed&& allowed) {
+    Index best_vertex = -1;
+    double best_gain = -std::numeric_limits<double>::infinity();
+    for (Index v = 0; v < state_->adjacency().vertex_count; ++v) {
+      const double gain = state_->gain(v);
+      if (gain > best_gain && allowed(v, gain)) {
+        best_gain = gain;
+        best_vertex = v;
+      }
+    }
+    return best_vertex;
+  }
+  double top_gain() { return state_->gain(top_vertex()); }
+  Index top_vertex() {
+    return state_->kernels().best(state_->fields(), state_->negative_masks(), nullptr, state_->adjacency().vertex_count,
+                                  0, 0, 0);
+  }
+  // As ScanGainIndex<State>::best_under_tabu, on the gains in units of the weight scale s, with
+  // the thresholds divided by s and rounded down (gains are integers: s g > a exactly when
+  // g > floor(a / s)).
+  Index best_under_tabu(const std::int32_t* tabu_until, std::int32_t iteration, double aspiration, double tolerance,
+                        bool non_improving) {
+    const auto scale = static_cast<double>(state_->adjacency().weight_scale);
+    const std::int32_t low = non_improving ? threshold(tolerance / scale) : std::numeric_limits<std::int32_t>::min();
+    return state_->kernels().best_under_tabu(state_->fields(), state_->negative_masks(), tabu_until,
+                                             state_->adjacency().vertex_count, iteration,
+                                             threshold(aspiration / scale), low);
+  }
+
+ private:
+  // floor(x) clamped to int32 (gains lie in [-2^30, 2^30], so the clamp changes no comparison).
+  static std::int32_t threshold(double x) {
+    if (!(x < 2147483647.0)) return std::numeric_limits<std::int32_t>::max();  // also NaN: allows nothing more
+    if (x < -2147483648.0) return std::numeric_limits<std::int32_t>::min();
+    return static_cast<std::int32_t>(std::floor(x));
+  }
+  const DenseIntegerCutState* state_;
+};
+
 // Gain buckets need integer gains and one bucket per possible gain value: integer weights whose
 // largest weighted degree is at most 2^22 (otherwise the linear scan is used).
 // The dense path (DenseCutState) always scans: a flip there changes up to n gains, which a scan
@@ -193,6 +243,7 @@ inline bool use_gain_buckets(const Adjacency& adjacency) {
   return adjacency.integer_weights && adjacency.max_weighted_degree <= double(1 << 22);
 }
 inline bool use_gain_buckets(const DenseAdjacency&) { return false; }
+inline bool use_gain_buckets(const DenseIntegerAdjacency&) { return false; }
 
 // A flip must gain more than this to count as an improvement: 0 for integer weights, a relative
 // tolerance for real weights so that rounding noise cannot make the search cycle.
@@ -272,6 +323,12 @@ struct BreakoutParameters {
   // (bench/README.md, "Whole Gset").
   double tabu_descent_min_mean_degree = 4.5;  // finite, >= 0
 
+  // The dense path's defaults (MaxCutSolverParameters::dense_breakout): tenures up to 0.08 n.
+  static BreakoutParameters dense_defaults() {
+    BreakoutParameters p;
+    p.max_tabu_tenure_fraction = 0.08;
+    return p;
+  }
   static BreakoutParameters benlic_hao_2013() {
     BreakoutParameters p;
     p.max_tabu_tenure_fraction = 0.1;
@@ -351,6 +408,50 @@ class RecencyList {
   Index front_, back_;
 };
 
+// The move at which each vertex stops being tabu, in the type its gain index compares (doubles,
+// exact below 2^53 moves, unless the index names a `tabu_time`). An integer type keeps the times
+// relative to a base that moves forward (every time at least 2^29 moves old is set to 0) before
+// `now` could pass half its range, so that a long search cannot overflow it.
+template <class GainIndex> struct TabuTimeOf {
+  using type = double;
+};
+template <class GainIndex>
+  requires requires { typename GainIndex::tabu_time; }
+struct TabuTimeOf<GainIndex> {
+  using type = typename GainIndex::tabu_time;
+};
+
+template <class Time> class TabuList {
+ public:
+  explicit TabuList(Index n) : until_(static_cast<std::size_t>(n), Time{0}) {}
+  // `iteration` in the list's time, moving the base first where needed.
+  Time now(std::int64_t iteration) {
+    if constexpr (std::is_integral_v<Time>) {
+      constexpr std::int64_t rebase_after = std::int64_t(1) << 29;
+      if (iteration - base_ >= 2 * rebase_after) {
+        const std::int64_t shift = iteration - base_ - rebase_after;
+        for (Time& t : until_) t = static_cast<Time>(std::max<std::int64_t>(0, std::int64_t(t) - shift));
+        base_ += shift;
+      }
+    }
+    return static_cast<Time>(iteration - base_);
+  }
+  // v stays tabu for `tenure` more moves (tenure <= 2^29 for an integer Time: tenures are at most n).
+  void forbid(Index v, std::int64_t iteration, std::int64_t tenure) {
+    now(iteration);
+    until_[v] = static_cast<Time>(iteration - base_ + tenure);
+  }
+  bool allows(Index u, std::int64_t iteration) const {
+    if constexpr (std::is_integral_v<Time>) return std::int64_t(until_[u]) <= iteration - base_;
+    else return until_[u] <= static_cast<Time>(iteration - base_);
+  }
+  const Time* data() const { return until_.data(); }
+
+ private:
+  std::vector<Time> until_;
+  std::int64_t base_ = 0;
+};
+
 template <class State, class GainIndex, class ShouldStop, class OnImprovement>
 void breakout_local_search(State& state, GainIndex& index, const BreakoutParameters& p, Rng& rng,
                            const BreakoutLimits& budget, ShouldStop& should_stop, OnImprovement& on_improvement,
@@ -364,9 +465,13 @@ void breakout_local_search(State& state, GainIndex& index, const BreakoutParamet
   // that the next descent undoes.
   const Index jump_max = std::max({jump_initial, rounded(p.max_jump_fraction), std::min<Index>(n, 10)});
   Index tenure_max = std::max(p.min_tabu_tenure, rounded(p.max_tabu_tenure_fraction));
-  // Doubles (exact below 2^53 moves), so that the scan index compares them two at a time.
-  std::vector<double> tabu_until(static_cast<std::size_t>(n), 0.0);
-  constexpr bool scans_under_tabu = requires(GainIndex& i, const double* t) { i.best_under_tabu(t, 0.0, 0.0, 0.0, true); };
+  // In the scan index's own type (doubles, or int32 on the integer dense path), so that it compares
+  // them several at a time.
+  using TabuTime = typename TabuTimeOf<GainIndex>::type;
+  TabuList<TabuTime> tabu(n);
+  constexpr bool scans_under_tabu = requires(GainIndex& i, const TabuTime* t) {
+    i.best_under_tabu(t, TabuTime{}, 0.0, 0.0, true);
+  };
   RecencyList recency(n);
   // Zobrist hash of the partition, to recognise a return to the previous local optimum.
   std::vector<std::uint64_t> zobrist(static_cast<std::size_t>(n));
@@ -392,10 +497,10 @@ void breakout_local_search(State& state, GainIndex& index, const BreakoutParamet
       if (tabu_descent) {
         const double aspiration = out.best_cut - state.cut() + tolerance;
         if constexpr (scans_under_tabu) {
-          v = index.best_under_tabu(tabu_until.data(), static_cast<double>(iteration), aspiration, tolerance, true);
+          v = index.best_under_tabu(tabu.data(), tabu.now(iteration), aspiration, tolerance, true);
         } else {
           v = index.best([&](Index u, double gain) {
-            return !(gain > tolerance) || tabu_until[u] <= static_cast<double>(iteration) || gain > aspiration;
+            return !(gain > tolerance) || tabu.allows(u, iteration) || gain > aspiration;
           });
         }
       } else {
@@ -462,10 +567,10 @@ void breakout_local_search(State& state, GainIndex& index, const BreakoutParamet
         case Kind::directed: {
           const double aspiration = out.best_cut - state.cut() + tolerance;
           if constexpr (scans_under_tabu) {
-            v = index.best_under_tabu(tabu_until.data(), static_cast<double>(iteration), aspiration, tolerance, false);
+            v = index.best_under_tabu(tabu.data(), tabu.now(iteration), aspiration, tolerance, false);
           } else {
             v = index.best([&](Index u, double gain) {
-              return tabu_until[u] <= static_cast<double>(iteration) || gain > aspiration;
+              return tabu.allows(u, iteration) || gain > aspiration;
             });
           }
           if (v < 0) v = static_cast<Index>(rng.uniform_index(static_cast<std::uint64_t>(n)));
@@ -475,7 +580,7 @@ void breakout_local_search(State& state, GainIndex& index, const BreakoutParamet
         case Kind::random: v = static_cast<Index>(rng.uniform_index(static_cast<std::uint64_t>(n))); break;
       }
       flip(v);
-      tabu_until[v] = static_cast<double>(iteration + rng.uniform_int(p.min_tabu_tenure, tenure_max));
+      tabu.forbid(v, iteration, rng.uniform_int(p.min_tabu_tenure, tenure_max));
       record_if_better();  // a perturbation move may beat every local optimum so far
     }
   }

@@ -12,6 +12,7 @@
 #include "kspin/maxcut/common.hpp"
 #include "kspin/maxcut/cut.hpp"
 #include "kspin/maxcut/dense_cut.hpp"
+#include "kspin/maxcut/dense_integer.hpp"
 #include "kspin/maxcut/replica.hpp"
 #include "kspin/maxcut/search.hpp"
 #include "kspin/maxcut/elite.hpp"
@@ -79,7 +80,13 @@ inline std::string_view to_string(SearchPath path) {
 
 struct MaxCutSolverParameters {
   ReplicaRelaxationParameters relaxation{};  // the K-spin trials
-  BreakoutParameters breakout{};             // the tabu phase
+  BreakoutParameters breakout{};             // the tabu phase on the sparse path
+  // ... and on the dense path (SearchPath), whose graphs are QUBOs' reductions: the largest tabu
+  // tenure is 0.08 n there, not 0.15 n. On Palubeckis's hardest p5000-p7000 instances the
+  // Gset-tuned 0.15 n left the search up to 0.02% below the best known values at 30 s; 0.05 and
+  // 0.08 n were closer, and 0.08 n had the smaller mean and largest gap over seeds 1-3 (chosen
+  // after those runs; bench/README.md, "Palubeckis's p3000-p7000").
+  BreakoutParameters dense_breakout = BreakoutParameters::dense_defaults();
   StartKind start = StartKind::automatic;
   PolishKind polish = PolishKind::tabu;
   // budget.time_limit_s: wall-clock seconds (> 0; infinity for none). The solver is anytime: it
@@ -126,11 +133,16 @@ struct MaxCutSolverParameters {
   // QUBO of density d reduces to a graph of density just under d: p3000.1's 50% is 49.97%.)
   double dense_min_density = 0.4;                   // in [0, 1]
   std::int64_t dense_max_bytes = std::int64_t(4) << 30;  // >= 0
+  // The dense path keeps integer weights (weighted degrees up to 2^30) in dense_integer.hpp's
+  // int8/16/32 matrix with 8-lane kernels; off, or for real weights, in dense_cut.hpp's float or
+  // double matrix. Both make the same moves (an ablation: what the integer kernels are worth).
+  bool dense_integer = true;
 
   void validate() const {
     constexpr const char* where = "MaxCutSolverParameters";
     detail::validate_nested(relaxation, where, "relaxation");
     detail::validate_nested(breakout, where, "breakout");
+    detail::validate_nested(dense_breakout, where, "dense_breakout");
     detail::validate_nested(budget, where, "budget");
     detail::require(move_limit >= 0, where, "move_limit must be >= 0");
     detail::require(initial_trials >= 1, where, "initial_trials must be >= 1");
@@ -172,7 +184,8 @@ struct MaxCutResult {
   Index kernel_vertices = 0;   // the graph searched (the kernel when reducing): vertices ...
   std::int64_t kernel_edges = 0;  // ... and edges
   bool tabu_descent = false;   // whether its breakout descent respected the tabu list (uses_tabu_descent)
-  bool dense = false;          // whether the search ran on the dense path (SearchPath)
+  bool dense = false;          // whether the search ran on the dense path (SearchPath) ...
+  bool dense_integer = false;  // ... on its integer matrix (dense_integer.hpp)
   StartKind start = StartKind::kspin;  // the start the search took (automatic resolved)
   Status status = Status::time_limit;
 };
@@ -239,7 +252,9 @@ template <class AnyAdjacency, class... Callbacks>
 void search_worker(const Graph& graph, const AnyAdjacency& adjacency, const MaxCutSolverParameters& p, int worker,
                    const StopToken& token, double cut_offset, SharedBest& shared, EliteExchange* exchange,
                    Callbacks&... callbacks) {
-  using State = std::conditional_t<std::is_same_v<AnyAdjacency, DenseAdjacency>, DenseCutState, CutState>;
+  using State = std::conditional_t<std::is_same_v<AnyAdjacency, DenseIntegerAdjacency>, DenseIntegerCutState,
+                                   std::conditional_t<std::is_same_v<AnyAdjacency, DenseAdjacency>, DenseCutState, CutState>>;
+  constexpr bool dense_state = !std::is_same_v<State, CutState>;
   const double tolerance = improvement_tolerance(adjacency);
   // A stop: a callback asked for it, or another search failed.
   const auto stop_requested = [&] { return token.stop_requested(); };
@@ -269,7 +284,7 @@ void search_worker(const Graph& graph, const AnyAdjacency& adjacency, const MaxC
   Rng seed_source = search_stream(p.budget.seed, worker);
   std::unique_ptr<ReplicaRelaxation> relaxation;
   const bool kspin_start =
-      p.start == StartKind::kspin || (p.start == StartKind::automatic && !std::is_same_v<State, DenseCutState>);
+      p.start == StartKind::kspin || (p.start == StartKind::automatic && !dense_state);
   if (kspin_start) relaxation = std::make_unique<ReplicaRelaxation>(graph, p.relaxation);
   State state(adjacency);
   std::vector<Spins> rounded;
@@ -351,7 +366,7 @@ void search_worker(const Graph& graph, const AnyAdjacency& adjacency, const MaxC
         budget.stall_limit = std::llround(std::exp(low + (high - low) * restart_rng.uniform01()));
       }
       const BreakoutOutcome outcome = breakout_local_search(
-          state, p.breakout, restart_rng(), budget, out_of_time,
+          state, dense_state ? p.dense_breakout : p.breakout, restart_rng(), budget, out_of_time,
           [&](double cut, const Spins& spins) { offer(cut, spins); });
       moves += outcome.moves;
       pool.insert(outcome.best_spins, outcome.best_cut);
@@ -414,6 +429,7 @@ MaxCutResult solve_max_cut(const Graph& graph, const MaxCutSolverParameters& par
   const bool dense = searched.vertex_count > 0 &&
                      detail::takes_dense_path(parameters, searched.vertex_count,
                                               static_cast<std::int64_t>(searched.edges.size()), float_weights);
+  const bool dense_integer = dense && parameters.dense_integer && dense_integer_eligible(searched);
   detail::SharedBest shared;
   PoolReport pool;
   if (searched.vertex_count == 0) {
@@ -434,7 +450,9 @@ MaxCutResult solve_max_cut(const Graph& graph, const MaxCutSolverParameters& par
                                               shared, exchange, callbacks...);
                       });
     };
-    if (dense) search(make_dense_adjacency(searched));
+    // Integer weights (every QUBO benchmark) take the integer matrix and its 8-lane kernels.
+    if (dense_integer) search(make_dense_integer_adjacency(searched));
+    else if (dense) search(make_dense_adjacency(searched));
     else search(make_adjacency(searched));
   }
   if (shared.spins.empty()) shared.spins.assign(static_cast<std::size_t>(searched.vertex_count), 1);  // interrupted at once
@@ -449,9 +467,10 @@ MaxCutResult solve_max_cut(const Graph& graph, const MaxCutSolverParameters& par
   result.kernel_edges = static_cast<std::int64_t>(searched.edges.size());
   result.tabu_descent =
       searched.vertex_count > 0 &&
-      parameters.breakout.uses_tabu_descent(searched.vertex_count, 2.0 * static_cast<double>(searched.edges.size()) /
+      (dense ? parameters.dense_breakout : parameters.breakout).uses_tabu_descent(searched.vertex_count, 2.0 * static_cast<double>(searched.edges.size()) /
                                                                        static_cast<double>(searched.vertex_count));
   result.dense = dense;
+  result.dense_integer = dense_integer;
   result.start = parameters.start != StartKind::automatic ? parameters.start
                  : dense                                  ? StartKind::random
                                                           : StartKind::kspin;
