@@ -26,6 +26,9 @@ class SearchStatistics:
     trials: int  # K-spin trials, all threads
     kernel_vertices: int  # the graph searched after the exact reduction of degree <= 2 vertices ...
     kernel_edges: int  # ... and its edges
+    path: str  # 'sparse' (adjacency lists) or 'dense' (an n x n matrix; from 40% of the pairs as edges)
+    dense_integer: bool  # whether the dense path kept integer weights as integers (its faster kernels)
+    start: str  # where the searches started: 'kspin' (K-spin trials) or 'random' (partitions)
     status: str  # time_limit, iteration_limit (the move limit), completed (solved by the reduction)
 
 
@@ -119,7 +122,8 @@ def _statistics(found):
     return SearchStatistics(**found["statistics"])
 
 
-def solve(graph, *, time_limit=1.0, seed=1, threads=1, move_limit=0, replicas=8, vertex_count=None, format="gset"):
+def solve(graph, *, time_limit=1.0, seed=1, threads=1, move_limit=0, replicas=8, vertex_count=None, format="gset",
+          path="auto", start="auto"):
     """The best cut of `graph` (maximizes the sum of w_ij over the cut edges) within the budget.
 
     graph: a networkx Graph (edge attribute 'weight', 1 when absent); a scipy.sparse adjacency
@@ -127,17 +131,24 @@ def solve(graph, *, time_limit=1.0, seed=1, threads=1, move_limit=0, replicas=8,
     (vertex_count: for isolated vertices with the largest ids); or a file path, read as `format`:
     'gset' (as kspin-maxcut reads it), 'edges0' or 'edges1' (lines "i j [w]").
     time_limit: seconds; move_limit: tabu flips per thread (0: none), a deterministic budget;
-    replicas: K of the K-spin trials. The same arguments give kspin-maxcut's cut for
-    --seed, --threads, --move-limit and --replicas.
+    replicas: K of the K-spin trials. path: 'auto', 'sparse' or 'dense', the search's data
+    structure; start: 'auto', 'kspin' or 'random' (auto: K-spin trials on the sparse path, random
+    partitions on the dense one). The same arguments give kspin-maxcut's cut for --seed,
+    --threads, --move-limit, --replicas, --path and --start.
     """
     kspin_graph, nodes = _graph(graph, vertex_count, format)
     time_limit, _, threads, seed = _checks.search_budget(time_limit, seed, threads)
     found = _kspin.solve_max_cut(kspin_graph, time_limit, seed, threads, _checks.integer(move_limit, "move_limit"),
-                                 _checks.integer(replicas, "replicas"))
+                                 _checks.integer(replicas, "replicas"), *_path_and_start(path, start))
     return MaxCutResult(cut=found["cut"], partition=found["partition"], nodes=nodes, statistics=_statistics(found))
 
 
-def solve_qubo(Q, *, sense, offset=0.0, time_limit=1.0, seed=1, threads=1, move_limit=0, replicas=8):
+def _path_and_start(path, start):
+    return _checks.choice(path, "path", ("auto", "sparse", "dense")), _checks.choice(start, "start", ("auto", "kspin", "random"))
+
+
+def solve_qubo(Q, *, sense, offset=0.0, time_limit=1.0, seed=1, threads=1, move_limit=0, replicas=8, path="auto",
+               start="auto"):
     """The best x in {0, 1}^n of f(x) = x'Qx + offset, in the `sense` given: 'minimize' or
     'maximize' (no default). Q: a square numpy array or scipy.sparse matrix; it need not be
     symmetric (q_ij and q_ji both multiply x_i x_j). The budget as in solve."""
@@ -153,7 +164,8 @@ def solve_qubo(Q, *, sense, offset=0.0, time_limit=1.0, seed=1, threads=1, move_
         w, linear = pairs[i, j], np.diagonal(dense).copy()
     time_limit, _, threads, seed = _checks.search_budget(time_limit, seed, threads)
     found = _kspin.solve_qubo(len(linear), linear, i, j, w, _checks.real(offset, "offset"), sense, time_limit, seed,
-                              threads, _checks.integer(move_limit, "move_limit"), _checks.integer(replicas, "replicas"))
+                              threads, _checks.integer(move_limit, "move_limit"), _checks.integer(replicas, "replicas"),
+                              *_path_and_start(path, start))
     return QuboResult(objective=found["objective"], x=found["x"], statistics=_statistics(found))
 
 

@@ -267,12 +267,19 @@ mc::Graph make_graph(Index vertex_count, const IdArray& u, const IdArray& v, con
   return graph;
 }
 
-mc::MaxCutSolverParameters solver_parameters(double time_limit_s, std::uint64_t seed, int threads,
-                                             std::int64_t move_limit, Index replicas) {
+mc::MaxCutSolverParameters solver_parameters(std::string_view where, double time_limit_s, std::uint64_t seed,
+                                             int threads, std::int64_t move_limit, Index replicas,
+                                             const std::string& path, const std::string& start) {
   mc::MaxCutSolverParameters parameters;
   parameters.budget = make_budget(time_limit_s, 0, threads, seed);
   parameters.move_limit = move_limit;
   parameters.relaxation.replicas = replicas;
+  parameters.path = parse_choice<mc::SearchPath>(
+      where, "path", path,
+      {{"auto", mc::SearchPath::automatic}, {"sparse", mc::SearchPath::sparse}, {"dense", mc::SearchPath::dense}});
+  parameters.start = parse_choice<mc::StartKind>(
+      where, "start", start,
+      {{"auto", mc::StartKind::automatic}, {"kspin", mc::StartKind::kspin}, {"random", mc::StartKind::random}});
   parameters.validate();
   return parameters;
 }
@@ -286,13 +293,17 @@ py::dict search_statistics(const mc::MaxCutResult& search) {
   statistics["trials"] = search.trials;
   statistics["kernel_vertices"] = search.kernel_vertices;
   statistics["kernel_edges"] = search.kernel_edges;
+  statistics["path"] = search.dense ? "dense" : "sparse";
+  statistics["dense_integer"] = search.dense_integer;
+  statistics["start"] = std::string(mc::to_string(search.start));
   statistics["status"] = std::string(kspin::to_string(search.status));
   return statistics;
 }
 
 py::dict solve_max_cut(const mc::Graph& graph, double time_limit_s, std::uint64_t seed, int threads,
-                       std::int64_t move_limit, Index replicas) {
-  const mc::MaxCutSolverParameters parameters = solver_parameters(time_limit_s, seed, threads, move_limit, replicas);
+                       std::int64_t move_limit, Index replicas, const std::string& path, const std::string& start) {
+  const mc::MaxCutSolverParameters parameters =
+      solver_parameters("kspin.maxcut.solve", time_limit_s, seed, threads, move_limit, replicas, path, start);
   const mc::MaxCutResult found = run_interruptible([&] { return mc::solve_max_cut(graph, parameters); });
   py::dict result;
   result["cut"] = found.cut;
@@ -303,7 +314,8 @@ py::dict solve_max_cut(const mc::Graph& graph, double time_limit_s, std::uint64_
 
 py::dict solve_qubo(Index variable_count, const RealArray& linear, const IdArray& i, const IdArray& j,
                     const RealArray& w, double offset, const std::string& sense, double time_limit_s, std::uint64_t seed,
-                    int threads, std::int64_t move_limit, Index replicas) {
+                    int threads, std::int64_t move_limit, Index replicas, const std::string& path,
+                    const std::string& start) {
   mc::Qubo qubo;
   qubo.variable_count = variable_count;
   qubo.sense = parse_choice<mc::Sense>("kspin.maxcut.solve_qubo", "sense", sense,
@@ -312,7 +324,8 @@ py::dict solve_qubo(Index variable_count, const RealArray& linear, const IdArray
   qubo.linear.assign(linear.data(), linear.data() + linear.size());
   const mc::Graph pairs = make_graph(variable_count, i, j, w);
   for (const kspin::WeightedEdge& e : pairs.edges) qubo.couplings.push_back({e.u, e.v, e.weight});
-  const mc::MaxCutSolverParameters parameters = solver_parameters(time_limit_s, seed, threads, move_limit, replicas);
+  const mc::MaxCutSolverParameters parameters =
+      solver_parameters("kspin.maxcut.solve_qubo", time_limit_s, seed, threads, move_limit, replicas, path, start);
   const mc::QuboResult found = run_interruptible([&] { return mc::solve_qubo(qubo, parameters); });
   py::dict result;
   result["objective"] = found.objective;
@@ -343,10 +356,10 @@ void bind_maxcut(py::module_& m) {
       .def_readonly("vertex_count", &mc::Graph::vertex_count)
       .def_property_readonly("edge_count", [](const mc::Graph& graph) { return graph.edges.size(); });
   m.def("solve_max_cut", &solve_max_cut, py::arg("graph"), py::arg("time_limit"), py::arg("seed"), py::arg("threads"),
-        py::arg("move_limit"), py::arg("replicas"));
+        py::arg("move_limit"), py::arg("replicas"), py::arg("path"), py::arg("start"));
   m.def("solve_qubo", &solve_qubo, py::arg("variable_count"), py::arg("linear"), py::arg("i"), py::arg("j"), py::arg("w"),
         py::arg("offset"), py::arg("sense"), py::arg("time_limit"), py::arg("seed"), py::arg("threads"),
-        py::arg("move_limit"), py::arg("replicas"));
+        py::arg("move_limit"), py::arg("replicas"), py::arg("path"), py::arg("start"));
   m.def("read_graph", &read_graph, py::arg("path"), py::arg("format"), py::arg("vertex_count"));
 }
 

@@ -38,4 +38,16 @@ TEST_CASE("spectral_radius_estimate reports its iterations and convergence", "[g
   CHECK(cut_short.iterations == 2);
   CHECK(cut_short.value <= estimate.value + 1e-12);  // a lower bound for a symmetric operator
   CHECK(spectral_radius(SparseTransfer<double>(symmetric_adjacency(3, {{0, 1, 0.0}}))) == 0.0);
+  // A deadline: asked after each product, it ends the iteration with the estimate so far.
+  int asked = 0;
+  const auto stopped = spectral_radius_estimate(path, PowerIterationParameters{}, [&] { return ++asked == 3; });
+  CHECK(stopped.status == Status::stopped_by_callback);
+  CHECK(stopped.iterations == 3);
+  CHECK(asked == 3);
+  CHECK(stopped.value > 0);
+  CHECK(stopped.value <= estimate.value + 1e-12);
+  // Never stopping is the estimate without a predicate, to the last bit.
+  const auto never = spectral_radius_estimate(path, PowerIterationParameters{}, [] { return false; });
+  CHECK(never.value == estimate.value);
+  CHECK(never.iterations == estimate.iterations);
 }

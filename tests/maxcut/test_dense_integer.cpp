@@ -107,11 +107,15 @@ TEST_CASE("the integer matrix refuses real weights, huge degrees and the graphs 
   graph.vertex_count = 3;
   graph.edges = {{0, 1, 1.5}};
   CHECK_FALSE(dense_integer_eligible(graph));
-  REQUIRE_INVALID(make_dense_integer_adjacency(graph), "needs integer weights whose weighted degrees are at most 2^30");
+  REQUIRE_INVALID(make_dense_integer_adjacency(graph), "needs integer weights whose weighted degrees are at most 2^30 - 1");
   graph.edges = {{0, 1, 6e8}, {1, 2, 6e8}};  // vertex 1: 1.2e9 > 2^30
   CHECK_FALSE(dense_integer_eligible(graph));
-  REQUIRE_INVALID(make_dense_integer_adjacency(graph), "at most 2^30");
-  graph.edges = {{0, 1, 6e8}, {0, 2, -4e8}};  // vertex 0: exactly 1e9 < 2^30
+  REQUIRE_INVALID(make_dense_integer_adjacency(graph), "at most 2^30 - 1");
+  graph.edges = {{0, 1, 1073741824.0}, {1, 2, 1.0}};  // exactly 2^30: twice it would overflow an int32
+  CHECK_FALSE(dense_integer_eligible(graph));
+  graph.edges = {{0, 1, 1073741822.0}, {1, 2, 1.0}};  // vertex 1: 2^30 - 1
+  CHECK(dense_integer_eligible(graph));
+  graph.edges = {{0, 1, 6e8}, {0, 2, -4e8}};  // vertex 0: 1e9 < 2^30
   CHECK(dense_integer_eligible(graph));
   CHECK(make_dense_integer_adjacency(graph).narrow_bytes == 1);  // 2e8 times {3, -2}
   graph.edges = {{0, 1, 1.0}, {1, 0, 2.0}};

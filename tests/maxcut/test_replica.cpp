@@ -76,6 +76,42 @@ TEST_CASE("a stop predicate ends the relaxation early and still rounds every rep
   CHECK(again == full);  // a predicate that never fires changes nothing
 }
 
+TEST_CASE("the construction's spectral radius watches a deadline, and without one is the union's", "[maxcut][replica]") {
+  const Graph graph = testing::random_graph(60, 0.3, 4, testing::Weights::small_integers);
+  ReplicaRelaxationParameters parameters;
+  parameters.batch = 3;
+  const ReplicaRelaxation relaxation(graph, parameters);
+  CHECK(relaxation.spectral_scale().status != Status::stopped_by_callback);
+  // The power iteration on the batch's disjoint union, as GraphReplicaTensor computes it.
+  std::vector<WeightedEdge> edges;
+  for (Index b = 0; b < 3; ++b)
+    for (const WeightedEdge& e : graph.edges) edges.push_back({b * 60 + e.u, b * 60 + e.v, e.weight});
+  const SparseTransfer<double> union_adjacency(symmetric_adjacency<double>(180, edges));
+  const auto expected = spectral_radius_estimate(union_adjacency);
+  CHECK(relaxation.spectral_scale().value == expected.value);
+  CHECK(relaxation.spectral_scale().iterations == expected.iterations);
+  // A deadline that passes at the second question: two products, then a trial as usual.
+  int asked = 0;
+  ReplicaRelaxation hurried(graph, parameters, [&] { return ++asked >= 2; });
+  CHECK(hurried.spectral_scale().status == Status::stopped_by_callback);
+  CHECK(hurried.spectral_scale().iterations == 2);
+  CHECK(hurried.spectral_scale().value > 0);
+  CHECK(hurried.spectral_scale().value <= expected.value * (1 + 1e-12));
+  std::vector<Spins> rounded;
+  const RelaxationOutcome outcome = hurried.run(5, rounded);
+  CHECK(outcome.status == Status::iteration_limit);
+  CHECK(rounded.size() == 3 * 8);
+  for (const Spins& spins : rounded) CHECK(spins.size() == 60);
+  // Without normalization there is no estimate.
+  parameters.normalization = CouplingNormalization::none;
+  CHECK(ReplicaRelaxation(graph, parameters).spectral_scale().iterations == 0);
+  // A graph whose weights are all zero is refused by name, as before.
+  Graph zeros;
+  zeros.vertex_count = 3;
+  zeros.edges = {{0, 1, 0.0}};
+  REQUIRE_INVALID(ReplicaRelaxation(zeros, ReplicaRelaxationParameters{}), "the graph has no edges (or zero weights)");
+}
+
 TEST_CASE("the replica Hamiltonian is sum_k H(x^k) plus the literal coupling J of Eq. 15", "[maxcut][replica]") {
   // E_K(X) - sum_k E_1(x^k) must be the coupling alone: sum over paths of k + 1 = 2..K spins that
   // start at the first replica of gamma^{K-1-k} w(j0,j1)...w(j_{k-1},j_k) x^0_{j0}...x^k_{jk}.

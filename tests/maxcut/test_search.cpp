@@ -113,7 +113,11 @@ TEST_CASE("BreakoutParameters::validate names the field", "[maxcut][search]") {
   REQUIRE_INVALID(p.validate(), "recency_probability");
   p = {};
   p.min_tabu_tenure = -1;
-  REQUIRE_INVALID(p.validate(), "min_tabu_tenure");
+  REQUIRE_INVALID(p.validate(), "min_tabu_tenure must lie in [0, 2^29]");
+  p.min_tabu_tenure = (std::int64_t(1) << 29) + 1;  // the integer dense path's tabu times hold 2^29 moves ahead
+  REQUIRE_INVALID(p.validate(), "min_tabu_tenure must lie in [0, 2^29]");
+  p.min_tabu_tenure = std::int64_t(1) << 29;
+  CHECK_NOTHROW(p.validate());
   p = {};
   p.max_tabu_tenure_fraction = 2;
   REQUIRE_INVALID(p.validate(), "max_tabu_tenure_fraction");

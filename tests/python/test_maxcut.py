@@ -108,6 +108,27 @@ def test_qubo_equals_brute_force(seed):
     assert maxcut.solve_qubo(q, sense="minimize", offset=2.5, **BUDGET).objective == low + 2.5
 
 
+def test_the_search_path_and_start_are_chosen_and_reported():
+    rng = np.random.default_rng(4)
+    q = rng.integers(-50, 51, size=(14, 14)).astype(float)  # dense: the dense path on integers
+    low, high = brute_force_qubo(q)
+    automatic = maxcut.solve_qubo(q, sense="maximize", **BUDGET)
+    assert automatic.objective == high
+    assert (automatic.statistics.path, automatic.statistics.dense_integer, automatic.statistics.start) == \
+        ("dense", True, "random")
+    for path, start in (("sparse", "kspin"), ("dense", "kspin"), ("sparse", "random")):
+        found = maxcut.solve_qubo(q, sense="minimize", path=path, start=start, **BUDGET)
+        assert found.objective == low
+        assert (found.statistics.path, found.statistics.start) == (path, start)
+    assert maxcut.solve_qubo(q / 3, sense="maximize", path="dense", **BUDGET).statistics.dense_integer is False
+    graph = maxcut.solve(nx.petersen_graph(), path="dense", **BUDGET)
+    assert graph.cut == 12 and graph.statistics.path == "dense"
+    with pytest.raises(ValueError, match="path must be one of 'auto', 'sparse', 'dense', got 'fast'"):
+        maxcut.solve_qubo(q, sense="maximize", path="fast")
+    with pytest.raises(ValueError, match="start must be one of 'auto', 'kspin', 'random', got 'replicas'"):
+        maxcut.solve(nx.petersen_graph(), start="replicas")
+
+
 def test_errors_name_the_field(tmp_path):
     with pytest.raises(TypeError, match="missing 1 required keyword-only argument: 'sense'"):
         maxcut.solve_qubo(np.eye(3))

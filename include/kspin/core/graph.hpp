@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <string>
 #include <utility>
 #include <vector>
@@ -86,7 +87,8 @@ template <class Real> struct SpectralRadiusEstimate {
   Real value = 0;         // |T v| for the last unit iterate v: a lower bound on rho for symmetric T
   int iterations = 0;     // matrix-vector products used
   // converged: successive estimates agreed to relative_tolerance (or T v = 0);
-  // iteration_limit: max_iterations products without that agreement.
+  // iteration_limit: max_iterations products without that agreement;
+  // stopped_by_callback: should_stop() said so (after at least one product).
   Status status = Status::iteration_limit;
 };
 
@@ -98,10 +100,12 @@ template <class Real> struct SpectralRadiusEstimate {
 // relative has been seen on random signed graphs). That is harmless for normalization, which
 // only needs the right scale. The start vector is deterministic, so the result is the same on
 // every run. For a non-symmetric operator the estimate is not guaranteed; use
-// CouplingNormalization::max_degree or a custom scale there.
-template <class Op>
-SpectralRadiusEstimate<RealOf<typename Op::Scalar>> spectral_radius_estimate(const Op& op,
-                                                                             PowerIterationParameters parameters = {}) {
+// CouplingNormalization::max_degree or a custom scale there. `should_stop()` is asked after each
+// product (a deadline: the estimate so far is a lower bound for symmetric T); by default never.
+template <class Op, class ShouldStop>
+  requires std::predicate<ShouldStop&>
+SpectralRadiusEstimate<RealOf<typename Op::Scalar>> spectral_radius_estimate(const Op& op, PowerIterationParameters parameters,
+                                                                             ShouldStop&& should_stop) {
   static_assert(check_transfer_operator<Op>());
   parameters.validate();
   using S = typename Op::Scalar;
@@ -130,8 +134,17 @@ SpectralRadiusEstimate<RealOf<typename Op::Scalar>> spectral_radius_estimate(con
       result.status = Status::converged;
       break;
     }
+    if (iteration + 1 < parameters.max_iterations && should_stop()) {
+      result.status = Status::stopped_by_callback;
+      break;
+    }
   }
   return result;
+}
+template <class Op>
+SpectralRadiusEstimate<RealOf<typename Op::Scalar>> spectral_radius_estimate(const Op& op,
+                                                                             PowerIterationParameters parameters = {}) {
+  return spectral_radius_estimate(op, parameters, [] { return false; });
 }
 
 // The value of spectral_radius_estimate().

@@ -31,10 +31,11 @@
 namespace kspin::maxcut {
 
 // W as a dense symmetric matrix of integers with a zero diagonal. Needs integer weights whose
-// largest weighted degree (sum_j |w_ij|) is at most 2^30, so that every field fits an int32.
+// largest weighted degree (sum_j |w_ij|) is below 2^30, so that every field and twice every
+// weight fit an int32.
 struct DenseIntegerAdjacency {
   static constexpr bool integer_weights = true;
-  static constexpr double max_supported_weighted_degree = double(1 << 30);
+  static constexpr double max_supported_weighted_degree = double((1 << 30) - 1);
   // At most this many wide vertices; a graph that needs more for a type takes the next wider one.
   static constexpr Index max_wide_vertices = 16;
 
@@ -75,7 +76,7 @@ struct DenseIntegerAdjacency {
 };
 
 // Whether make_dense_integer_adjacency accepts the graph: integer weights, weighted degrees at
-// most 2^30.
+// most 2^30 - 1.
 inline bool dense_integer_eligible(const Graph& graph) {
   std::vector<double> degree(static_cast<std::size_t>(std::max<Index>(graph.vertex_count, 0)), 0.0);
   for (const WeightedEdge& e : graph.edges) {
@@ -130,7 +131,7 @@ inline bool cover_large_weights(const Graph& graph, double limit, Index max_wide
 inline DenseIntegerAdjacency make_dense_integer_adjacency(const Graph& graph) {
   validate_graph(graph);
   detail::require(dense_integer_eligible(graph), "make_dense_integer_adjacency",
-                  "needs integer weights whose weighted degrees are at most 2^30 (use make_dense_adjacency)");
+                  "needs integer weights whose weighted degrees are at most 2^30 - 1 (use make_dense_adjacency)");
   const Index n = graph.vertex_count;
   const auto cells = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
   DenseIntegerAdjacency dense;
@@ -188,8 +189,13 @@ void add_row_portable(std::int32_t* __restrict field, const Weight* __restrict r
   for (Index u = 0; u < n; ++u) field[u] += ((static_cast<std::int32_t>(row[u]) * factor) ^ negate) - negate;
 }
 
+#if defined(__GNUC__) || defined(__clang__)
 // Eight int32 lanes (two SSE2 operations each without AVX2), for the portable scan.
 typedef std::int32_t i32x8 __attribute__((vector_size(32)));
+#define KSPIN_DENSE_VECTOR_SCAN 1
+#else
+#define KSPIN_DENSE_VECTOR_SCAN 0
+#endif
 
 // The lowest vertex among those of largest key, where gain_u = (field_u ^ negative_u) - negative_u
 // (negative_u = -1 where x_u = -1, else 0) and key_u = gain_u for an allowed vertex,
@@ -197,7 +203,7 @@ typedef std::int32_t i32x8 __attribute__((vector_size(32)));
 //     allowed(u) = true                                                        (otherwise);
 // -1 when none is allowed. A first pass keeps the largest key of each block of 64 vertices without
 // branches (`block_top(begin)`, 8 lanes at a time); then the first block that holds the overall
-// largest is searched for its first vertex. Gains lie in [-2^30, 2^30], so INT32_MIN marks "not
+// largest is searched for its first vertex. Gains lie in (-2^30, 2^30), so INT32_MIN marks "not
 // allowed".
 template <bool WithTabu, class BlockTop>
 KSPIN_ALWAYS_INLINE Index best_of_blocks(const std::int32_t* field, const std::int32_t* negative,
@@ -238,6 +244,17 @@ template <bool WithTabu>
 Index best_portable(const std::int32_t* field, const std::int32_t* negative, const std::int32_t* tabu, Index n,
                     std::int32_t now, std::int32_t aspiration, std::int32_t low) {
   constexpr std::int32_t none = std::numeric_limits<std::int32_t>::min();
+#if !KSPIN_DENSE_VECTOR_SCAN
+  return best_of_blocks<WithTabu>(field, negative, tabu, n, now, aspiration, low, [&](Index begin) {
+    std::int32_t top = none;
+    for (Index u = begin; u < begin + 64; ++u) {
+      const std::int32_t gain = (field[u] ^ negative[u]) - negative[u];
+      const bool ok = !WithTabu || tabu[u] <= now || gain > aspiration || gain <= low;
+      top = ok && gain > top ? gain : top;
+    }
+    return top;
+  });
+#else
   const i32x8 none_v = i32x8{} + none, now_v = i32x8{} + now, aspiration_v = i32x8{} + aspiration, low_v = i32x8{} + low;
   return best_of_blocks<WithTabu>(field, negative, tabu, n, now, aspiration, low, [&](Index begin) {
     i32x8 top = none_v;
@@ -260,6 +277,7 @@ Index best_portable(const std::int32_t* field, const std::int32_t* negative, con
     for (int lane = 1; lane < 8; ++lane) block_top = top[lane] > block_top ? top[lane] : block_top;
     return block_top;
   });
+#endif
 }
 
 #if KSPIN_HAS_AVX2_DISPATCH

@@ -65,9 +65,15 @@ struct ReplicaRelaxationParameters {
 };
 
 namespace detail {
-// sum_k H(x^k) (Eq. 12 per replica) + the replica coupling J (Eq. 15) - T S(x).
-inline auto replica_hamiltonian(const Graph& graph, const ReplicaRelaxationParameters& parameters,
-                                const std::shared_ptr<double>& temperature) {
+// sum_k H(x^k) (Eq. 12 per replica) + the replica coupling J (Eq. 15) - T S(x). The spectral
+// radius of the normalization is estimated here, by power iteration on the batch's adjacency,
+// asking `should_stop()` after each product: on a dense graph of millions of edges that estimate
+// alone can take longer than a search's time limit, and a stop leaves the estimate so far (a lower
+// bound, of the right scale). `scale` receives the estimate.
+template <class ShouldStop>
+auto replica_hamiltonian(const Graph& graph, const ReplicaRelaxationParameters& parameters,
+                         const std::shared_ptr<double>& temperature, ShouldStop& should_stop,
+                         SpectralRadiusEstimate<double>& scale) {
   detail::require(graph.vertex_count >= 1, "ReplicaRelaxation", "the graph has no vertices");
   GraphCouplingParameters coupling;
   coupling.gamma = parameters.gamma;
@@ -80,9 +86,26 @@ inline auto replica_hamiltonian(const Graph& graph, const ReplicaRelaxationParam
   edges.reserve(graph.edges.size() * static_cast<std::size_t>(parameters.batch));
   for (Index b = 0; b < parameters.batch; ++b)
     for (const WeightedEdge& e : graph.edges) edges.push_back({b * n + e.u, b * n + e.v, e.weight});
-  auto tensor = graph_replica_tensor<double>(n * parameters.batch, edges, coupling);
+  SparseTransfer<double> adjacency(symmetric_adjacency<double>(n * parameters.batch, edges));
+  std::vector<WeightedEdge>().swap(edges);  // the sparse matrix holds them now
+  if (coupling.normalization == CouplingNormalization::spectral_radius) {
+    // The value GraphReplicaTensor would compute, as its custom scale, with the deadline.
+    scale = spectral_radius_estimate(adjacency, coupling.power_iteration, should_stop);
+    if (scale.value > 0 && std::isfinite(scale.value)) {  // else the tensor refuses the graph by name
+      coupling.normalization = CouplingNormalization::custom;
+      coupling.custom_scale = scale.value;
+    }
+  }
+  GraphReplicaTensor<SparseTransfer<double>> tensor(std::move(adjacency), coupling);
   IsingQuadratic<double> ising(tensor.adjacency());
   return make_hamiltonian(std::move(tensor), std::move(ising), EntropyAnnealingTerm(temperature));
+}
+// The same without a deadline.
+inline auto replica_hamiltonian(const Graph& graph, const ReplicaRelaxationParameters& parameters,
+                                const std::shared_ptr<double>& temperature) {
+  bool (*never)() = [] { return false; };
+  SpectralRadiusEstimate<double> scale;
+  return replica_hamiltonian(graph, parameters, temperature, never, scale);
 }
 }  // namespace detail
 
@@ -106,14 +129,26 @@ class ReplicaRelaxation {
   ReplicaRelaxation(const ReplicaRelaxation&) = delete;
   ReplicaRelaxation& operator=(const ReplicaRelaxation&) = delete;
   ReplicaRelaxation(const Graph& graph, const ReplicaRelaxationParameters& parameters)
+      : ReplicaRelaxation(graph, parameters, [] { return false; }) {}
+  // As above; `should_stop()` is asked during the construction's one long step, the spectral
+  // radius of the normalization (see spectral_scale()), so that an anytime solver's deadline
+  // holds on large graphs too.
+  template <class ShouldStop>
+    requires std::predicate<ShouldStop&>
+  ReplicaRelaxation(const Graph& graph, const ReplicaRelaxationParameters& parameters, ShouldStop&& should_stop)
       : parameters_((parameters.validate(), parameters)), temperature_(std::make_shared<double>(0.0)),
-        problem_(make_problem(detail::replica_hamiltonian(graph, parameters, temperature_), Box<double>{})) {
+        problem_(make_problem(detail::replica_hamiltonian(graph, parameters, temperature_, should_stop, spectral_scale_),
+                              Box<double>{})) {
     double degree_sum = 0;
     for (const WeightedEdge& e : graph.edges) degree_sum += 2 * std::abs(e.weight);
     mean_degree_ = std::max(degree_sum / static_cast<double>(graph.vertex_count), 1e-300);
   }
 
   const ReplicaRelaxationParameters& parameters() const { return parameters_; }
+  // The power iteration's estimate of rho(W) that scales the coupling (normalization
+  // spectral_radius; value 0 and no iterations otherwise). status stopped_by_callback: the
+  // construction's should_stop() cut it short.
+  const SpectralRadiusEstimate<double>& spectral_scale() const { return spectral_scale_; }
 
   // Runs one batch of trials; `rounded` receives batch * K rounded replicas (trial b, replica k
   // at b K + k). The outcome holds the final energy of Eq. 15 summed over the batch (without the
@@ -170,11 +205,16 @@ class ReplicaRelaxation {
     template <class X> bool on_step(const StepInfo<X>&) { return (*predicate)(); }
   };
 
+  using NeverStop = bool (*)();
   using Problem = decltype(make_problem(detail::replica_hamiltonian(std::declval<const Graph&>(),
                                                                     std::declval<const ReplicaRelaxationParameters&>(),
-                                                                    std::declval<const std::shared_ptr<double>&>()),
+                                                                    std::declval<const std::shared_ptr<double>&>(),
+                                                                    std::declval<NeverStop&>(),
+                                                                    std::declval<SpectralRadiusEstimate<double>&>()),
                                         Box<double>{}));
 
+  // Declared before problem_, whose construction fills it.
+  SpectralRadiusEstimate<double> spectral_scale_{0, 0, Status::converged};
   ReplicaRelaxationParameters parameters_;
   std::shared_ptr<double> temperature_;
   Problem problem_;

@@ -215,20 +215,25 @@ template <> class ScanGainIndex<DenseIntegerCutState> {
   }
   // As ScanGainIndex<State>::best_under_tabu, on the gains in units of the weight scale s, with
   // the thresholds divided by s and rounded down (gains are integers: s g > a exactly when
-  // g > floor(a / s)).
+  // g > floor(a / s), and s g <= t exactly when g <= floor(t / s)).
   Index best_under_tabu(const std::int32_t* tabu_until, std::int32_t iteration, double aspiration, double tolerance,
                         bool non_improving) {
+    constexpr std::int32_t lowest = std::numeric_limits<std::int32_t>::min(), highest = std::numeric_limits<std::int32_t>::max();
     const auto scale = static_cast<double>(state_->adjacency().weight_scale);
-    const std::int32_t low = non_improving ? threshold(tolerance / scale) : std::numeric_limits<std::int32_t>::min();
+    // A NaN threshold compares false, as in the generic scan: it aspirates nothing and allows no
+    // gain as non-improving.
+    const std::int32_t low = non_improving ? threshold(tolerance / scale, lowest) : lowest;
     return state_->kernels().best_under_tabu(state_->fields(), state_->negative_masks(), tabu_until,
                                              state_->adjacency().vertex_count, iteration,
-                                             threshold(aspiration / scale), low);
+                                             threshold(aspiration / scale, highest), low);
   }
 
  private:
-  // floor(x) clamped to int32 (gains lie in [-2^30, 2^30], so the clamp changes no comparison).
-  static std::int32_t threshold(double x) {
-    if (!(x < 2147483647.0)) return std::numeric_limits<std::int32_t>::max();  // also NaN: allows nothing more
+  // floor(x) clamped to int32 (gains lie in (-2^30, 2^30), so the clamp changes no comparison);
+  // `if_nan` for NaN.
+  static std::int32_t threshold(double x, std::int32_t if_nan) {
+    if (std::isnan(x)) return if_nan;
+    if (x >= 2147483647.0) return std::numeric_limits<std::int32_t>::max();
     if (x < -2147483648.0) return std::numeric_limits<std::int32_t>::min();
     return static_cast<std::int32_t>(std::floor(x));
   }
@@ -347,7 +352,8 @@ struct BreakoutParameters {
                     "min_directed_probability must lie in [0, 1]");
     detail::require(recency_probability >= 0 && recency_probability <= 1, where,
                     "recency_probability must lie in [0, 1]");
-    detail::require(min_tabu_tenure >= 0, where, "min_tabu_tenure must be >= 0");
+    detail::require(min_tabu_tenure >= 0 && min_tabu_tenure <= (std::int64_t(1) << 29), where,
+                    "min_tabu_tenure must lie in [0, 2^29]");
     detail::require(std::isfinite(max_tabu_tenure_fraction) && max_tabu_tenure_fraction >= 0 &&
                         max_tabu_tenure_fraction <= 1,
                     where, "max_tabu_tenure_fraction must lie in [0, 1]");
@@ -436,9 +442,11 @@ template <class Time> class TabuList {
     }
     return static_cast<Time>(iteration - base_);
   }
-  // v stays tabu for `tenure` more moves (tenure <= 2^29 for an integer Time: tenures are at most n).
+  // v stays tabu for `tenure` more moves (for an integer Time at most 2^29 of them, which
+  // BreakoutParameters::validate bounds min_tabu_tenure by; the others are at most n).
   void forbid(Index v, std::int64_t iteration, std::int64_t tenure) {
     now(iteration);
+    if constexpr (std::is_integral_v<Time>) tenure = std::min<std::int64_t>(tenure, std::int64_t(1) << 29);
     until_[v] = static_cast<Time>(iteration - base_ + tenure);
   }
   bool allows(Index u, std::int64_t iteration) const {

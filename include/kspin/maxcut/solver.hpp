@@ -133,7 +133,7 @@ struct MaxCutSolverParameters {
   // QUBO of density d reduces to a graph of density just under d: p3000.1's 50% is 49.97%.)
   double dense_min_density = 0.4;                   // in [0, 1]
   std::int64_t dense_max_bytes = std::int64_t(4) << 30;  // >= 0
-  // The dense path keeps integer weights (weighted degrees up to 2^30) in dense_integer.hpp's
+  // The dense path keeps integer weights (weighted degrees below 2^30) in dense_integer.hpp's
   // int8/16/32 matrix with 8-lane kernels; off, or for real weights, in dense_cut.hpp's float or
   // double matrix. Both make the same moves (an ablation: what the integer kernels are worth).
   bool dense_integer = true;
@@ -285,7 +285,7 @@ void search_worker(const Graph& graph, const AnyAdjacency& adjacency, const MaxC
   std::unique_ptr<ReplicaRelaxation> relaxation;
   const bool kspin_start =
       p.start == StartKind::kspin || (p.start == StartKind::automatic && !dense_state);
-  if (kspin_start) relaxation = std::make_unique<ReplicaRelaxation>(graph, p.relaxation);
+  if (kspin_start) relaxation = std::make_unique<ReplicaRelaxation>(graph, p.relaxation, out_of_time);
   State state(adjacency);
   std::vector<Spins> rounded;
   Spins start_spins;
@@ -311,7 +311,9 @@ void search_worker(const Graph& graph, const AnyAdjacency& adjacency, const MaxC
     }
     trials += p.relaxation.batch;
     for (const Spins& spins : rounded) {
-      if (stop_requested()) break;
+      // Out of time: the replicas already polished are the trial (at least one is, so that a
+      // search that spent its limit in the relaxation still returns a local optimum).
+      if (stop_requested() || (start_cut > -std::numeric_limits<double>::infinity() && out_of_time())) break;
       state.assign(spins);
       if (p.polish != PolishKind::none) one_flip_local_search(state, seed_source());
       offer(state.cut(), state.spins());
