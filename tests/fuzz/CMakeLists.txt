@@ -11,7 +11,8 @@ if(KSPIN_UNITY_TESTS)
 endif()
 
 foreach(target gset edge_list partition qubo_orlib qubo_mqlib qubo_qbsolv qubo_coo assignment einsum cotengra_json
-               rlsolver linear_path ssa_path qsim npy sliced_plan rl_config_ppo rl_config_ddpg)
+               rlsolver linear_path ssa_path qsim npy sliced_plan rl_config_ppo rl_config_ddpg rl_checkpoint_ppo
+               rl_checkpoint_ddpg rl_evaluations)
   add_test(NAME "fuzz-corpus: ${target}"
            COMMAND kspin_fuzz_replay ${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
 endforeach()

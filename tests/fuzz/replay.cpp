@@ -1,5 +1,6 @@
 // Replays files through a fuzz target (targets.hpp), as ctest does for every corpus file:
 //     kspin_fuzz_replay TARGET FILE_OR_DIRECTORY...
+//     kspin_fuzz_replay --write-seed TARGET FILE     (a target's own seed input, where it has one)
 // Exit 0 when every file was read, parsed or refused with std::invalid_argument, and every check
 // held; 1 with the file's name on the first finding; 2 for a bad command line.
 #include "targets.hpp"
@@ -16,6 +17,17 @@
 
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
+  if (argc == 4 && std::string(argv[1]) == "--write-seed") {
+    const kspin::fuzz::NamedTarget* named = kspin::fuzz::find_named_target(argv[2]);
+    if (named == nullptr || named->make_seed == nullptr) {
+      std::cerr << "kspin_fuzz_replay: " << argv[2] << " makes no seed\n";
+      return 2;
+    }
+    const std::string seed = named->make_seed();
+    std::ofstream out(argv[3], std::ios::binary | std::ios::trunc);
+    out.write(seed.data(), static_cast<std::streamsize>(seed.size()));
+    return out ? 0 : 1;
+  }
   const kspin::fuzz::Target target = argc >= 3 ? kspin::fuzz::find_target(argv[1]) : nullptr;
   if (target == nullptr) {
     std::cerr << "usage: kspin_fuzz_replay TARGET FILE_OR_DIRECTORY...\ntargets:";

@@ -1,11 +1,18 @@
-// Fuzz target of kspin/rl/algo/config.hpp: the `key = value` configuration files of kspin-rl and
-// kspin-mujoco, applied to PPO's and DDPG's parameters. See targets.hpp.
+// Fuzz targets of kspin/rl: the `key = value` configuration files of kspin-rl and kspin-mujoco
+// (algo/config.hpp), applied to PPO's and DDPG's parameters; the checkpoints a training resumes
+// from (algo/checkpoint.hpp, state_io.hpp), of a small PPO+H and DDPG+H trainer on Pendulum; and
+// the evaluation log a finished seed is read back from (algo/runner.hpp). See targets.hpp.
 #include "targets.hpp"
 
 #include <kspin/rl/rl.hpp>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
+
+#include <unistd.h>
 
 namespace kspin::fuzz {
 namespace {
@@ -28,10 +35,132 @@ template <class Parameters> void config_round_trip(std::string_view bytes) {
 void rl_config_ppo(std::string_view bytes) { config_round_trip<rl::PpoParameters>(bytes); }
 void rl_config_ddpg(std::string_view bytes) { config_round_trip<rl::DdpgParameters>(bytes); }
 
+// Readers of files take paths: the bytes go to a file of this process's own, removed again when
+// the input is done with (also when it was refused).
+struct ScratchFile {
+  std::filesystem::path path;
+  explicit ScratchFile(const char* name)
+      : path(std::filesystem::temp_directory_path() /
+             ("kspin-fuzz-" + std::to_string(static_cast<long long>(::getpid())) + "-" + name)) {}
+  ScratchFile(const ScratchFile&) = delete;
+  ScratchFile& operator=(const ScratchFile&) = delete;
+  ~ScratchFile() {
+    std::error_code ignored;
+    std::filesystem::remove(path, ignored);
+  }
+};
+void write_bytes(const std::filesystem::path& path, std::string_view bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  KSPIN_FUZZ_CHECK(static_cast<bool>(out));
+}
+std::string read_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// The trainers whose checkpoints are fuzzed: small, with the H-term on (its segment buffer and
+// staging are records too) and, for DDPG, a replay buffer.
+rl::PpoParameters checkpoint_ppo() {
+  rl::PpoParameters p;
+  p.hidden = {4};
+  p.environments = 2;
+  p.steps_per_environment = 8;
+  p.minibatch_size = 8;
+  p.epochs = 1;
+  p.h_term.enabled = true;
+  p.h_term.buffer.segment_length = 4;
+  p.h_term.buffer.capacity = 3;
+  p.h_term.segments_per_update = 2;
+  return p;
+}
+rl::DdpgParameters checkpoint_ddpg() {
+  rl::DdpgParameters p;
+  p.actor_hidden = {4};
+  p.critic_hidden = {4};
+  p.batch_size = 4;
+  p.environments = 2;
+  p.steps_per_iteration = 12;
+  p.warmup_steps = 8;
+  p.replay_capacity = 10;
+  p.h_term.enabled = true;
+  p.h_term.segments_per_update = 2;
+  p.h_term.buffer.segment_length = 3;
+  p.h_term.buffer.capacity = 3;
+  return p;
+}
+template <class Trainer> Trainer checkpoint_trainer();
+template <> rl::PpoTrainer<rl::PendulumParameters> checkpoint_trainer() {
+  return rl::make_ppo_trainer(rl::PendulumParameters{}, checkpoint_ppo(), 3);
+}
+template <> rl::DdpgTrainer<rl::PendulumParameters> checkpoint_trainer() {
+  return rl::make_ddpg_trainer(rl::PendulumParameters{}, checkpoint_ddpg(), 3);
+}
+
+// A checkpoint that loads into the trainer (every record's name, type and shape as its
+// configuration expects, the counters in range, nothing after the end marker) is written again:
+// the same bytes.
+template <class Trainer> void checkpoint_round_trip(std::string_view bytes, const char* kind) {
+  const ScratchFile input("checkpoint.bin"), again("again.bin");
+  write_bytes(input.path, bytes);
+  Trainer trainer = checkpoint_trainer<Trainer>();
+  {
+    rl::CheckpointReader in(input.path.string(), kind);
+    rl::load_state(in, trainer);
+    in.finish();
+  }
+  {
+    rl::CheckpointWriter out(again.path.string(), kind);
+    rl::save_state(out, trainer);
+    out.commit();
+  }
+  KSPIN_FUZZ_CHECK(read_bytes(again.path) == bytes);
+}
+void rl_checkpoint_ppo(std::string_view bytes) {
+  checkpoint_round_trip<rl::PpoTrainer<rl::PendulumParameters>>(bytes, "fuzz ppo");
+}
+void rl_checkpoint_ddpg(std::string_view bytes) {
+  checkpoint_round_trip<rl::DdpgTrainer<rl::PendulumParameters>>(bytes, "fuzz ddpg");
+}
+// The seed corpus: each trainer's checkpoint after one training iteration.
+template <class Trainer> std::string checkpoint_seed(const char* kind) {
+  Trainer trainer = checkpoint_trainer<Trainer>();
+  rl::train_iteration(trainer);
+  const ScratchFile seed("seed.bin");
+  {
+    rl::CheckpointWriter out(seed.path.string(), kind);
+    rl::save_state(out, trainer);
+    out.commit();
+  }
+  return read_bytes(seed.path);
+}
+std::string rl_checkpoint_ppo_seed() { return checkpoint_seed<rl::PpoTrainer<rl::PendulumParameters>>("fuzz ppo"); }
+std::string rl_checkpoint_ddpg_seed() { return checkpoint_seed<rl::DdpgTrainer<rl::PendulumParameters>>("fuzz ddpg"); }
+
+// An evaluation log (evaluations.csv of a seed's directory) that reads is written again row by
+// row and read back: the same records, to the bit.
+void rl_evaluations(std::string_view bytes) {
+  const ScratchFile input("evaluations.csv"), again("evaluations-again.csv");
+  write_bytes(input.path, bytes);
+  const std::vector<rl::EvaluationRecord> records = rl::detail::read_evaluations(input.path);
+  std::string text = rl::detail::evaluations_header;
+  for (const rl::EvaluationRecord& r : records) text += rl::detail::format_evaluation_row(r);
+  write_bytes(again.path, text);
+  const std::vector<rl::EvaluationRecord> back = rl::detail::read_evaluations(again.path);
+  KSPIN_FUZZ_CHECK(back.size() == records.size());
+  std::string text_back = rl::detail::evaluations_header;
+  for (const rl::EvaluationRecord& r : back) text_back += rl::detail::format_evaluation_row(r);
+  KSPIN_FUZZ_CHECK(text_back == text);
+}
+
 }  // namespace
 
 void add_rl_targets(std::vector<NamedTarget>& targets) {
-  targets.insert(targets.end(), {{"rl_config_ppo", rl_config_ppo}, {"rl_config_ddpg", rl_config_ddpg}});
+  targets.insert(targets.end(), {{"rl_config_ppo", rl_config_ppo},
+                                 {"rl_config_ddpg", rl_config_ddpg},
+                                 {"rl_checkpoint_ppo", rl_checkpoint_ppo, rl_checkpoint_ppo_seed},
+                                 {"rl_checkpoint_ddpg", rl_checkpoint_ddpg, rl_checkpoint_ddpg_seed},
+                                 {"rl_evaluations", rl_evaluations}});
 }
 
 }  // namespace kspin::fuzz

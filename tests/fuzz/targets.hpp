@@ -11,6 +11,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -18,9 +19,14 @@ namespace kspin::fuzz {
 
 using Target = void (*)(std::string_view bytes);
 
+// A target whose inputs are hard to write by hand (a binary checkpoint) also makes its seed:
+// `kspin_fuzz_replay --write-seed TARGET FILE` writes it (the corpus file came from there).
+using SeedMaker = std::string (*)();
+
 struct NamedTarget {
   const char* name;
   Target run;
+  SeedMaker make_seed = nullptr;
 };
 
 [[noreturn]] inline void finding(const char* condition, const char* file, int line) {
@@ -44,10 +50,14 @@ inline const std::vector<NamedTarget>& all_targets() {
   return targets;
 }
 
-inline Target find_target(std::string_view name) {
+inline const NamedTarget* find_named_target(std::string_view name) {
   for (const NamedTarget& t : all_targets())
-    if (name == t.name) return t.run;
+    if (name == t.name) return &t;
   return nullptr;
+}
+inline Target find_target(std::string_view name) {
+  const NamedTarget* t = find_named_target(name);
+  return t ? t->run : nullptr;
 }
 
 }  // namespace kspin::fuzz

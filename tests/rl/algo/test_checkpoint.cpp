@@ -86,6 +86,16 @@ TEST_CASE("a checkpoint of another kind, shape or length is refused", "[rl][chec
     Vector<float> as_float;
     REQUIRE_INVALID(in.read("weights", as_float, 4), "type");
   }
+  // bytes after the end marker (two files run together, say)
+  {
+    std::ofstream(path, std::ios::binary | std::ios::app) << "x";
+    CheckpointReader in(path, "ppo Pendulum-v1");
+    std::int64_t steps = 0;
+    in.read("weights", w, 4);
+    in.read("steps", steps);
+    REQUIRE_INVALID(in.finish(), path, "the checkpoint has bytes after its end marker");
+    std::filesystem::resize_file(path, std::filesystem::file_size(path) - 1);
+  }
   // truncated files (a kill can not make one, but a disk can)
   const std::uintmax_t size = std::filesystem::file_size(path);
   for (const std::uintmax_t keep : {std::uintmax_t{5}, size / 2, size - 4}) {
@@ -104,6 +114,48 @@ TEST_CASE("a checkpoint of another kind, shape or length is refused", "[rl][chec
   // a checkpoint that cannot be created is an I/O failure too
   REQUIRE_RUNTIME_ERROR(CheckpointWriter((dir.path / "no-such-dir" / "state.bin").string(), "x"),
                         "no-such-dir", "cannot write the checkpoint");
+}
+
+TEST_CASE("a record's shape from the file is checked against the bytes left before anything is sized by it",
+          "[rl][checkpoint]") {
+  testing::TemporaryDirectory dir("checkpoint_corrupt_shape");
+  const std::string path = (dir.path / "state.bin").string();
+  const std::vector<std::int64_t> log{4, 5, 6};
+  {
+    CheckpointWriter out(path, "test");
+    out.write_bytes("log", log);
+    out.commit();
+  }
+  // The first record's rows field: after the header line, the name's length and name, the type.
+  const std::streamoff rows_at = static_cast<std::streamoff>(std::string("kspin-checkpoint 1 test\n").size() + 4 + 3 + 1);
+  const auto set_rows = [&](std::int64_t rows) {
+    std::fstream file(path, std::ios::binary | std::ios::in | std::ios::out);
+    file.seekp(rows_at);
+    file.write(reinterpret_cast<const char*>(&rows), sizeof rows);
+  };
+  std::vector<std::int64_t> back;
+  {
+    CheckpointReader in(path, "test");
+    in.read_bytes("log", back, in.peek_rows("log"));
+    in.finish();
+    CHECK(back == log);
+  }
+  set_rows(std::int64_t(1) << 40);  // 2^40 entries of 8 bytes: would be 8 TB
+  {
+    CheckpointReader in(path, "test");
+    REQUIRE_INVALID(in.read_bytes("log", back, in.peek_rows("log")), "record 'log' of shape 1099511627776 x 8",
+                    "needs more bytes than the file holds");
+  }
+  set_rows(-1);
+  {
+    CheckpointReader in(path, "test");
+    REQUIRE_INVALID(in.peek_rows("log"), "record 'log' has a negative shape -1 x 8");
+  }
+  set_rows(4);  // one entry more than written: the end marker's bytes are not enough
+  {
+    CheckpointReader in(path, "test");
+    REQUIRE_INVALID(in.read_bytes("log", back, in.peek_rows("log")), "needs more bytes than the file holds");
+  }
 }
 
 TEST_CASE("next_record_is looks at the next record's name without consuming it", "[rl][checkpoint]") {

@@ -123,6 +123,10 @@ class CheckpointReader {
   CheckpointReader(const std::string& path, const std::string& kind) : path_(path) {
     in_.open(path, std::ios::binary);
     if (!in_) detail::fail_io(path_, "cannot open the checkpoint");
+    in_.seekg(0, std::ios::end);
+    file_size_ = static_cast<std::int64_t>(in_.tellg());
+    in_.seekg(0, std::ios::beg);
+    check_read();
     std::string header;
     std::getline(in_, header);
     const std::string expected = "kspin-checkpoint " + std::to_string(checkpoint_version) + " " + kind;
@@ -209,6 +213,7 @@ class CheckpointReader {
     check_read();
     detail::require(in_ && length == 0 && std::memcmp(end, "end", 3) == 0, path_,
                     "the checkpoint has more records than this configuration reads, or is truncated");
+    detail::require(in_.peek() == std::char_traits<char>::eof(), path_, "the checkpoint has bytes after its end marker");
   }
 
  private:
@@ -230,6 +235,17 @@ class CheckpointReader {
     in_.read(reinterpret_cast<char*>(&h.cols), sizeof h.cols);
     check_read();
     detail::require(static_cast<bool>(in_), path_, "truncated checkpoint");
+    // The shape is checked against what the file can hold before anything is sized by it (a
+    // variable-length record's row count comes from the file: peek_rows).
+    detail::require(h.rows >= 0 && h.cols >= 0, path_, "record '", h.name, "' has a negative shape ", h.rows, " x ",
+                    h.cols, " (corrupt checkpoint)");
+    const std::int64_t element = h.type == static_cast<std::uint8_t>(detail::RecordType::f32)     ? 4
+                                 : h.type == static_cast<std::uint8_t>(detail::RecordType::bytes) ? 1
+                                                                                                  : 8;
+    const std::int64_t left = file_size_ - static_cast<std::int64_t>(in_.tellg());
+    const bool fits = h.rows == 0 || h.cols == 0 || (h.cols <= left / element && h.rows <= left / (element * h.cols));
+    detail::require(fits, path_, "record '", h.name, "' of shape ", h.rows, " x ", h.cols,
+                    " needs more bytes than the file holds (truncated or corrupt checkpoint)");
     return h;
   }
   void expect(const std::string& name, detail::RecordType type, Index rows, Index cols) {
@@ -252,6 +268,7 @@ class CheckpointReader {
 
   std::string path_;
   std::ifstream in_;
+  std::int64_t file_size_ = 0;
 };
 
 }  // namespace kspin::rl
