@@ -222,6 +222,16 @@ std::string number(double value, int digits = 6) {
   return out.str();
 }
 
+// F itself for the JSON line, beside its log10 (which is null for F = 0, a network of one tensor),
+// in 17 significant digits; null past the range of a double.
+std::string flops_text(const tn::ContractionCost& cost) {
+  const double flops = cost.flops.to_double();
+  if (!std::isfinite(flops)) return "null";
+  std::ostringstream out;
+  out << std::setprecision(17) << flops;
+  return out.str();
+}
+
 std::string format_of(const Options& o) {
   if (!o.format.empty()) return o.format;
   const std::string extension = std::filesystem::path(o.file).extension().string();
@@ -307,8 +317,9 @@ struct Progress {
   std::ostream* out;
   bool on_step(const tn::PathProgress& progress) {
     if (out)
-      *out << "log10 F " << number(progress.cost.log10_flops(), 4) << ", width " << number(progress.cost.log2_width, 1)
-           << ", at " << number(progress.elapsed_s, 3) << " s" << std::endl;
+      *out << (progress.cost.flops.is_zero() ? "F 0" : "log10 F " + number(progress.cost.log10_flops(), 4))
+           << ", width " << number(progress.cost.log2_width, 1) << ", at " << number(progress.elapsed_s, 3) << " s"
+           << std::endl;
     return false;
   }
 };
@@ -452,6 +463,7 @@ void print_result(const Options& o, const Loaded& loaded, const tn::SlicedPlan& 
         .add_raw("log10_opt_einsum_cost", number(cost.log10_opt_einsum_cost()))
         .add_raw("log2_width", number(cost.log2_width, 3))
         .add_raw("log10_total_write", number(cost.log10_total_write()))
+        .add_raw("flops", flops_text(cost))
         .add_array("sliced_indices", sliced_names)
         .add_raw("slices", slice_count_text(sliced))
         .add("slices_exact", sliced.slice_count.has_value())
@@ -490,8 +502,11 @@ void print_result(const Options& o, const Loaded& loaded, const tn::SlicedPlan& 
     }
     std::cout << line.str() << std::endl;
   } else {
-    std::cout << "log10 F " << number(cost.log10_flops(), 4) << " (opt_einsum's cost: log10 "
-              << number(cost.log10_opt_einsum_cost(), 4) << "), width " << number(cost.log2_width, 1);
+    if (cost.flops.is_zero())  // a network of one tensor: no pairwise step, log10 F undefined
+      std::cout << "F 0 (no pairwise step: the network is one tensor), width " << number(cost.log2_width, 1);
+    else
+      std::cout << "log10 F " << number(cost.log10_flops(), 4) << " (opt_einsum's cost: log10 "
+                << number(cost.log10_opt_einsum_cost(), 4) << "), width " << number(cost.log2_width, 1);
     if (!plan.sliced.empty()) {
       std::cout << "; " << slice_count_text(sliced) << " slices (";
       for (std::size_t k = 0; k < sliced_names.size(); ++k) std::cout << (k > 0 ? " " : "") << sliced_names[k];

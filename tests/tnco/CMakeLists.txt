@@ -30,6 +30,14 @@ if(KSPIN_BUILD_EXAMPLES)
   kspin_cli_test("tnco-cli: the optimum of a chain from an einsum file, as JSON" 0
     "\\{\"instance\": \"chain\", \"tensors\": 3, \"indices\": 4, \"log10_flops\": 1.806180, \"log10_opt_einsum_cost\": 2.107210, \"log2_width\": 3.322, .*\"method\": \"optimal\".*\"status\": \"completed\"\\}"
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/chain.einsum --json)
+  # One tensor: no pairwise step, so F = 0 (its log10 is null in JSON, "F 0" in text) and the
+  # width is the tensor's own, log2(2 * 3).
+  kspin_cli_test("tnco-cli: a network of one tensor has a defined cost" 0
+    "\"log10_flops\": null, .*\"log2_width\": 2.585, .*\"flops\": 0, .*\"status\": \"completed\""
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/one.einsum --json)
+  kspin_cli_test("tnco-cli: a network of one tensor prints F 0 and its width" 0
+    "\nF 0, width 2.6, at [0-9.]+ s\nF 0 \\(no pairwise step: the network is one tensor\\), width 2.6; optimal"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/one.einsum)
   kspin_cli_test("tnco-cli: prints each improvement then the final cost" 0
     "log10 F [0-9.]+, width [0-9.]+, at [0-9.]+ s\n.*log10 F [0-9.]+ \\(opt_einsum's cost: log10 [0-9.]+\\), width [0-9.]+; partition"
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --method partition --trial-limit 4 --threads 2)

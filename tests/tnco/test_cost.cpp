@@ -56,6 +56,19 @@ TEST_CASE("costs of a chain worked by hand", "[tnco][cost]") {
   CHECK(contraction_cost(network, LinearPath{{{0, 1}, {1, 0}}}).flops.to_double() == 64);
 }
 
+TEST_CASE("a network of one tensor costs F = 0 and has that tensor's width", "[tnco][cost]") {
+  Network network;
+  network.tensors = {{0, 1}};
+  network.dimensions = {2, 3};
+  network.output = {0, 1};
+  const ContractionCost cost = contraction_cost(network, SsaPath{});
+  CHECK(cost.flops.is_zero());
+  CHECK(cost.opt_einsum_cost.is_zero());
+  CHECK(cost.total_write.is_zero());
+  CHECK(cost.log2_width == Approx(std::log2(6.0)));
+  CHECK(std::isfinite(cost.log2_width));
+}
+
 TEST_CASE("hyperedges stay open until their last carrier is contracted", "[tnco][cost]") {
   // Index h (dim 2) on three tensors, each with a private leg x, y, z (dims 3, 4, 5), closed.
   Network network;

@@ -5,7 +5,9 @@
 //   opt_einsum's opt_cost = sum of that product times 2 when the step sums an index (an inner
 //            product) and times 1 when it sums none (an outer or Hadamard product), so 2F on
 //            networks whose every step sums an index;
-//   width  = log2 of the largest intermediate (a result of a pairwise contraction);
+//   width  = log2 of the largest intermediate (a result of a pairwise contraction); a network of
+//            one tensor, which no step contracts, has that tensor's width (and F = 0: its cost
+//            is defined, not the log of nothing);
 //   write  = sum of the sizes of the intermediates (cotengra's total_write).
 // All are ScaledNumbers, so huge networks do not overflow.
 #pragma once
@@ -170,6 +172,7 @@ inline ContractionCost contraction_cost(const Network& network, const SsaPath& p
     cost.total_write += written;
     cost.log2_width = std::max(cost.log2_width, state.log2_size(result));
   }
+  if (path.steps.empty() && network.tensor_count() == 1) cost.log2_width = state.log2_size(0);
   return cost;
 }
 
