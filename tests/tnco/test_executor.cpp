@@ -14,8 +14,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <complex>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 using namespace kspin;
@@ -196,6 +198,75 @@ TEST_CASE("contract: slicing, threads and workers give the same values; the peak
   }
   CHECK(slices == single.slices);
   CHECK(executor_test_error(sum, reference, false) < 1e-11);
+}
+
+TEST_CASE("contract: sliced outputs are split by blocks: the output held once, the same bits on any threads and workers",
+          "[tnco][executor]") {
+  Rng rng(31);
+  const Network network = test::random_network(rng, 12, 10, 2, 4);
+  REQUIRE(network.output.size() == 4);
+  const NetworkValues values = test::random_values(rng, network);
+  const SsaPath path = greedy_path(network);
+  const TensorValues reference = contract_along(network, values, path).values;
+  const auto inputs = entries_as<std::complex<double>>(values);
+  // Two sliced outputs (4 blocks of the output) and two summed sliced indices (4 slices a block).
+  SlicedPlan plan{path, {network.output[0], network.output[2]}};
+  for (Index i = 0; i < network.index_count() && plan.sliced.size() < 4; ++i)
+    if (std::find(network.output.begin(), network.output.end(), i) == network.output.end()) plan.sliced.push_back(i);
+  const tnco::detail::ExecutionProgram program = tnco::detail::compile_program(network, plan);
+  REQUIRE(program.output_blocks == 4);
+  REQUIRE(program.slice_count == 16);
+  CHECK(tnco::detail::owns_output_blocks(program, 1, 1));
+  CHECK(tnco::detail::owns_output_blocks(program, 2, 2));
+  CHECK(tnco::detail::owns_output_blocks(program, 4, 1));
+  CHECK_FALSE(tnco::detail::owns_output_blocks(program, 3, 1));  // 4 blocks do not share out over 3
+  CHECK_FALSE(tnco::detail::owns_output_blocks(program, 8, 1));
+  CHECK_FALSE(tnco::detail::owns_output_blocks(tnco::detail::compile_program(network, SlicedPlan{path, {plan.sliced[2]}}), 1, 1));
+  CHECK(tnco::detail::owns_output_blocks(tnco::detail::compile_program(network, SlicedPlan{path, {plan.sliced[0]}}), 8, 1));
+
+  ExecutorParameters one;
+  const ContractionResult<std::complex<double>> single = contract(network, inputs, plan, one);
+  CHECK(executor_test_error(single.values, reference, false) < 1e-11);
+  CHECK(single.slices == 16);
+  for (const auto& [threads, workers] : std::vector<std::pair<int, std::uint64_t>>{{2, 1}, {4, 1}, {1, 2}, {2, 2}, {1, 4}, {3, 1}}) {
+    INFO(threads << " threads, " << workers << " workers");
+    std::vector<std::complex<double>> sum(reference.size(), 0.0);
+    std::uint64_t slices = 0;
+    for (std::uint64_t w = 0; w < workers; ++w) {
+      ExecutorParameters worker = one;
+      worker.threads = threads;
+      worker.worker = w;
+      worker.workers = workers;
+      const ContractionResult<std::complex<double>> part = contract(network, inputs, plan, worker);
+      slices += part.slices_done;
+      for (std::size_t e = 0; e < sum.size(); ++e) sum[e] += part.values[e];
+    }
+    CHECK(slices == 16);
+    if (threads == 3) {  // by slices, each task its accumulator: the same values, other roundings
+      CHECK(executor_test_error(sum, reference, false) < 1e-11);
+    } else {  // by blocks: every block summed in the same order, to the last bit
+      CHECK(sum == single.values);
+    }
+  }
+  // The memory limit counts the output once by blocks, once plus an accumulator per thread by
+  // slices (3 threads here).
+  const double live = static_cast<double>(predicted_peak_elements(network, plan)) * 16;
+  const double output = static_cast<double>(reference.size()) * 16;
+  ExecutorParameters limited;
+  limited.threads = 2;
+  limited.memory_limit_bytes = 2 * live + output;
+  CHECK(contract(network, inputs, plan, limited).values == single.values);
+  limited.threads = 3;
+  limited.memory_limit_bytes = 3 * live + 2 * output;
+  REQUIRE_INVALID(contract(network, inputs, plan, limited), "on 3 threads, above memory_limit_bytes");
+  limited.memory_limit_bytes = 3 * live + 4 * output;
+  CHECK(executor_test_error(contract(network, inputs, plan, limited).values, reference, false) < 1e-11);
+  // By blocks the pool's peak holds no accumulator: at most two live peaks a thread and the output.
+  limited.threads = 2;
+  limited.memory_limit_bytes = 0;
+  const ContractionResult<std::complex<double>> threaded = contract(network, inputs, plan, limited);
+  CHECK(threaded.peak_bytes <= static_cast<std::int64_t>(2 * 2 * live + output));
+  CHECK(threaded.peak_bytes >= static_cast<std::int64_t>(output));
 }
 
 TEST_CASE("contract: circuit amplitudes equal a state-vector simulation, sliced or not, closed or with open qubits",

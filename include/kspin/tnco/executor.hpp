@@ -21,12 +21,22 @@
 // Memory: an intermediate is released as soon as its step has read it, into a per-thread pool of
 // buffers that the next slices reuse (every slice has the same sizes, so after the first slice
 // nothing is allocated). ContractionResult::peak_bytes is the most bytes the pools and the
-// accumulators held; predicted_peak_bytes (below) is the live peak the plan implies.
+// accumulators held; predicted_peak_elements (below) is the live peak the plan implies.
 //
 // Work is split over `threads` threads and over `workers` (MPI ranks, kspin-tnco --contract under
 // mpirun): worker w takes the slices s with s % workers == w, and thread task k of it every
-// threads-th of those, in a fixed assignment, so the sum over slices is the same for the same
-// threads and workers (floating-point addition is not associative: other counts round otherwise).
+// threads-th of those, in a fixed assignment, each task adding into an accumulator of its own
+// (the output's size) that are summed in task order at the end; so the sum over slices is the
+// same for the same threads and workers (floating-point addition is not associative: other counts
+// round otherwise).
+//
+// Sliced output indices split the output into blocks (one per value of them), each the sum of
+// the slices of the summed sliced indices. Where every task gets a fair share of whole blocks
+// (see owns_output_blocks), the unit of work is the block instead: worker w takes the blocks
+// b % workers == w, a task every threads-th of those, and adds its slices into the block in the
+// output itself, one after another. The blocks are disjoint, so no task needs an accumulator of
+// its own (the output is held once, not threads + 1 times), and each block is summed in the same
+// order on any number of threads and workers: the values are the same to the last bit.
 #pragma once
 
 #include "kspin/core/callbacks.hpp"
@@ -72,7 +82,9 @@ struct ExecutorParameters {
   int threads = 1;             // threads contracting slices side by side, in [1, 1024]
   std::uint64_t worker = 0;    // this worker's number, < workers (an MPI rank)
   std::uint64_t workers = 1;   // workers sharing the slices (>= 1): worker w takes slices s % workers == w
-  // Refuse a plan whose predicted peak (predicted_peak_bytes x threads, plus the output) is above
+                               // (or output blocks b % workers == w: see this file's first comment)
+  // Refuse a plan whose predicted peak (predicted_peak_elements x threads, plus the output once
+  // and, unless the work is split by output blocks, an accumulator per thread) is above
   // this many bytes, before allocating anything (0: no limit; >= 0).
   double memory_limit_bytes = 0;
   double progress_interval_s = 1.0;  // on_step at most this often (0: after every slice; >= 0)
@@ -305,7 +317,19 @@ struct ExecutionProgram {
   std::int64_t predicted_peak_elements = 0;        // live elements at the peak of one slice
   double multiply_adds_per_slice = 0;
   std::uint64_t slice_count = 1;
+  std::uint64_t output_blocks = 1;                 // values of the sliced output indices (1: none)
 };
+
+// Whether contract() splits the work by output blocks (see the file's comment): there are sliced
+// output indices, and either each block is one slice (no summed sliced index: the same balance
+// as slices) or the blocks share out evenly over the tasks (a multiple of threads x workers, or
+// at least 8 per task: at most 1/8 more than the mean on one task).
+inline bool owns_output_blocks(const ExecutionProgram& program, std::uint64_t threads, std::uint64_t workers) {
+  if (program.output_blocks <= 1) return false;
+  if (program.output_blocks == program.slice_count) return true;
+  const std::uint64_t tasks = threads * workers;
+  return program.output_blocks % tasks == 0 || program.output_blocks / tasks >= 8;
+}
 
 inline std::int64_t layout_size(const std::vector<Index>& layout, const std::vector<std::int64_t>& dimensions,
                                 std::string_view where) {
@@ -779,6 +803,7 @@ inline ExecutionProgram compile_program(const Network& network, const SlicedPlan
     if (is_sliced[static_cast<std::size_t>(i)]) {
       const auto at = std::find(plan.sliced.begin(), plan.sliced.end(), i) - plan.sliced.begin();
       program.output_sliced_strides[static_cast<std::size_t>(at)] = output_row[k];
+      program.output_blocks *= static_cast<std::uint64_t>(network.dimensions[static_cast<std::size_t>(i)]);
     }
   }
   // The scatter: the slice result (row-major over slice_output) into the output's strides.
@@ -889,8 +914,11 @@ ContractionResult<T> contract(const Network& network, const std::vector<std::spa
     detail::require(static_cast<std::int64_t>(inputs[t].size()) == program.input_sizes[t], where, "input ", t, " has ",
                     inputs[t].size(), " values, its indices call for ", program.input_sizes[t]);
   const double element = static_cast<double>(sizeof(T));
+  const bool by_blocks = detail::owns_output_blocks(program, static_cast<std::uint64_t>(parameters.threads),
+                                                    parameters.workers);
+  const double output_copies = by_blocks ? 1.0 : parameters.threads + 1.0;  // the output, and accumulators
   const double predicted = static_cast<double>(program.predicted_peak_elements) * element * parameters.threads +
-                           static_cast<double>(program.output_size) * element * (parameters.threads + 1);
+                           static_cast<double>(program.output_size) * element * output_copies;
   const auto whole = [](double bytes) { return static_cast<std::int64_t>(std::min(bytes, 9e18)); };
   detail::require(parameters.memory_limit_bytes == 0 || predicted <= parameters.memory_limit_bytes, where,
                   "the plan needs about ", whole(predicted), " bytes on ", parameters.threads,
@@ -898,44 +926,67 @@ ContractionResult<T> contract(const Network& network, const std::vector<std::spa
                   whole(parameters.memory_limit_bytes));
   (hooks::begin(callbacks, parameters), ...);
 
-  const std::uint64_t total = program.slice_count;
-  const std::uint64_t mine = total / parameters.workers + (parameters.worker < total % parameters.workers ? 1 : 0);
+  // The units of work: slices, or output blocks of `per_unit` slices each. Unit u's sliced
+  // values: u in mixed radix over `unit_positions` (the first slowest), then the unit's r-th
+  // slice r over `inner_positions` (the summed sliced indices of a block).
+  const std::size_t sliced_count = plan.sliced.size();
+  std::vector<std::size_t> unit_positions, inner_positions;
+  for (std::size_t k = 0; k < sliced_count; ++k)
+    (by_blocks && program.output_sliced_strides[k] == 0 ? inner_positions : unit_positions).push_back(k);
+  const std::uint64_t units = by_blocks ? program.output_blocks : program.slice_count;
+  const std::uint64_t per_unit = program.slice_count / units;
+  const std::uint64_t my_units = units / parameters.workers + (parameters.worker < units % parameters.workers ? 1 : 0);
+  const std::uint64_t mine = my_units * per_unit;  // this worker's slices
   const auto threads = static_cast<std::uint64_t>(parameters.threads);
-  const std::int64_t tasks = static_cast<std::int64_t>(std::min<std::uint64_t>(threads, std::max<std::uint64_t>(mine, 1)));
+  const std::int64_t tasks =
+      static_cast<std::int64_t>(std::min<std::uint64_t>(threads, std::max<std::uint64_t>(my_units, 1)));
   std::atomic<std::int64_t> held_bytes{0}, peak_bytes{0};
   const auto note_peak = [&] {
     const std::int64_t now = held_bytes.load();
     std::int64_t peak = peak_bytes.load();
     while (now > peak && !peak_bytes.compare_exchange_weak(peak, now)) {}
   };
-  std::vector<std::vector<T>> accumulators(static_cast<std::size_t>(tasks));
+  std::vector<std::vector<T>> accumulators(static_cast<std::size_t>(tasks));  // by slices: one per task
+  ContractionResult<T> result;
+  if (by_blocks) {  // the tasks add into the output itself
+    result.values.assign(static_cast<std::size_t>(program.output_size), T{});
+    held_bytes.fetch_add(program.output_size * static_cast<std::int64_t>(sizeof(T)));
+  }
   std::vector<double> permute_seconds(static_cast<std::size_t>(tasks), 0), product_seconds(static_cast<std::size_t>(tasks), 0);
   std::atomic<std::uint64_t> done{0};
   std::atomic<bool> stopped_by_callback{false};
   std::mutex callback_mutex;
   const Stopwatch clock;
   double next_report = parameters.progress_interval_s;
-  const std::size_t sliced_count = plan.sliced.size();
 
   const auto task = [&](std::int64_t task_index, const StopToken& token) {
     detail::BufferPool<T> pool(held_bytes);
-    std::vector<T>& accumulator = accumulators[static_cast<std::size_t>(task_index)];
-    accumulator.assign(static_cast<std::size_t>(program.output_size), T{});
-    held_bytes.fetch_add(program.output_size * static_cast<std::int64_t>(sizeof(T)));
+    T* accumulator = result.values.data();  // by blocks: the task's blocks of the output itself
+    if (!by_blocks) {
+      std::vector<T>& own = accumulators[static_cast<std::size_t>(task_index)];
+      own.assign(static_cast<std::size_t>(program.output_size), T{});
+      held_bytes.fetch_add(program.output_size * static_cast<std::int64_t>(sizeof(T)));
+      accumulator = own.data();
+    }
     using Buffer = typename detail::BufferPool<T>::Buffer;
     std::vector<Buffer> owned(program.tensor_sizes.size());
     std::vector<const T*> data(program.tensor_sizes.size(), nullptr);
     std::vector<std::int64_t> value(sliced_count, 0);
     double permuting = 0, multiplying = 0;
-    for (std::uint64_t j = static_cast<std::uint64_t>(task_index); j < mine; j += threads) {
-      if (token.stop_requested()) break;
-      // Slice s = worker + j * workers; its sliced values, the first sliced index slowest.
-      std::uint64_t rest = parameters.worker + j * parameters.workers;
-      for (std::size_t k = sliced_count; k-- > 0;) {
+    const auto decode = [&](std::uint64_t rest, const std::vector<std::size_t>& positions) {
+      for (std::size_t p = positions.size(); p-- > 0;) {
+        const std::size_t k = positions[p];
         const auto d = static_cast<std::uint64_t>(network.dimensions[static_cast<std::size_t>(plan.sliced[k])]);
         value[k] = static_cast<std::int64_t>(rest % d);
         rest /= d;
       }
+    };
+    for (std::uint64_t q = 0;; ++q) {
+      // The task's q-th slice: the r-th slice of unit u = worker + j * workers.
+      const std::uint64_t j = static_cast<std::uint64_t>(task_index) + (q / per_unit) * threads, r = q % per_unit;
+      if (j >= my_units || token.stop_requested()) break;
+      decode(parameters.worker + j * parameters.workers, unit_positions);
+      decode(r, inner_positions);
       Stopwatch timer;
       for (std::size_t t = 0; t < inputs.size(); ++t) {
         if (!program.input_extracted[t]) {
@@ -992,17 +1043,17 @@ ContractionResult<T> contract(const Network& network, const std::vector<std::spa
       }
       timer.restart();
       const std::size_t last = program.tensor_sizes.size() - 1;
-      const T* result = data[last] != nullptr ? data[last] : inputs[last].data();
+      const T* slice_result = data[last] != nullptr ? data[last] : inputs[last].data();
       Buffer ordered;
       if (!program.final_in_place) {
         ordered = pool.acquire(program.slice_result_size);
         note_peak();
-        detail::run_gather(program.final_gather, result, ordered.data.get());
-        result = ordered.data.get();
+        detail::run_gather(program.final_gather, slice_result, ordered.data.get());
+        slice_result = ordered.data.get();
       }
       std::int64_t base = 0;
       for (std::size_t k = 0; k < sliced_count; ++k) base += value[k] * program.output_sliced_strides[k];
-      detail::run_accumulate(program.accumulate, result, accumulator.data() + base);
+      detail::run_accumulate(program.accumulate, slice_result, accumulator + base);
       pool.release(std::move(ordered));
       for (Buffer& buffer : owned) pool.release(std::move(buffer));
       permuting += timer.elapsed_s();
@@ -1035,8 +1086,7 @@ ContractionResult<T> contract(const Network& network, const std::vector<std::spa
   pool_options.task_limit = tasks;
   const PoolReport report = run_pool(pool_options, clock, task);
 
-  ContractionResult<T> result;
-  result.values.assign(static_cast<std::size_t>(program.output_size), T{});
+  if (!by_blocks) result.values.assign(static_cast<std::size_t>(program.output_size), T{});
   for (const std::vector<T>& accumulator : accumulators)  // in task order: the same sum every run
     if (!accumulator.empty())
       for (std::size_t e = 0; e < accumulator.size(); ++e) result.values[e] += accumulator[e];
