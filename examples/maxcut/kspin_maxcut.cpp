@@ -444,7 +444,8 @@ int run_qubo(const Options& o) {
         .add("moves", result.search.moves).add("trials", result.search.trials)
         .add("path", result.search.dense ? "dense" : "sparse").add("dense_integer", result.search.dense_integer)
         .add("start", mc::to_string(result.search.start))
-        .add("exchanges", exchange.rounds).add("status", kspin::to_string(result.search.status));
+        .add("exchanges", exchange.rounds).add("status", kspin::to_string(result.search.status))
+        .add("interrupted", result.search.status == kspin::Status::interrupted);
     std::cout << line.str() << std::endl;
   } else {
     std::cout << "objective " << number(result.objective) << " (" << mc::to_string(qubo.sense) << "; best found at "
@@ -452,7 +453,7 @@ int run_qubo(const Options& o) {
               << result.search.trials << " trials, " << result.search.moves << " tabu moves; "
               << kspin::to_string(result.search.status) << ")" << std::endl;
   }
-  return 0;
+  return kspin::cli::exit_code_of(result.search.status);  // 130 / 143 after Ctrl-C / SIGTERM
 }
 
 int run(const Options& o) {
@@ -498,21 +499,23 @@ int run(const Options& o) {
         .add("kernel_m", result.kernel_edges).add("tabu_descent", result.tabu_descent)
         .add("path", result.dense ? "dense" : "sparse").add("dense_integer", result.dense_integer)
         .add("exchanges", exchange.rounds)
-        .add("status", kspin::to_string(result.status));
+        .add("status", kspin::to_string(result.status))
+        .add("interrupted", result.status == kspin::Status::interrupted);
     std::cout << line.str() << std::endl;
   } else {
     std::cout << "cut " << number(result.cut) << " (best found at " << std::fixed << std::setprecision(3)
               << result.time_to_best_s << " s of " << result.time_s << " s; " << result.trials << " trials, "
               << result.moves << " tabu moves; " << kspin::to_string(result.status) << ")" << std::endl;
   }
-  return 0;
+  return kspin::cli::exit_code_of(result.status);  // 130 / 143 after Ctrl-C / SIGTERM
 }
 
 }  // namespace
 
 // Exit codes (kspin/core/cli.hpp): 0 success, 1 a file that cannot be opened, read or written,
-// 2 bad input (a bad option, a malformed graph or partition file). The usage follows only a bad
-// option.
+// 2 bad input (a bad option, a malformed graph or partition file), 130 / 143 a SIGINT / SIGTERM
+// ended the search (the best cut so far was written, "interrupted": true; a second signal ends
+// the program at once). The usage follows only a bad option.
 int main(int argc, char** argv) {
   return kspin::mpi::finish(kspin::cli::parse_and_run("kspin-maxcut", usage, [&] { return parse(argc, argv); }, run));
 }

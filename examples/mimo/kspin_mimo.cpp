@@ -4,6 +4,7 @@
 // Usage: kspin-mimo --antennas N --users M --snr-db X --samples S [--seed N] [--methods LIST]
 //                   [--json] [learned-mode and solver options, see --help]
 #include <kspin/core/cli.hpp>
+#include <kspin/core/interrupt.hpp>
 #include <kspin/mimo/methods.hpp>
 
 #include <iomanip>
@@ -118,18 +119,23 @@ Options parse(int argc, char** argv) {
 void print_json(const Options& options, const mimo::Comparison& comparison) {
   kspin::json::JsonObject methods;
   for (const std::string& name : options.methods) {
+    if (!comparison.methods.contains(name)) continue;  // interrupted before its first channel
     const mimo::MethodStats& stats = comparison.methods.at(name);
-    methods.add(name, kspin::json::JsonObject().add("sum_rate", stats.sum_rate).add("time_s", stats.seconds));
+    methods.add(name, kspin::json::JsonObject().add("sum_rate", stats.sum_rate).add("time_s", stats.seconds)
+                          .add("channels", stats.channels));
   }
   kspin::json::JsonObject line;
   line.add("antennas", options.antennas).add("users", options.users).add("snr_db", options.snr_db)
-      .add("samples", options.samples).add("methods", methods);
+      .add("samples", options.samples).add("methods", methods)
+      .add("interrupted", comparison.status == kspin::Status::interrupted);
   std::cout << line.str() << '\n';
 }
 
 }  // namespace
 
-// Exit codes (kspin/core/cli.hpp): 0 success, 1 a file that cannot be read or written, 2 bad input.
+// Exit codes (kspin/core/cli.hpp): 0 success, 1 a file that cannot be read or written, 2 bad input,
+// 130 / 143 a SIGINT / SIGTERM ended the comparison at the next channel (or training iteration):
+// the methods' figures over the channels they solved are printed, "interrupted": true.
 int main(int argc, char** argv) {
   return cli::run_program("kspin-mimo", usage, [&] {
     const Options options = parse(argc, argv);
@@ -137,6 +143,7 @@ int main(int argc, char** argv) {
       std::cout << usage;
       return 0;
     }
+    kspin::install_interrupt_handler();  // Ctrl-C: the figures so far; a second one ends it at once
     const mimo::Comparison comparison = mimo::compare_methods(options.antennas, options.users, options.snr_db,
                                                               options.samples, options.seed, options.methods,
                                                               options.settings);
@@ -150,12 +157,22 @@ int main(int argc, char** argv) {
     std::cout << std::left << std::setw(15) << "method" << std::right << std::setw(14) << "sum-rate" << std::setw(16)
               << "ms / channel" << std::setw(14) << "max |W|^2/P" << '\n';
     for (const std::string& name : options.methods) {
+      if (!comparison.methods.contains(name)) continue;
       const mimo::MethodStats& stats = comparison.methods.at(name);
       std::cout << std::left << std::setw(15) << name << std::right << std::fixed << std::setprecision(4)
                 << std::setw(14) << stats.sum_rate << std::setw(16) << stats.seconds * 1e3 << std::setw(14)
                 << stats.worst_power_ratio << std::defaultfloat << '\n';
     }
+    if (comparison.status == kspin::Status::interrupted) {
+      std::cout << "interrupted:";
+      for (const std::string& name : options.methods) {
+        const auto found = comparison.methods.find(name);
+        std::cout << ' ' << name << ' ' << (found == comparison.methods.end() ? 0 : found->second.channels) << '/'
+                  << options.samples;
+      }
+      std::cout << " channels solved\n";
+    }
     if (options.json) print_json(options, comparison);
-    return 0;
+    return kspin::cli::exit_code_of(comparison.status);
   });
 }

@@ -25,6 +25,7 @@
 // action); 1 a failure while running (a file that cannot be written, a MuJoCo error).
 #include "gait.hpp"
 #include "mujoco_env.hpp"
+#include "task_choice.hpp"
 
 #include <kspin/core/cli.hpp>
 #include <kspin/rl/algo/train_program.hpp>
@@ -71,37 +72,7 @@ const std::string usage = std::string(
     "                  (its episodes' majority), the counts, and DIR/gait.json\n") +
     kspin::rl::program::train_options_usage;
 
-// --task or --model/--body: which environment.
-struct TaskChoice {
-  std::string task, model, body;
-  bool parse(const std::string& flag, kspin::cli::ArgumentCursor& arguments) {
-    if (flag == "--task") {
-      task = arguments.value_of(flag);
-      if (mj::find_task(task)) return true;
-      bad_argument("--task must be swimmer, hopper, walker2d, halfcheetah, ant or humanoid, got '" + task + "'");
-    }
-    if (flag == "--model") {
-      model = arguments.value_of(flag);
-      return true;
-    }
-    if (flag == "--body") {
-      body = arguments.value_of(flag);
-      return true;
-    }
-    return false;
-  }
-  void check() const {
-    if (task.empty() && model.empty()) bad_argument("needs --task or --model");
-    if (!task.empty() && !model.empty()) bad_argument("--task and --model exclude each other");
-    if (!model.empty() && body.empty()) bad_argument("--model needs --body NAME (the body whose forward speed is rewarded)");
-    if (model.empty() && !body.empty()) bad_argument("--body goes with --model");
-  }
-  // The lines naming the environment in <out>/config.cfg.
-  std::string config_lines() const {
-    if (!task.empty()) return "task = " + task + "\n";
-    return "model = " + fs::absolute(model).lexically_normal().string() + "\nbody = " + body + "\n";
-  }
-};
+using mj::TaskChoice;  // --task or --model/--body: which environment (task_choice.hpp)
 
 mj::MujocoParameters make_environment(const TaskChoice& choice) {
   if (const std::optional<mj::Task> task = mj::find_task(choice.task)) return mj::make_task(*task);
@@ -269,7 +240,7 @@ int run_evaluate(const EvaluateOptions& o) {
   const rl::ConfigFile recorded = rl::read_config(config_path.string());
   const std::string run_task = config_value(recorded, "task"), run_model = config_value(recorded, "model");
   if ((!o.choice.task.empty() && run_task != o.choice.task) ||
-      (!o.choice.model.empty() && (run_model != fs::absolute(o.choice.model).lexically_normal().string() ||
+      (!o.choice.model.empty() && (run_model != o.choice.recorded_model() ||
                                    config_value(recorded, "body") != o.choice.body)))
     kspin::detail::fail(config_path.string(), "this run trained ",
                         run_task.empty() ? "model " + run_model : "task " + run_task, ", not the one asked for");

@@ -297,6 +297,7 @@ inline MujocoParameters make_task(Task task) {
 // body raises std::invalid_argument naming the bodies the model has.
 inline MujocoParameters make_custom_task(Model model, const std::string& body, const std::string& name) {
   kspin::detail::require(model != nullptr, "make_custom_task", "no model");
+  kspin::detail::require(body.find('\0') == std::string::npos, name, "the body name has a NUL character");
   MujocoParameters p;
   p.task = Task::custom;
   p.model = model;

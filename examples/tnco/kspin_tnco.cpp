@@ -349,6 +349,11 @@ struct Contracted {
   double permute_share = 0;  // of the thread-seconds in permutations and products
   std::int64_t peak_bytes = 0;
   int ranks = 1;
+  // Over ranks: the slowest rank's contraction, rank 0's wait for the others at a barrier after
+  // its own, and then the reduction alone (one MPI_Reduce of the output into rank 0).
+  double slowest_rank_seconds = 0;
+  double wait_seconds = 0;
+  double reduce_seconds = 0;
 };
 
 // Contraction progress on rank 0: slices done of its share, rate, time left.
@@ -398,8 +403,14 @@ Contracted contract_as(const Options& o, const Loaded& loaded, const tn::SlicedP
   const long pages = sysconf(_SC_PHYS_PAGES), page_size = sysconf(_SC_PAGESIZE);
   if (pages > 0 && page_size > 0) parameters.memory_limit_bytes = static_cast<double>(pages) * static_cast<double>(page_size);
   tn::ContractionResult<T> result = tn::contract(loaded.network, inputs, plan, parameters, ContractionLines{progress});
-  kspin::mpi::sum_to_root(result.values, 0);
   Contracted contracted;
+  kspin::Stopwatch timer;
+  kspin::mpi::barrier();
+  contracted.wait_seconds = timer.elapsed_s();
+  timer.restart();
+  kspin::mpi::sum_to_root(result.values, 0);
+  contracted.reduce_seconds = timer.elapsed_s();
+  contracted.slowest_rank_seconds = kspin::mpi::max(result.seconds);
   contracted.slices_done = kspin::mpi::sum(static_cast<std::int64_t>(result.slices_done));
   const std::int64_t unfinished = kspin::mpi::sum(result.status == kspin::Status::completed ? 0 : 1);
   contracted.status = unfinished == 0 ? kspin::Status::completed : (result.status == kspin::Status::completed ? kspin::Status::interrupted : result.status);
@@ -499,7 +510,14 @@ void print_result(const Options& o, const Loaded& loaded, const tn::SlicedPlan& 
           .add_raw("permute_share", number(contracted->permute_share, 3))
           .add("peak_bytes", contracted->peak_bytes)
           .add("ranks", contracted->ranks);
+      if (contracted->ranks > 1)
+        line.add_raw("slowest_rank_seconds", number(contracted->slowest_rank_seconds))
+            .add_raw("wait_seconds", number(contracted->wait_seconds))
+            .add_raw("reduce_seconds", number(contracted->reduce_seconds));
     }
+    const bool interrupted = (result != nullptr && result->status == kspin::Status::interrupted) ||
+                             (contracted != nullptr && contracted->status == kspin::Status::interrupted);
+    line.add("interrupted", interrupted);
     std::cout << line.str() << std::endl;
   } else {
     if (cost.flops.is_zero())  // a network of one tensor: no pairwise step, log10 F undefined
@@ -528,6 +546,10 @@ void print_result(const Options& o, const Loaded& loaded, const tn::SlicedPlan& 
                 << " x " << o.budget.threads << (o.budget.threads == 1 ? " thread, " : " threads, ") << number(contracted->gflops, 2)
                 << " GFLOP/s, " << number(100 * contracted->permute_share, 1) << "% of the time in permutations, peak "
                 << contracted->peak_bytes << " bytes, " << kspin::to_string(contracted->status) << std::endl;
+      if (contracted->ranks > 1)
+        std::cout << "ranks: the slowest contracted for " << number(contracted->slowest_rank_seconds, 3)
+                  << " s, rank 0 waited " << number(contracted->wait_seconds, 3) << " s for the others, the reduction took "
+                  << number(contracted->reduce_seconds, 6) << " s" << std::endl;
     }
   }
 }
@@ -581,8 +603,9 @@ int run(const Options& o) {
     }
     std::ostream* progress = o.quiet || !root ? nullptr : (o.json ? &std::cerr : &std::cout);
     const Contracted contracted = contract_plan(o, loaded, plan, progress);
-    if (root) print_result(o, loaded, plan, cost, nullptr, -1, &contracted);
-    return 0;
+    if (!root) return 0;
+    print_result(o, loaded, plan, cost, nullptr, -1, &contracted);
+    return kspin::cli::exit_code_of(contracted.status);  // 130 / 143 after Ctrl-C / SIGTERM
   }
   tn::SliceTarget target;
   target.max_log2_width = target_width(o);
@@ -623,17 +646,18 @@ int run(const Options& o) {
   if (o.contract) {
     const Contracted contracted = contract_plan(o, loaded, found.plan, progress_stream);
     print_result(o, loaded, found.plan, found.cost, &shown, target.active() ? found.sliced_trials : -1, &contracted);
-    return 0;
+    return kspin::cli::exit_code_of(shown.status == kspin::Status::interrupted ? shown.status : contracted.status);
   }
   print_result(o, loaded, found.plan, found.cost, &shown, target.active() ? found.sliced_trials : -1);
-  return 0;
+  return kspin::cli::exit_code_of(shown.status);  // 130 / 143 after Ctrl-C / SIGTERM: the best plan so far written
 }
 
 }  // namespace
 
 // Exit codes (kspin/core/cli.hpp): 0 success, 1 a file that cannot be opened, read or written,
-// 2 bad input (a bad option, a malformed network or path file). The usage follows only a bad
-// option.
+// 2 bad input (a bad option, a malformed network or path file), 130 / 143 a SIGINT / SIGTERM ended
+// the search or the contraction (the best plan so far, or the slices done, was written;
+// "interrupted": true). The usage follows only a bad option.
 int main(int argc, char** argv) {
   return kspin::mpi::finish(kspin::cli::parse_and_run("kspin-tnco", usage, [&] { return parse(argc, argv); }, run));
 }

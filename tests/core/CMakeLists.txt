@@ -20,7 +20,8 @@ kspin_test_executable(kspin_core_tests PREFIX core SOURCES
   test_json.cpp
   test_text_io.cpp
   test_schedule.cpp
-  test_cpu.cpp)
+  test_cpu.cpp
+  test_interrupt.cpp)
 
 # Replaces global operator new and makes Eigen throw on heap allocation: its own executable.
 if(KSPIN_ALLOCATION_TESTS)

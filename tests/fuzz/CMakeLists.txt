@@ -3,16 +3,26 @@
 # checked on every run. With -DKSPIN_FUZZ=ON and clang (CMAKE_CXX_COMPILER=clang++) kspin_fuzz is
 # the libFuzzer binary for campaigns (bench/fuzz_campaign.sh).
 set(kspin_fuzz_targets maxcut_targets.cpp tnco_targets.cpp rl_targets.cpp)
+set(kspin_fuzz_target_names gset edge_list partition qubo_orlib qubo_mqlib qubo_qbsolv qubo_coo assignment einsum
+    cotengra_json rlsolver linear_path ssa_path qsim npy sliced_plan rl_config_ppo rl_config_ddpg rl_checkpoint_ppo
+    rl_checkpoint_ddpg rl_evaluations)
+# The MuJoCo adapter's targets (mujoco_targets.cpp) where the adapter is built.
+if(TARGET kspin_mujoco_adapter)
+  list(APPEND kspin_fuzz_targets mujoco_targets.cpp)
+  list(APPEND kspin_fuzz_target_names mujoco_task_choice mujoco_config)
+endif()
 
 add_executable(kspin_fuzz_replay replay.cpp ${kspin_fuzz_targets})
 target_link_libraries(kspin_fuzz_replay PRIVATE kspin::kspin kspin_warnings)
+if(TARGET kspin_mujoco_adapter)
+  target_link_libraries(kspin_fuzz_replay PRIVATE kspin_mujoco_adapter)
+  target_compile_definitions(kspin_fuzz_replay PRIVATE KSPIN_FUZZ_MUJOCO=1)
+endif()
 if(KSPIN_UNITY_TESTS)
   set_target_properties(kspin_fuzz_replay PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 endif()
 
-foreach(target gset edge_list partition qubo_orlib qubo_mqlib qubo_qbsolv qubo_coo assignment einsum cotengra_json
-               rlsolver linear_path ssa_path qsim npy sliced_plan rl_config_ppo rl_config_ddpg rl_checkpoint_ppo
-               rl_checkpoint_ddpg rl_evaluations)
+foreach(target IN LISTS kspin_fuzz_target_names)
   add_test(NAME "fuzz-corpus: ${target}"
            COMMAND kspin_fuzz_replay ${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
 endforeach()
@@ -24,6 +34,10 @@ if(KSPIN_FUZZ)
   endif()
   add_executable(kspin_fuzz libfuzzer.cpp ${kspin_fuzz_targets})
   target_link_libraries(kspin_fuzz PRIVATE kspin::kspin)
+  if(TARGET kspin_mujoco_adapter)
+    target_link_libraries(kspin_fuzz PRIVATE kspin_mujoco_adapter)
+    target_compile_definitions(kspin_fuzz PRIVATE KSPIN_FUZZ_MUJOCO=1)
+  endif()
   target_compile_options(kspin_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -g -O1)
   target_link_options(kspin_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 endif()

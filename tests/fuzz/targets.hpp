@@ -38,6 +38,9 @@ struct NamedTarget {
 void add_maxcut_targets(std::vector<NamedTarget>& targets);
 void add_tnco_targets(std::vector<NamedTarget>& targets);
 void add_rl_targets(std::vector<NamedTarget>& targets);
+#ifdef KSPIN_FUZZ_MUJOCO
+void add_mujoco_targets(std::vector<NamedTarget>& targets);  // mujoco_targets.cpp, where MuJoCo is
+#endif
 
 inline const std::vector<NamedTarget>& all_targets() {
   static const std::vector<NamedTarget> targets = [] {
@@ -45,6 +48,9 @@ inline const std::vector<NamedTarget>& all_targets() {
     add_maxcut_targets(t);
     add_tnco_targets(t);
     add_rl_targets(t);
+#ifdef KSPIN_FUZZ_MUJOCO
+    add_mujoco_targets(t);
+#endif
     return t;
   }();
   return targets;

@@ -20,7 +20,7 @@ kspin_compile_fail_test(qubo_callback_with_wrong_hook qubo_callback_with_wrong_h
 if(KSPIN_BUILD_EXAMPLES)
   set(MAXCUT_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
   kspin_cli_test("maxcut-cli: solves the Petersen graph with --json" 0
-    "\\{\"instance\": \"petersen\", \"n\": 10, \"m\": 15, \"cut\": 12, \"time_s\": [0-9.e-]+, .*\"seed\": 7.*\"kernel_n\": 10, \"kernel_m\": 15, \"tabu_descent\": false, \"path\": \"sparse\", \"dense_integer\": false, \"exchanges\": 0, \"status\": \"iteration_limit\"\\}"
+    "\\{\"instance\": \"petersen\", \"n\": 10, \"m\": 15, \"cut\": 12, \"time_s\": [0-9.e-]+, .*\"seed\": 7.*\"kernel_n\": 10, \"kernel_m\": 15, \"tabu_descent\": false, \"path\": \"sparse\", \"dense_integer\": false, \"exchanges\": 0, \"status\": \"iteration_limit\", \"interrupted\": false\\}"
     COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --json --seed 7 --time-limit 5 --move-limit 2000)
   kspin_cli_test("maxcut-cli: prints progress then the final cut" 0
     "best cut [0-9]+ at [0-9.]+ s\n.*cut 12 \\(best found at"
@@ -58,7 +58,7 @@ if(KSPIN_BUILD_EXAMPLES)
   # QUBOs (kspin/maxcut/qubo_io.hpp): data/ten.qubo has minimum -13 and maximum 65 (brute force
   # over 2^10), and the second problem of data/two.orlib (the same numbers as x'Qx) maximum 87.
   kspin_cli_test("maxcut-cli: minimizes a qbsolv .qubo file with --json" 0
-    "\\{\"instance\": \"ten\", \"format\": \"qubo\", \"n\": 10, \"couplings\": 18, \"sense\": \"minimize\", \"objective\": -13, \"time_s\": [0-9.e-]+, \"time_to_best_s\": [0-9.e-]+, \"seed\": 3, .*\"status\": \"iteration_limit\"\\}"
+    "\\{\"instance\": \"ten\", \"format\": \"qubo\", \"n\": 10, \"couplings\": 18, \"sense\": \"minimize\", \"objective\": -13, \"time_s\": [0-9.e-]+, \"time_to_best_s\": [0-9.e-]+, \"seed\": 3, .*\"status\": \"iteration_limit\", \"interrupted\": false\\}"
     COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/ten.qubo --json --seed 3 --time-limit 5 --move-limit 2000)
   kspin_cli_test("maxcut-cli: --sense max maximizes it" 0 "best objective [0-9-]+ at .*objective 65 \\(maximize; best found at"
     COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/ten.qubo --sense max --time-limit 5 --move-limit 2000)
@@ -78,7 +78,7 @@ if(KSPIN_BUILD_EXAMPLES)
   # Palubeckis's generator (kspin/maxcut/qubo_generators.hpp): 12:100:31000 has maximum 508 and 65
   # couplings, 14:50:5 maximum 982 (brute force over 2^12 and 2^14, by a separate script).
   kspin_cli_test("maxcut-cli: --palubeckis solves a generated QUBO on the dense path" 0
-    "\\{\"instance\": \"palubeckis:12:100:31000\", \"format\": \"palubeckis\", \"n\": 12, \"couplings\": 65, \"sense\": \"maximize\", \"objective\": 508, .*\"path\": \"dense\", \"dense_integer\": true, \"start\": \"random\", \"exchanges\": 0, \"status\": \"iteration_limit\"\\}"
+    "\\{\"instance\": \"palubeckis:12:100:31000\", \"format\": \"palubeckis\", \"n\": 12, \"couplings\": 65, \"sense\": \"maximize\", \"objective\": 508, .*\"path\": \"dense\", \"dense_integer\": true, \"start\": \"random\", \"exchanges\": 0, \"status\": \"iteration_limit\", \"interrupted\": false\\}"
     COMMAND $<TARGET_FILE:kspin-maxcut> --palubeckis 12:100:31000 --json --time-limit 5 --move-limit 3000)
   kspin_cli_test("maxcut-cli: --write-problem writes what --format mqlib reads back" 0 "objective 982 "
     COMMAND $<TARGET_FILE:kspin-maxcut> --palubeckis 14:50:5 --time-limit 5 --move-limit 3000 --path sparse
@@ -108,14 +108,19 @@ if(KSPIN_BUILD_EXAMPLES)
             --time-limit 5 --move-limit 2000)
   kspin_cli_test("maxcut-cli: --sense on a graph is refused" 2 "kspin-maxcut: --sense applies to QUBO formats only"
     COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --sense max)
-  # Ctrl-C (SIGINT after 1 s of a 60 s run) gives back the best cut, status interrupted, exit 0.
+  # Ctrl-C (SIGINT after 1 s of a 60 s run) gives back the best cut, status interrupted, exit 130
+  # (SIGTERM: 143).
   # --foreground: without it, timeout signals the program and then its whole process group, two
   # SIGINTs, and a second one ends a kspin program at once by design (kspin/core/interrupt.hpp).
   find_program(KSPIN_TIMEOUT timeout)
   if(KSPIN_TIMEOUT)
-    kspin_cli_test("maxcut-cli: SIGINT gives back the best cut so far" 0
-      "\"cut\": 12, .*\"status\": \"interrupted\"\\}"
+    kspin_cli_test("maxcut-cli: SIGINT gives back the best cut so far" 130
+      "\"cut\": 12, .*\"status\": \"interrupted\", \"interrupted\": true\\}"
       COMMAND ${KSPIN_TIMEOUT} --foreground --preserve-status -s INT 1 $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt
+              --time-limit 60 --json --quiet)
+    kspin_cli_test("maxcut-cli: SIGTERM gives back the best cut so far, exit 143" 143
+      "\"cut\": 12, .*\"status\": \"interrupted\", \"interrupted\": true\\}"
+      COMMAND ${KSPIN_TIMEOUT} --foreground --preserve-status -s TERM 1 $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt
               --time-limit 60 --json --quiet)
   endif()
   # A portfolio over 2 MPI ranks is the single process's 2 searches (tests/maxcut/mpi_portfolio_check.cmake).

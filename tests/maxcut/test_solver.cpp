@@ -7,6 +7,7 @@
 
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace kspin;
@@ -310,13 +311,24 @@ TEST_CASE("an interrupt ends the solver with its best cut so far and status inte
   CHECK(result.time_s < 30);
   CHECK(result.cut == callback.cut_at_interrupt);  // no improvement is taken after the interrupt
   CHECK(result.cut == cut_value(graph, result.spins));
-  // Interrupted before the first partition: a valid one all the same.
-  request_interrupt();
-  const MaxCutResult at_once = solve_max_cut(graph, p);
-  clear_interrupt();
-  CHECK(at_once.status == Status::interrupted);
-  CHECK(at_once.spins.size() == 60);
-  CHECK(at_once.cut == cut_value(graph, at_once.spins));
+  // Interrupted before the first partition: the first trial's first replica, polished: a local
+  // optimum (no single flip gains), on either path and either start.
+  for (const auto& [path, start] : {std::pair{SearchPath::sparse, StartKind::kspin}, std::pair{SearchPath::dense, StartKind::random}}) {
+    MaxCutSolverParameters q = p;
+    q.path = path;
+    q.start = start;
+    request_interrupt();
+    const MaxCutResult at_once = solve_max_cut(graph, q);
+    clear_interrupt();
+    CHECK(at_once.status == Status::interrupted);
+    REQUIRE(at_once.spins.size() == 60);
+    CHECK(at_once.cut == cut_value(graph, at_once.spins));
+    CHECK(at_once.cut > 0);
+    const Adjacency adjacency = make_adjacency(graph);
+    CutState state(adjacency);
+    state.assign(at_once.spins);
+    for (Index v = 0; v < 60; ++v) CHECK(state.gain(v) <= 1e-9);
+  }
 }
 
 TEST_CASE("solver: the dense path finds the brute-force maximum cut and is taken by density", "[maxcut][solver][dense]") {

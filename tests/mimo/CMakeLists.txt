@@ -25,7 +25,7 @@ if(KSPIN_BUILD_EXAMPLES)
   add_test(NAME "mimo: kspin-mimo --json prints every method" COMMAND kspin-mimo --antennas 4 --users 4 --snr-db 10
            --samples 3 --seed 2 --train-iterations 2 --train-channels 4 --solve-iterations 20 --json)
   set_tests_properties("mimo: kspin-mimo --json prints every method" PROPERTIES PASS_REGULAR_EXPRESSION
-    "\n\\{\"antennas\": 4, \"users\": 4, \"snr_db\": 10, \"samples\": 3, \"methods\": \\{\"mrt\": \\{\"sum_rate\": [0-9.e+-]+, \"time_s\": [0-9.e+-]+\\}, \"zf\": .*\"mmse\": .*\"zf_wf\": .*\"wmmse\": .*${mimo_slsqp_json}\"kspin_solve\": .*\"kspin_learned\": \\{\"sum_rate\": [0-9.e+-]+, \"time_s\": [0-9.e+-]+\\}\\}\\}\n$")
+    "\n\\{\"antennas\": 4, \"users\": 4, \"snr_db\": 10, \"samples\": 3, \"methods\": \\{\"mrt\": \\{\"sum_rate\": [0-9.e+-]+, \"time_s\": [0-9.e+-]+, \"channels\": 3\\}, \"zf\": .*\"mmse\": .*\"zf_wf\": .*\"wmmse\": .*${mimo_slsqp_json}\"kspin_solve\": .*\"kspin_learned\": \\{\"sum_rate\": [0-9.e+-]+, \"time_s\": [0-9.e+-]+, \"channels\": 3\\}\\}, \"interrupted\": false\\}\n$")
   # Trained parameters saved by one run and loaded by the next (the file is checked on load).
   set(mimo_model ${CMAKE_CURRENT_BINARY_DIR}/kspin_mimo_model.txt)
   add_test(NAME "mimo: kspin-mimo saves a trained model" COMMAND kspin-mimo --antennas 3 --users 3 --snr-db 10
@@ -35,6 +35,15 @@ if(KSPIN_BUILD_EXAMPLES)
   set_tests_properties("mimo: kspin-mimo saves a trained model" PROPERTIES FIXTURES_SETUP mimo_model)
   set_tests_properties("mimo: kspin-mimo loads the saved model" PROPERTIES FIXTURES_REQUIRED mimo_model
     PASS_REGULAR_EXPRESSION "\"kspin_learned\": \\{\"sum_rate\": [0-9.]+")
+  # Ctrl-C (SIGINT after 1 s of a comparison of minutes): the figures over the channels solved so
+  # far, "interrupted": true, exit 130 (timeout --foreground: one signal, see tests/maxcut).
+  find_program(KSPIN_TIMEOUT timeout)
+  if(KSPIN_TIMEOUT)
+    kspin_cli_test("mimo: kspin-mimo stops at the next channel on SIGINT" 130
+      "interrupted: kspin_solve [1-9][0-9]*/100000 channels solved\n.*\"kspin_solve\": \\{\"sum_rate\": [0-9.]+, \"time_s\": [0-9.e-]+, \"channels\": [1-9][0-9]*\\}\\}, \"interrupted\": true\\}"
+      COMMAND ${KSPIN_TIMEOUT} --foreground --preserve-status -s INT 1 $<TARGET_FILE:kspin-mimo> --antennas 8 --users 8
+              --snr-db 10 --samples 100000 --methods kspin_solve --json)
+  endif()
   # Bad arguments: exit code 2 (or the optional 4th argument: 1 for a file that cannot be read)
   # and a message on stderr (tests/mimo/cli_check.cmake checks both).
   function(kspin_mimo_cli_error name arguments message)

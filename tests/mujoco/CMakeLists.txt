@@ -25,6 +25,10 @@ if(KSPIN_BUILD_EXAMPLES)
     COMMAND ${mj} info --model ${CMAKE_CURRENT_SOURCE_DIR}/data/malformed.xml --body torso)
   kspin_cli_test("mujoco-cli: an unknown body" 2 "no body named 'nose' \\(bodies: torso, thigh, leg, foot\\)"
     COMMAND ${mj} info --model ${PROJECT_SOURCE_DIR}/examples/mujoco/models/hopper.xml --body nose)
+  # config.cfg records the body: a name it would read back as another one is refused (issue 26)
+  kspin_cli_test("mujoco-cli: a body name config.cfg cannot record" 2
+    "kspin-mujoco: --body: the name 'tor#so' has '#', a line break or blanks at an end"
+    COMMAND ${mj} info --model ${PROJECT_SOURCE_DIR}/examples/mujoco/models/hopper.xml --body "tor#so")
   kspin_cli_test("mujoco-cli: an unknown config key" 2 "unknown-key.cfg:2: unknown key 'env_gravity'"
     COMMAND ${mj} train --task hopper --algo ppo --steps 10 --seeds 1 --config ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown-key.cfg)
   kspin_cli_test("mujoco-cli: your own model: hopper.xml as a custom task" 0
@@ -52,6 +56,12 @@ if(KSPIN_BUILD_EXAMPLES)
   add_test(NAME "mujoco-cli: a killed and resumed run reports the simulation failures of an uninterrupted one"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_check.sh ${mj} ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-ppo.cfg
             ${work}/resume-failures 3072 --model ${CMAKE_CURRENT_SOURCE_DIR}/data/table.xml --body table)
+  # SIGTERM instead of SIGKILL (issue 26): the run stops after its iteration with its checkpoint,
+  # exit 143, and the same command continues to the uninterrupted result
+  add_test(NAME "mujoco-cli: SIGTERM during training saves the checkpoint; the same command ends as an uninterrupted run"
+    COMMAND ${CMAKE_COMMAND} -E env SIGNAL=TERM bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_check.sh ${mj}
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-ppo.cfg ${work}/resume-sigterm 3072
+            --model ${CMAKE_CURRENT_SOURCE_DIR}/data/table.xml --body table)
   if(KSPIN_WITH_MPI)
     add_test(NAME "mujoco-cli: a 2-rank MPI sweep gives the single-process summary"
       COMMAND ${CMAKE_COMMAND} -DPROGRAM=${mj} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DWORK=${work}/mpi

@@ -5,7 +5,9 @@
 # to the end, and requires the final returns and the simulation_failures count of an uninterrupted run:
 # a killed run loses nothing that was checkpointed and counts a simulation event it replays once.
 # The kill waits for the checkpoint instead of a fixed time, so a loaded machine (ctest -j, a
-# sanitized build) only makes the test slower, never makes it fail.
+# sanitized build) only makes the test slower, never makes it fail. With SIGNAL=TERM (or INT) in
+# the environment the run gets that signal instead of SIGKILL: it must stop after its iteration,
+# save its checkpoint, say it was interrupted and exit with 143 (130).
 set -u
 program=$1 config=$2 work=$3 steps=$4
 shift 4
@@ -21,12 +23,19 @@ for ((tick = 0; tick < 6000; ++tick)); do  # up to 10 minutes, polled every 0.1 
   kill -0 "$pid" 2> /dev/null || break
   sleep 0.1
 done
-kill -KILL "$pid" 2> /dev/null
+signal=${SIGNAL:-KILL}
+case $signal in KILL) expected=137 ;; TERM) expected=143 ;; INT) expected=130 ;; *) fail "SIGNAL must be KILL, TERM or INT" ;; esac
+kill -"$signal" "$pid" 2> /dev/null
 { wait "$pid"; } 2> /dev/null  # no "Killed" line from the shell
 code=$?
 [[ -f $checkpoint ]] || fail "no checkpoint was written (exit code $code): $(tail -5 "$work/killed.err")"
-# 137 = killed by SIGKILL; anything else means the run ended on its own before the kill
-((code == 137)) || fail "the run ended (exit code $code) before it could be killed after its first checkpoint"
+# 137 = killed by SIGKILL, 143 / 130 = stopped by SIGTERM / SIGINT; anything else means the run
+# ended on its own before the signal
+((code == expected)) || fail "exit code $code after SIG$signal (expected $expected): $(tail -5 "$work/killed.err")"
+if [[ $signal != KILL ]]; then
+  grep -q '"interrupted": true' "$work/killed.out" || fail "no \"interrupted\": true in the JSON line: $(cat "$work/killed.out")"
+  grep -q "train: interrupted; 0 of 1 seeds finished" "$work/killed.err" || fail "no interrupt message: $(tail -5 "$work/killed.err")"
+fi
 [[ ! -f $work/killed/seed-1/result.cfg ]] || fail "the killed run has a result.cfg: it was not killed mid-run"
 
 resumed=$("$program" "${arguments[@]}" --out "$work/killed" 2> "$work/resumed.err") ||

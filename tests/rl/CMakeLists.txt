@@ -73,6 +73,24 @@ if(KSPIN_BUILD_EXAMPLES)
     THEN $<TARGET_FILE:kspin-rl> train --env mountaincar --algo ppo+h --steps 2048 --seeds 1
             --config ${CMAKE_CURRENT_SOURCE_DIR}/data/mountaincar-small.cfg --out ${rl_out} --json
     THEN_REGEX "\"algo\": \"ppo\\+h\", \"steps\": 2048, .*\"seeds_reaching_goal\": [01].*seed 1: continued from")
+  # Ctrl-C during training (SIGINT after 1 s of a run of about 6 s): the running seed saves its
+  # checkpoint, exit 130; the same command then continues it to the end (that the resumed run ends
+  # as the uninterrupted one is tests/rl/algo/test_runner.cpp's).
+  find_program(KSPIN_TIMEOUT timeout)
+  if(KSPIN_TIMEOUT)
+    set(rl_interrupted ${CMAKE_CURRENT_BINARY_DIR}/kspin_rl_interrupted)
+    set(rl_interrupted_train $<TARGET_FILE:kspin-rl> train --env pendulum --algo ppo --steps 262144 --seeds 1
+        --config ${pendulum_ppo} --out ${rl_interrupted} --json)
+    add_test(NAME "rl-cli: a fresh directory for the interrupted run" COMMAND ${CMAKE_COMMAND} -E rm -rf ${rl_interrupted})
+    kspin_cli_test("rl-cli: kspin-rl train on SIGINT saves its checkpoint, exit 130, and the same command continues" 130
+      "\"interrupted\": true\\}.*kspin-rl train: interrupted; 0 of 1 seeds finished, the others' checkpoints saved"
+      COMMAND ${KSPIN_TIMEOUT} --foreground --preserve-status -s INT 1 ${rl_interrupted_train}
+      THEN ${rl_interrupted_train}
+      THEN_REGEX "\"steps\": 262144, \"seeds\": 1, .*seed 1: continued from")
+    set_tests_properties("rl-cli: a fresh directory for the interrupted run" PROPERTIES FIXTURES_SETUP rl_interrupted_fresh)
+    set_tests_properties("rl-cli: kspin-rl train on SIGINT saves its checkpoint, exit 130, and the same command continues"
+      PROPERTIES FIXTURES_REQUIRED rl_interrupted_fresh)
+  endif()
   kspin_cli_test("rl-cli: kspin-rl train refuses an unknown config key" 2
     "kspin-rl: .*bad-key.cfg:2: unknown key 'learning_rat' \\(known keys: hidden,"
     COMMAND $<TARGET_FILE:kspin-rl> train --env pendulum --algo ppo --steps 10 --seeds 1

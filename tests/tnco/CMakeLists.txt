@@ -28,7 +28,7 @@ if(KSPIN_BUILD_EXAMPLES)
   set(TNCO_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
   # A B C with dimensions 2 3 4 5, output a d: the optimum is (A B) first, F = 24 + 40.
   kspin_cli_test("tnco-cli: the optimum of a chain from an einsum file, as JSON" 0
-    "\\{\"instance\": \"chain\", \"tensors\": 3, \"indices\": 4, \"log10_flops\": 1.806180, \"log10_opt_einsum_cost\": 2.107210, \"log2_width\": 3.322, .*\"method\": \"optimal\".*\"status\": \"completed\"\\}"
+    "\\{\"instance\": \"chain\", \"tensors\": 3, \"indices\": 4, \"log10_flops\": 1.806180, \"log10_opt_einsum_cost\": 2.107210, \"log2_width\": 3.322, .*\"method\": \"optimal\".*\"status\": \"completed\", \"interrupted\": false\\}"
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/chain.einsum --json)
   # One tensor: no pairwise step, so F = 0 (its log10 is null in JSON, "F 0" in text) and the
   # width is the tensor's own, log2(2 * 3).
@@ -139,13 +139,14 @@ if(KSPIN_BUILD_EXAMPLES)
   endif()
   kspin_cli_test("tnco-cli: rejects a missing file" 1 "kspin-tnco: kspin: [^\n]*/nonexistent.json"
     COMMAND $<TARGET_FILE:kspin-tnco> /nonexistent.json)
-  # Ctrl-C (SIGINT after 1 s of a 60 s partition search) gives back the best path, status interrupted.
+  # Ctrl-C (SIGINT after 1 s of a 60 s partition search) gives back the best path, status
+  # interrupted, exit 130.
   # --foreground: without it, timeout signals the program and then its whole process group, two
   # SIGINTs, and a second one ends a kspin program at once by design (kspin/core/interrupt.hpp).
   find_program(KSPIN_TIMEOUT timeout)
   if(KSPIN_TIMEOUT)
-    kspin_cli_test("tnco-cli: SIGINT gives back the best path so far" 0
-      "\"log10_flops\": [0-9.]+, .*\"status\": \"interrupted\""
+    kspin_cli_test("tnco-cli: SIGINT gives back the best path so far" 130
+      "\"log10_flops\": [0-9.]+, .*\"status\": \"interrupted\", \"interrupted\": true"
       COMMAND ${KSPIN_TIMEOUT} --foreground --preserve-status -s INT 1 $<TARGET_FILE:kspin-tnco> --tensor-ring 300
               --method partition --time-limit 60 --json --quiet)
   endif()

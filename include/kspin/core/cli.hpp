@@ -5,11 +5,15 @@
 //   1  a failure while running: a file that cannot be opened, read or written (std::runtime_error,
 //      or any other std::exception);
 //   2  bad input: an unknown or malformed option, a value out of range, a malformed input file
-//      (std::invalid_argument).
+//      (std::invalid_argument);
+//   130 / 143  an interrupt (SIGINT / SIGTERM, kspin/core/interrupt.hpp) ended the run: its best
+//      result so far was written, with "interrupted": true in the JSON line (exit_code_of).
 // Not included by kspin/kspin.hpp; include it in your program's main file.
 #pragma once
 
+#include "kspin/core/interrupt.hpp"
 #include "kspin/core/json.hpp"
+#include "kspin/core/status.hpp"
 
 #include <charconv>
 #include <cstdio>
@@ -95,6 +99,9 @@ class ArgumentCursor {
   char** argv_;
   int next_;
 };
+
+// A run's exit code by its status: interrupt_exit_code() (130, 143) for Status::interrupted, else 0.
+inline int exit_code_of(Status status) { return status == Status::interrupted ? interrupt_exit_code() : 0; }
 
 // When `flag` asks for help (--help or -h): prints `usage` on stdout and ends the program with
 // exit code 0.

@@ -10,6 +10,8 @@
 // work).
 #pragma once
 
+#include "kspin/core/interrupt.hpp"
+
 #include <complex>
 #include <cstdint>
 #include <cstdlib>
@@ -69,11 +71,14 @@ inline const Session& session() {
 }
 
 // A program's exit code on every rank; under MPI a failing rank takes the job down with it
-// (MPI_Abort), so that the other ranks do not wait for it forever.
+// (MPI_Abort), so that the other ranks do not wait for it forever. An interrupt's exit code
+// (kspin/core/interrupt.hpp: the run ended with its best result written) is not a failure: the
+// ranks finish normally.
 inline int finish(int code) {
 #if KSPIN_WITH_MPI
   const Session& s = session();
-  if (s.active && s.size > 1 && code != 0) MPI_Abort(MPI_COMM_WORLD, code);
+  const bool interrupted = interrupt_requested() && code == interrupt_exit_code();
+  if (s.active && s.size > 1 && code != 0 && !interrupted) MPI_Abort(MPI_COMM_WORLD, code);
 #endif
   return code;
 }
@@ -105,6 +110,27 @@ template <class T> void broadcast(std::vector<T>& values, int root) {
 #endif
   (void)values;
   (void)root;
+}
+
+// Waits until every rank has called it (no-op on one rank).
+inline void barrier() {
+#if KSPIN_WITH_MPI
+  const Session& s = session();
+  if (s.active && s.size > 1) MPI_Barrier(MPI_COMM_WORLD);
+#endif
+}
+
+// The largest `value` over the ranks, on every rank.
+inline double max(double value) {
+#if KSPIN_WITH_MPI
+  const Session& s = session();
+  if (s.active && s.size > 1) {
+    double largest = 0;
+    MPI_Allreduce(&value, &largest, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    return largest;
+  }
+#endif
+  return value;
 }
 
 // The sum of `value` over the ranks, on every rank.

@@ -256,15 +256,16 @@ void search_worker(const Graph& graph, const AnyAdjacency& adjacency, const MaxC
                                    std::conditional_t<std::is_same_v<AnyAdjacency, DenseAdjacency>, DenseCutState, CutState>>;
   constexpr bool dense_state = !std::is_same_v<State, CutState>;
   const double tolerance = improvement_tolerance(adjacency);
-  // A stop: a callback asked for it, or another search failed.
-  const auto stop_requested = [&] { return token.stop_requested(); };
+  // Out of time, or a stop: a callback asked for it, another search failed or an interrupt came.
   const auto out_of_time = [&] { return token.stop_requested() || token.elapsed_s() >= p.budget.time_limit_s; };
   double local_best = -std::numeric_limits<double>::infinity();
   const auto offer = [&](double cut, const Spins& spins) {
     if (!(cut > local_best + tolerance)) return;
     local_best = cut;
     std::lock_guard lock(shared.mutex);
-    if (token.stop_requested()) return;  // the result is the best at the moment of the stop request
+    // The result is the best at the moment of the stop request, or, when an interrupt came before
+    // any partition was offered, the first one offered after it (the trial's first polished replica).
+    if (token.stop_requested() && shared.cut > -std::numeric_limits<double>::infinity()) return;
     const bool better = cut > shared.cut + tolerance;
     if (better || (cut >= shared.cut - tolerance && worker < shared.owner)) {
       shared.cut = cut;
@@ -311,9 +312,10 @@ void search_worker(const Graph& graph, const AnyAdjacency& adjacency, const MaxC
     }
     trials += p.relaxation.batch;
     for (const Spins& spins : rounded) {
-      // Out of time: the replicas already polished are the trial (at least one is, so that a
-      // search that spent its limit in the relaxation still returns a local optimum).
-      if (stop_requested() || (start_cut > -std::numeric_limits<double>::infinity() && out_of_time())) break;
+      // Out of time or stopped: the replicas already polished are the trial (at least one is, so
+      // that a search that spent its limit in the relaxation, or an interrupt that came during
+      // it, still returns a local optimum).
+      if (start_cut > -std::numeric_limits<double>::infinity() && out_of_time()) break;
       state.assign(spins);
       if (p.polish != PolishKind::none) one_flip_local_search(state, seed_source());
       offer(state.cut(), state.spins());
@@ -328,7 +330,7 @@ void search_worker(const Graph& graph, const AnyAdjacency& adjacency, const MaxC
   if (p.polish == PolishKind::tabu) {
     Spins best_start;
     double best_start_cut = -std::numeric_limits<double>::infinity();
-    for (Index t = 0; t < p.initial_trials && !stop_requested() && !(t > 0 && out_of_time());
+    for (Index t = 0; t < p.initial_trials && !(t > 0 && out_of_time());  // one trial at least
          t += p.relaxation.batch) {
       trial();
       if (start_cut > best_start_cut) {
@@ -376,7 +378,7 @@ void search_worker(const Graph& graph, const AnyAdjacency& adjacency, const MaxC
     budget_spent = out_of_moves();
   } else {
     const auto out_of_trials = [&] { return p.budget.trial_limit > 0 && trials >= p.budget.trial_limit; };
-    while (!out_of_trials() && !stop_requested() && !(trials > 0 && out_of_time())) trial();
+    while (!out_of_trials() && !(trials > 0 && out_of_time())) trial();  // one trial at least
     budget_spent = out_of_trials();
   }
   std::lock_guard lock(shared.mutex);

@@ -26,6 +26,7 @@
 // LearnedObjective hold scratch and must not be used by two threads at once (one per thread).
 #pragma once
 
+#include "kspin/core/interrupt.hpp"
 #include "kspin/core/finite_difference.hpp"
 #include "kspin/core/optimize.hpp"
 #include "kspin/core/text_io.hpp"
@@ -360,7 +361,17 @@ struct LearnedTrainingProblem {
 };
 }  // namespace detail
 
+namespace detail {
+// Adam's callback that ends the training at the next iteration after an interrupt (Ctrl-C once a
+// program installed kspin/core/interrupt.hpp's handler).
+struct StopOnInterrupt {
+  template <class X> bool on_step(const StepInfo<X>&) const { return interrupt_requested(); }
+};
+}  // namespace detail
+
 // Trains theta for N x M channels at `budget` over `training_channels` seeded CN(0, 1) channels.
+// An interrupt ends it at the next Adam iteration with the best theta so far (report->status
+// interrupted).
 inline LearnedBeamformer train_learned_beamformer(Index antennas, Index users, const LinkBudget& budget,
                                                   const LearnedTrainingParameters& parameters,
                                                   LearnedTrainingReport* report = nullptr) {
@@ -381,18 +392,21 @@ inline LearnedBeamformer train_learned_beamformer(Index antennas, Index users, c
   if (parameters.warmup_iterations > 0) {
     detail::LearnedTrainingProblem warmup{&objective, true, parameters.finite_difference_step};
     adam.max_iterations = parameters.warmup_iterations;
-    if (Adam(adam).optimize(warmup, theta).status == Status::non_finite) status = Status::non_finite;
+    const Status ended = Adam(adam).optimize(warmup, theta, detail::StopOnInterrupt{}).status;
+    if (ended == Status::non_finite) status = Status::non_finite;
   }
-  if (parameters.iterations > 0) {
+  if (parameters.iterations > 0 && !interrupt_requested()) {
     detail::LearnedTrainingProblem problem{&objective, false, parameters.finite_difference_step};
     adam.max_iterations = parameters.iterations;
     KeepBest<Vector<double>> best;
-    if (Adam(adam).optimize(problem, theta, best).status == Status::non_finite) status = Status::non_finite;
+    const Status ended = Adam(adam).optimize(problem, theta, best, detail::StopOnInterrupt{}).status;
+    if (ended == Status::non_finite) status = Status::non_finite;
     if (best.best_iteration >= 0) theta = best.best_x;  // the best theta seen on the training objective
   }
   // Keep theta inside the ranges validate() accepts.
   for (Index i = 0; i < parameters.steps; ++i) theta[i] = std::clamp(theta[i], -30.0, 30.0);
   for (Index i = parameters.steps; i < theta.size(); ++i) theta[i] = std::clamp(theta[i], -10.0, 10.0);
+  if (status == Status::completed && interrupt_requested()) status = Status::interrupted;
   if (report != nullptr) {
     report->final_objective = objective.mean_objective(theta, false);
     report->status = status;

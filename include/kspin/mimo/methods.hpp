@@ -9,6 +9,7 @@
 #pragma once
 
 #include "kspin/core/clock.hpp"
+#include "kspin/core/interrupt.hpp"
 #include "kspin/mimo/common.hpp"
 #include "kspin/mimo/mimo.hpp"
 
@@ -119,6 +120,7 @@ struct MethodStats {
   double sum_rate = 0.0;           // mean over the channels
   double seconds = 0.0;            // mean time per channel
   double worst_power_ratio = 0.0;  // max over channels of Tr(W W^H) / P (<= 1 when feasible)
+  Index channels = 0;              // channels solved: all of them, unless an interrupt came
 };
 
 struct Comparison {
@@ -126,6 +128,10 @@ struct Comparison {
   double training_seconds = 0.0;  // kspin_learned's one-off training (not in its time per channel)
   double learned_objective_before = 0.0;
   double learned_objective_after = 0.0;
+  // interrupted: an interrupt (Ctrl-C, kspin/core/interrupt.hpp) ended it at the next channel (or
+  // Adam iteration of the training); `methods` then holds those that solved at least one channel,
+  // each over the channels it solved.
+  Status status = Status::completed;
 };
 
 // The seed of the learned model's training channels for a comparison seeded `seed` (another
@@ -173,6 +179,7 @@ inline Comparison compare_methods(Index antennas, Index users, double snr_db, In
       LearnedTrainingReport report;
       const Stopwatch training;
       model = train_learned_beamformer(antennas, users, budget, settings.training, &report);
+      if (report.status == Status::interrupted) comparison.status = Status::interrupted;
       comparison.training_seconds = training.elapsed_s();
       comparison.learned_objective_before = report.initial_objective;
       comparison.learned_objective_after = report.final_objective;
@@ -187,8 +194,13 @@ inline Comparison compare_methods(Index antennas, Index users, double snr_db, In
     MethodStats stats;
     double fastest_loop = std::numeric_limits<double>::infinity();
     for (Index pass = 0; pass < timing_repetitions; ++pass) {
-      stats = MethodStats{};
+      if (pass > 0 && interrupt_requested()) break;  // the earlier, whole pass stands
+      MethodStats run;
       for (const ComplexMatrix& channel : channels) {
+        if (interrupt_requested()) {
+          comparison.status = Status::interrupted;
+          break;
+        }
         ComplexMatrix w;
         const Stopwatch solving;
         if (name == "mrt") {
@@ -210,16 +222,23 @@ inline Comparison compare_methods(Index antennas, Index users, double snr_db, In
         } else {
           w = learned_beamform(model, channel, learned_work).beamformer;
         }
-        stats.seconds += solving.elapsed_s();
-        stats.sum_rate += sum_rate(channel, w, budget.noise_variance, rate_work);
-        stats.worst_power_ratio = std::max(stats.worst_power_ratio, transmit_power(w) / budget.power);
+        run.seconds += solving.elapsed_s();
+        run.sum_rate += sum_rate(channel, w, budget.noise_variance, rate_work);
+        run.worst_power_ratio = std::max(run.worst_power_ratio, transmit_power(w) / budget.power);
+        ++run.channels;
       }
-      fastest_loop = std::min(fastest_loop, stats.seconds);
-      if (stats.seconds >= repeat_below_seconds) break;
+      if (run.channels < samples) {  // interrupted: the first pass's channels so far, or the earlier pass
+        if (pass == 0) stats = run;
+        break;
+      }
+      stats = run;  // the same beamformers every pass: only the time differs
+      fastest_loop = std::min(fastest_loop, run.seconds);
+      if (run.seconds >= repeat_below_seconds) break;
     }
-    stats.seconds = fastest_loop;
-    stats.sum_rate /= static_cast<double>(samples);
-    stats.seconds /= static_cast<double>(samples);
+    if (stats.channels == 0) continue;  // interrupted before its first channel
+    if (stats.channels == samples) stats.seconds = fastest_loop;
+    stats.sum_rate /= static_cast<double>(stats.channels);
+    stats.seconds /= static_cast<double>(stats.channels);
     comparison.methods[name] = stats;
   }
   return comparison;

@@ -215,6 +215,41 @@ TEST_CASE("a hook's on_step stops the run, and running again resumes it exactly"
                   "config.cfg", "another configuration");
 }
 
+TEST_CASE("an interrupt stops the run as a hook does, with status interrupted, and running again resumes it exactly",
+          "[rl][runner][checkpoint]") {
+  testing::TemporaryDirectory straight_dir("runner_interrupt_straight"), stopped_dir("runner_interrupt_stopped");
+  const PpoParameters p = tiny_ppo_with_h();
+  const RunParameters run = tiny_run();
+  const auto make = [&](std::uint64_t seed) { return make_ppo_trainer(Env{}, p, seed); };
+  const std::string config = format_config(p);
+  const std::vector<SeedResult> straight = run_seeds(make, Env{}, run, "ppo+h ReachTarget", config, straight_dir.path);
+  // Ctrl-C during seed 2's third evaluation (the flag set as the handler sets it; the hook itself
+  // asks nothing)
+  struct InterruptAt {
+    bool on_step(const RunProgress& r) const {
+      if (r.seed == 2 && r.evaluation == 3) kspin::request_interrupt();
+      return false;
+    }
+  };
+  kspin::clear_interrupt();
+  const std::vector<SeedResult> first =
+      run_seeds(make, Env{}, run, "ppo+h ReachTarget", config, stopped_dir.path, InterruptAt{});
+  kspin::clear_interrupt();
+  CHECK(first[0].status == Status::completed);
+  CHECK(first[1].status == Status::interrupted);
+  CHECK(first[1].evaluations.size() == 3);
+  CHECK(first[2].status == Status::interrupted);  // never started
+  CHECK(first[2].evaluations.empty());
+  CHECK(std::filesystem::exists(stopped_dir.path / "seed-2" / "checkpoint.bin"));
+  CHECK_FALSE(std::filesystem::exists(stopped_dir.path / "seed-2" / "result.cfg"));
+  const std::vector<SeedResult> resumed = run_seeds(make, Env{}, run, "ppo+h ReachTarget", config, stopped_dir.path);
+  for (std::size_t i = 0; i < 3; ++i) {
+    CHECK(resumed[i].status == Status::completed);
+    CHECK(resumed[i].final_evaluation.mean_return == straight[i].final_evaluation.mean_return);
+  }
+  check_same_logs(stopped_dir.path, straight_dir.path, 3);
+}
+
 // The README's "kills one midway": a child process runs the runner into a scratch directory and
 // is SIGKILLed by this process midway (at seed 2's third evaluation, where the child waits to be
 // killed, so the kill lands at the same point on every machine; its CSV streams hold unflushed

@@ -32,7 +32,10 @@
 // after its current iteration, and no further seed starts. A stopped seed saves its checkpoint
 // (with an output directory), so running again resumes it as after a kill; its SeedResult has
 // status stopped_by_callback (a seed that never started too, with no evaluations), while a seed
-// whose steps ran out has status completed.
+// whose steps ran out has status completed. An interrupt (Ctrl-C once a program installed
+// kspin/core/interrupt.hpp's handler) stops the run the same way, each running seed after its
+// current iteration, with status interrupted instead: its checkpoint saved, so that running the
+// same command again continues it exactly.
 //
 // Divergence: when train_iteration throws TrainingDiverged (a NaN or Inf gradient; common.hpp),
 // that seed's training stops there and its remaining evaluations are made at once, of the
@@ -383,7 +386,7 @@ SeedResult run_one_seed(MakeTrainer& make_trainer, const Env& env, const RunPara
     if (writing && !diverged &&
         ((stopped && unfinished) || since_checkpoint.elapsed_s() >= p.checkpoint_interval_s))
       save();
-    if (stopped && unfinished) result.status = Status::stopped_by_callback;
+    if (stopped && unfinished) result.status = interrupt_requested() ? Status::interrupted : Status::stopped_by_callback;
   }
   result.environment_steps = environment_steps(trainer);
   if (!result.evaluations.empty()) result.final_evaluation = result.evaluations.back();
@@ -459,7 +462,7 @@ std::vector<SeedResult> run_seeds(MakeTrainer&& make_trainer, const Env& env, co
   std::mutex lock;
   const Stopwatch clock;
   const PoolOptions pool{static_cast<int>(std::min<Index>(p.threads, p.seeds)), static_cast<std::int64_t>(p.seeds)};
-  run_pool(pool, clock, [&](std::int64_t i, const StopToken& token) {
+  const PoolReport pool_report = run_pool(pool, clock, [&](std::int64_t i, const StopToken& token) {
     const std::uint64_t seed = static_cast<std::uint64_t>(p.first_seed + i);
     const auto report = [&](const RunProgress& progress) {
       std::lock_guard guard(lock);
@@ -469,6 +472,10 @@ std::vector<SeedResult> run_seeds(MakeTrainer&& make_trainer, const Env& env, co
     const fs::path directory = out.empty() ? fs::path() : out / ("seed-" + std::to_string(seed));
     results[static_cast<std::size_t>(i)] = detail::run_one_seed(make_trainer, env, p, seed, kind, directory, report, &token);
   });
+  if (pool_report.interrupted)  // the seeds an interrupt kept from starting
+    for (SeedResult& r : results)
+      if (r.status == Status::stopped_by_callback && r.evaluations.empty() && r.environment_steps == 0)
+        r.status = Status::interrupted;
   (hooks::end(callbacks, static_cast<const std::vector<SeedResult>&>(results)), ...);
   return results;
 }

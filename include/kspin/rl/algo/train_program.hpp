@@ -18,6 +18,7 @@
 #pragma once
 
 #include "kspin/core/cli.hpp"
+#include "kspin/core/interrupt.hpp"
 #include "kspin/core/json.hpp"
 #include "kspin/core/mpi.hpp"
 #include "kspin/core/text_io.hpp"
@@ -253,6 +254,9 @@ int train_with(const TrainOptions& o, const TrainContext& c, const Env& env, Par
     }
   };
   const auto make_trainer = [&](std::uint64_t seed) { return make(parameters, seed); };
+  // Ctrl-C / SIGTERM: every running seed stops after its current iteration and saves its
+  // checkpoint; the same command then continues (a second signal ends the program at once).
+  kspin::install_interrupt_handler();
   const std::vector<rl::SeedResult> results = train_seeds_distributed(
       run, std::filesystem::path(o.out), config_text, [&](Index first, Index count) {
         rl::RunParameters block = run;
@@ -262,6 +266,23 @@ int train_with(const TrainOptions& o, const TrainContext& c, const Env& env, Par
                              PrintProgress{run.evaluations});
       });
   if (session.rank != 0) return 0;
+  const auto unfinished = std::count_if(results.begin(), results.end(), [](const rl::SeedResult& r) {
+    return r.status == Status::interrupted || r.status == Status::stopped_by_callback;
+  });
+  if (kspin::interrupt_requested() && unfinished > 0) {
+    std::fprintf(stderr, "%s train: interrupted; %lld of %zu seeds finished%s\n", c.program.c_str(),
+                 static_cast<long long>(results.size() - static_cast<std::size_t>(unfinished)), results.size(),
+                 o.out.empty() ? " (no --out: nothing to resume from)"
+                               : ", the others' checkpoints saved: the same command continues them");
+    if (o.json) {
+      json::JsonObject line(json_digits);
+      line.merge(c.json_fields).add("algo", o.algo).add("steps", run.steps).add("seeds", results.size())
+          .add("first_seed", run.first_seed).add("seeds_finished", static_cast<Index>(results.size()) - unfinished)
+          .add("interrupted", true);
+      std::printf("%s\n", line.str().c_str());
+    }
+    return kspin::interrupt_exit_code();  // 130 / 143; summary.json and curve.csv wait for the last seed
+  }
   std::vector<double> finals;
   double seconds = 0, goal = 0;
   Index reaching = 0;  // seeds whose deterministic policy ends by termination in >= half the episodes
