@@ -14,7 +14,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=1800
 runs=10000000
-targets="gset,edge_list,partition,qubo_orlib,qubo_mqlib,qubo_qbsolv,qubo_coo,assignment,einsum,cotengra_json,rlsolver,linear_path,ssa_path,qsim,npy,sliced_plan,rl_config_ppo,rl_config_ddpg,rl_checkpoint_ppo,rl_checkpoint_ddpg,rl_evaluations,mujoco_task_choice,mujoco_config"
+targets="gset,edge_list,partition,qubo_orlib,qubo_mqlib,qubo_qbsolv,qubo_coo,assignment,einsum,cotengra_json,rlsolver,linear_path,ssa_path,qsim,npy,sliced_plan,rl_config_ppo,rl_config_ddpg,rl_checkpoint_ppo,rl_checkpoint_ddpg,rl_evaluations,rl_result,mujoco_task_choice,mujoco_config"
 out=runs/fuzz
 while [ $# -gt 0 ]; do
   case "$1" in

@@ -5,7 +5,7 @@
 set(kspin_fuzz_targets maxcut_targets.cpp tnco_targets.cpp rl_targets.cpp)
 set(kspin_fuzz_target_names gset edge_list partition qubo_orlib qubo_mqlib qubo_qbsolv qubo_coo assignment einsum
     cotengra_json rlsolver linear_path ssa_path qsim npy sliced_plan rl_config_ppo rl_config_ddpg rl_checkpoint_ppo
-    rl_checkpoint_ddpg rl_evaluations)
+    rl_checkpoint_ddpg rl_evaluations rl_result)
 # The MuJoCo adapter's targets (mujoco_targets.cpp) where the adapter is built.
 if(TARGET kspin_mujoco_adapter)
   list(APPEND kspin_fuzz_targets mujoco_targets.cpp)

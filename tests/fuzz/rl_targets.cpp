@@ -6,6 +6,8 @@
 
 #include <kspin/rl/rl.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -153,6 +155,43 @@ void rl_evaluations(std::string_view bytes) {
   KSPIN_FUZZ_CHECK(text_back == text);
 }
 
+// A seed's result.cfg (read back by a rerun: runner.hpp's read_finished_seed) beside a fixed
+// evaluation log: where it reads, write_finished_seed writes it again and the copy reads back as
+// the same result (seconds to the 10 digits written).
+struct ScratchDirectory {
+  std::filesystem::path path;
+  explicit ScratchDirectory(const char* name)
+      : path(std::filesystem::temp_directory_path() /
+             ("kspin-fuzz-" + std::to_string(static_cast<long long>(::getpid())) + "-" + name)) {
+    std::filesystem::create_directories(path);
+  }
+  ScratchDirectory(const ScratchDirectory&) = delete;
+  ScratchDirectory& operator=(const ScratchDirectory&) = delete;
+  ~ScratchDirectory() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
+  }
+};
+constexpr const char* result_evaluations = "environment_steps,mean_return,std_return,goal_fraction,episodes\n"
+                                           "200,-250.5,10,0,3\n400,-123.25,4.5,0.5,3\n";
+void rl_result(std::string_view bytes) {
+  const ScratchDirectory input("result"), again("result-again");
+  const rl::detail::SeedFiles files(input.path), files_again(again.path);
+  write_bytes(files.evaluations_csv, result_evaluations);
+  write_bytes(files_again.evaluations_csv, result_evaluations);
+  write_bytes(files.done, bytes);
+  const rl::SeedResult result = rl::detail::read_finished_seed(files, 1);
+  KSPIN_FUZZ_CHECK(result.final_evaluation.mean_return == -123.25);
+  rl::detail::write_finished_seed(files_again, result);
+  const rl::SeedResult back = rl::detail::read_finished_seed(files_again, 1);
+  KSPIN_FUZZ_CHECK(back.environment_steps == result.environment_steps);
+  KSPIN_FUZZ_CHECK(back.episodes == result.episodes);
+  KSPIN_FUZZ_CHECK(back.status == result.status);
+  KSPIN_FUZZ_CHECK(back.status != Status::non_finite || !back.divergence.empty());
+  KSPIN_FUZZ_CHECK(result.divergence.empty() || back.divergence == result.divergence);
+  KSPIN_FUZZ_CHECK(std::abs(back.seconds - result.seconds) <= 1e-9 * std::max(1.0, result.seconds));
+}
+
 }  // namespace
 
 void add_rl_targets(std::vector<NamedTarget>& targets) {
@@ -160,7 +199,8 @@ void add_rl_targets(std::vector<NamedTarget>& targets) {
                                  {"rl_config_ddpg", rl_config_ddpg},
                                  {"rl_checkpoint_ppo", rl_checkpoint_ppo, rl_checkpoint_ppo_seed},
                                  {"rl_checkpoint_ddpg", rl_checkpoint_ddpg, rl_checkpoint_ddpg_seed},
-                                 {"rl_evaluations", rl_evaluations}});
+                                 {"rl_evaluations", rl_evaluations},
+                                 {"rl_result", rl_result}});
 }
 
 }  // namespace kspin::fuzz

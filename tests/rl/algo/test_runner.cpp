@@ -332,6 +332,27 @@ TEST_CASE("the runner's files: I/O failures are runtime errors, bad content inva
   // a checkpoint of another kind is bad input
   REQUIRE_INVALID(run_seeds(make, Env{}, run, "ddpg ReachTarget", "", dir.path / "run"), "checkpoint.bin",
                   "not a checkpoint of this kind");
+  // a damaged result.cfg is bad input, not taken for the seed's result
+  const std::vector<SeedResult> done = run_seeds(make, Env{}, run, "ppo ReachTarget", "", dir.path / "done");
+  const std::filesystem::path result_cfg = dir.path / "done" / "seed-1" / "result.cfg";
+  const std::string good = read_file(result_cfg);
+  const auto rerun_with = [&](const std::string& text) {
+    std::ofstream(result_cfg, std::ios::trunc) << text;
+    return run_seeds(make, Env{}, run, "ppo ReachTarget", "", dir.path / "done");
+  };
+  CHECK(rerun_with(good)[0].final_evaluation.mean_return == done[0].final_evaluation.mean_return);
+  REQUIRE_INVALID(rerun_with(good + "bogus = 1\n"), "result.cfg", "unknown key 'bogus'");
+  const std::size_t seconds = good.find("seconds = ");
+  REQUIRE(seconds != std::string::npos);
+  REQUIRE_INVALID(rerun_with(good.substr(0, seconds)), "result.cfg", "needs the key 'seconds'");
+  REQUIRE_INVALID(rerun_with(good.substr(0, seconds) + "seconds = nan\n"), "result.cfg:5", "bad value 'nan' for key 'seconds'");
+  std::string other_return = good;
+  const std::size_t final_line = other_return.find("final_return = ");
+  other_return.replace(final_line, other_return.find('\n', final_line) - final_line, "final_return = 12345");
+  REQUIRE_INVALID(rerun_with(other_return), "result.cfg", "is not the last evaluation's return");
+  std::string other_seed = good;
+  other_seed.replace(0, other_seed.find('\n'), "seed = 9");
+  REQUIRE_INVALID(rerun_with(other_seed), "the result of seed 9 in the directory of seed 1");
 }
 
 TEST_CASE("a seed whose training diverges stays in the results, evaluated as it was", "[rl][runner]") {

@@ -70,6 +70,7 @@
 #include "kspin/rl/random.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -79,6 +80,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace kspin::rl {
@@ -226,20 +228,72 @@ inline constexpr const char* iterations_header =
     "environment_steps,actor_loss,critic_loss,entropy,h_energy,learning_rate\n";
 
 // A seed that finished in an earlier run, read back from its result.cfg and evaluation log.
+// result.cfg is what write_finished_seed writes: the keys seed, final_return, environment_steps,
+// episodes and seconds (and, for a diverged seed, status = non_finite, diverged_at_steps and
+// divergence), each once and of its type. A missing, unknown or malformed key, another seed's
+// number or a final return that is not the log's last evaluation is refused by name
+// (std::invalid_argument): a damaged result is not taken for the seed's.
 inline SeedResult read_finished_seed(const SeedFiles& files, std::uint64_t seed) {
   SeedResult result;
   result.seed = seed;
-  const ConfigFile finished = read_config(files.done.string());
+  const std::string where = files.done.string();
+  const ConfigFile finished = read_config(where);
   result.evaluations = read_evaluations(files.evaluations_csv);
   require(!result.evaluations.empty(), files.evaluations_csv.string(), "a finished seed has no evaluations");
   result.final_evaluation = result.evaluations.back();
+  double final_return = 0;
+  bool has_seed = false, has_final = false, has_steps = false, has_episodes = false, has_seconds = false;
+  bool has_diverged_at = false, has_divergence = false;
   for (const ConfigEntry& e : finished.entries) {
-    if (e.key == "seconds") parse_config_value(e.value, result.seconds);
-    if (e.key == "episodes") parse_config_value(e.value, result.episodes);
-    if (e.key == "environment_steps") parse_config_value(e.value, result.environment_steps);
-    if (e.key == "status" && e.value == to_string(Status::non_finite)) result.status = Status::non_finite;
-    if (e.key == "divergence") result.divergence = e.value;
+    const std::string at = where + ":" + std::to_string(e.line);
+    const auto bad = [&](const char* expected) {
+      fail(at, "bad value '", e.value, "' for key '", e.key, "' (expected ", expected, ")");
+    };
+    Index count = 0;
+    if (e.key == "seed") {
+      if (!parse_config_value(e.value, count) || count < 0) bad("the seed's number");
+      require(static_cast<std::uint64_t>(count) == seed, at, "the result of seed ", count, " in the directory of seed ",
+              seed);
+      has_seed = true;
+    } else if (e.key == "final_return") {
+      if (!parse_config_value(e.value, final_return)) bad("a finite number");
+      has_final = true;
+    } else if (e.key == "environment_steps" || e.key == "episodes" || e.key == "diverged_at_steps") {
+      if (!parse_config_value(e.value, count) || count < 0) bad("an integer >= 0");
+      if (e.key == "environment_steps") {
+        result.environment_steps = count;
+        has_steps = true;
+      } else if (e.key == "episodes") {
+        result.episodes = count;
+        has_episodes = true;
+      } else {
+        has_diverged_at = true;
+      }
+    } else if (e.key == "seconds") {
+      if (!parse_config_value(e.value, result.seconds) || result.seconds < 0) bad("a finite number >= 0");
+      has_seconds = true;
+    } else if (e.key == "status") {
+      if (e.value != to_string(Status::non_finite)) bad("non_finite, the one status a result records");
+      result.status = Status::non_finite;
+    } else if (e.key == "divergence") {
+      result.divergence = e.value;
+      has_divergence = true;
+    } else {
+      fail(at, "unknown key '", e.key, "' in a seed's result (known keys: seed, final_return, environment_steps, ",
+           "episodes, seconds, status, diverged_at_steps, divergence)");
+    }
   }
+  for (const auto& [present, key] : {std::pair{has_seed, "seed"}, std::pair{has_final, "final_return"},
+                                     std::pair{has_steps, "environment_steps"}, std::pair{has_episodes, "episodes"},
+                                     std::pair{has_seconds, "seconds"}})
+    require(present, where, "a seed's result needs the key '", key, "'");
+  require((result.status == Status::non_finite) == has_diverged_at &&
+              (result.status == Status::non_finite) == has_divergence,
+          where, "status = non_finite, diverged_at_steps and divergence go together");
+  // written with 10 significant digits (write_finished_seed), the log's value with all of them
+  const double logged = result.final_evaluation.mean_return;
+  require(std::abs(final_return - logged) <= 1e-9 * std::max(1.0, std::abs(logged)), where, "final_return ",
+          final_return, " is not the last evaluation's return in ", files.evaluations_csv.string(), " (", logged, ")");
   result.resumed = true;
   return result;
 }
@@ -255,6 +309,7 @@ inline void write_finished_seed(const SeedFiles& files, const SeedResult& result
     std::string message = result.divergence;  // one line, no comment character (config.hpp)
     for (char& c : message)
       if (c == '\n' || c == '\r' || c == '#') c = ' ';
+    if (message.find_first_not_of(" \t") == std::string::npos) message = "(no message)";  // a key needs a value
     text << "status = " << to_string(result.status) << "\ndiverged_at_steps = " << result.environment_steps
          << "\ndivergence = " << message << "\n";
   }
