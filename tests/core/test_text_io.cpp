@@ -6,9 +6,16 @@
 
 #include <catch2/catch.hpp>
 
+#include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <thread>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace kspin;
 namespace fs = std::filesystem;
@@ -49,6 +56,70 @@ TEST_CASE("text io: a write replaces the file atomically, special files in place
   CHECK_FALSE(fs::exists(dir / "taken.tmp"));
   const fs::path missing = dir / "no-such-folder" / "x.txt";
   CHECK_THROWS_WITH(detail::write_text_file(missing, "x"), Catch::Contains("x.txt: cannot open the file for writing"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("text io: a writer killed mid-write leaves the old file or the new one, never a part", "[core][io]") {
+  // A child rewrites the file with two 4 MB texts in turn; it is SIGKILLed 12 times at moments
+  // spread over its writes (most land while a text is being written to the temporary), and after
+  // each kill the file holds one of the two texts whole.
+  const fs::path dir = fs::temp_directory_path() / "kspin-test-text-io-kill";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path file = dir / "plan.json";
+  const std::string a(4 << 20, 'a'), b(4 << 20, 'b');
+  detail::write_text_file(file, a);
+  int mid_write = 0;  // kills that left a temporary: they landed between a write and its rename
+  for (int kill = 0; kill < 12; ++kill) {
+    const pid_t child = ::fork();
+    REQUIRE(child >= 0);
+    if (child == 0) {
+      for (int k = 0;; ++k) detail::write_text_file(file, k % 2 ? a : b);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(3 + 7 * kill));
+    ::kill(child, SIGKILL);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    REQUIRE(WIFSIGNALED(status));
+    const std::string now = detail::read_text_file(file);
+    CHECK((now == a || now == b));
+    mid_write += fs::exists(dir / "plan.json.tmp") ? 1 : 0;
+  }
+  CHECK(mid_write > 0);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("text io: a full file system (RLIMIT_FSIZE, as ulimit -f) is a clear error, the old file intact",
+          "[core][io]") {
+  const fs::path dir = fs::temp_directory_path() / "kspin-test-text-io-full";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path file = dir / "cut.txt";
+  detail::write_text_file(file, "the old partition\n");
+  // In a child, so that the limit and the ignored SIGXFSZ stay there: writes past 64 KiB fail
+  // with EFBIG, as on a full disk. Exit 0: the error named the file and "write error" and left
+  // no temporary; 1: no error; 2: another message.
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{64 << 10, 64 << 10};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    try {
+      detail::write_text_file(file, std::string(1 << 20, 'x'));
+    } catch (const std::runtime_error& error) {
+      const std::string message = error.what();
+      const bool named = message.find("cut.txt") != std::string::npos && message.find("write error") != std::string::npos;
+      ::_exit(named && !fs::exists(dir / "cut.txt.tmp") ? 0 : 2);
+    }
+    ::_exit(1);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  CHECK(detail::read_text_file(file) == "the old partition\n");
+  CHECK_FALSE(fs::exists(dir / "cut.txt.tmp"));
   fs::remove_all(dir);
 }
 

@@ -6,7 +6,14 @@
 
 #include <catch2/catch.hpp>
 
+#include <csignal>
 #include <fstream>
+#include <iterator>
+#include <string>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace kspin;
 using namespace kspin::rl;
@@ -55,6 +62,50 @@ TEST_CASE("a checkpoint reads back every record bit for bit", "[rl][checkpoint]"
   CHECK(flag);
   CHECK(rng2() == rng());  // the stream continues where it was saved
   CHECK(counts2 == counts);
+}
+
+TEST_CASE("a checkpoint on a full file system (RLIMIT_FSIZE, as ulimit -f) is a clear error, the old one intact",
+          "[rl][checkpoint]") {
+  testing::TemporaryDirectory dir("checkpoint_full");
+  const std::string path = (dir.path / "checkpoint.bin").string();
+  {
+    CheckpointWriter out(path, "test");
+    out.write("real", 1.5);
+    out.commit();
+  }
+  const auto bytes_of = [](const std::string& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string old = bytes_of(path);
+  // In a child (the limit and the ignored SIGXFSZ stay there): 8 MB of records past a 64 KiB
+  // limit. Exit 0: commit() raised a runtime_error naming the file; 1: it did not.
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{64 << 10, 64 << 10};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    try {
+      CheckpointWriter out(path, "test");
+      out.write("large", Matrix<double>::Ones(1000, 1000).eval());
+      out.commit();
+    } catch (const std::runtime_error& error) {
+      ::_exit(std::string(error.what()).find("checkpoint") != std::string::npos ? 0 : 2);
+    }
+    ::_exit(1);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  CHECK(bytes_of(path) == old);  // the old checkpoint, whole
+  CHECK_FALSE(std::filesystem::exists(path + ".tmp"));
+  CheckpointReader in(path, "test");
+  double real = 0;
+  in.read("real", real);
+  in.finish();
+  CHECK(real == 1.5);
 }
 
 TEST_CASE("a checkpoint of another kind, shape or length is refused", "[rl][checkpoint]") {
