@@ -1,6 +1,7 @@
 // Tests for kspin/core/text_io.hpp: whole-file reads and writes (replaced atomically), their
 // errors, and fail_at.
 #include "support/helpers.hpp"
+#include "support/processes.hpp"
 
 #include <kspin/core/text_io.hpp>
 
@@ -13,7 +14,6 @@
 #include <string>
 #include <thread>
 
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -96,28 +96,19 @@ TEST_CASE("text io: a full file system (RLIMIT_FSIZE, as ulimit -f) is a clear e
   fs::create_directories(dir);
   const fs::path file = dir / "cut.txt";
   detail::write_text_file(file, "the old partition\n");
-  // In a child, so that the limit and the ignored SIGXFSZ stay there: writes past 64 KiB fail
-  // with EFBIG, as on a full disk. Exit 0: the error named the file and "write error" and left
-  // no temporary; 1: no error; 2: another message.
-  const pid_t child = ::fork();
-  REQUIRE(child >= 0);
-  if (child == 0) {
-    std::signal(SIGXFSZ, SIG_IGN);
-    const rlimit limit{64 << 10, 64 << 10};
-    ::setrlimit(RLIMIT_FSIZE, &limit);
+  // Writes past 64 KiB fail with EFBIG, as on a full disk. Exit 0: the error named the file and
+  // "write error" and left no temporary; 1: no error; 2: another message.
+  const int code = testing::exit_code_with_file_size_limit(64 << 10, [&] {
     try {
       detail::write_text_file(file, std::string(1 << 20, 'x'));
     } catch (const std::runtime_error& error) {
       const std::string message = error.what();
       const bool named = message.find("cut.txt") != std::string::npos && message.find("write error") != std::string::npos;
-      ::_exit(named && !fs::exists(dir / "cut.txt.tmp") ? 0 : 2);
+      return named && !fs::exists(dir / "cut.txt.tmp") ? 0 : 2;
     }
-    ::_exit(1);
-  }
-  int status = 0;
-  ::waitpid(child, &status, 0);
-  REQUIRE(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 0);
+    return 1;
+  });
+  CHECK(code == 0);
   CHECK(detail::read_text_file(file) == "the old partition\n");
   CHECK_FALSE(fs::exists(dir / "cut.txt.tmp"));
   fs::remove_all(dir);

@@ -35,14 +35,15 @@ if(KSPIN_BUILD_EXAMPLES)
   set_tests_properties("mimo: kspin-mimo saves a trained model" PROPERTIES FIXTURES_SETUP mimo_model)
   set_tests_properties("mimo: kspin-mimo loads the saved model" PROPERTIES FIXTURES_REQUIRED mimo_model
     PASS_REGULAR_EXPRESSION "\"kspin_learned\": \\{\"sum_rate\": [0-9.]+")
-  # Ctrl-C (SIGINT after 1 s of a comparison of minutes): the figures over the channels solved so
+  # Ctrl-C (SIGINT after 2 s of a comparison of about a minute; its channels are drawn in
+  # milliseconds, so the signal lands among the solves): the figures over the channels solved so
   # far, "interrupted": true, exit 130 (timeout --foreground: one signal, see tests/maxcut).
   find_program(KSPIN_TIMEOUT timeout)
   if(KSPIN_TIMEOUT)
     kspin_cli_test("mimo: kspin-mimo stops at the next channel on SIGINT" 130
-      "interrupted: kspin_solve [1-9][0-9]*/100000 channels solved\n.*\"kspin_solve\": \\{\"sum_rate\": [0-9.]+, \"time_s\": [0-9.e-]+, \"channels\": [1-9][0-9]*\\}\\}, \"interrupted\": true\\}"
-      COMMAND ${KSPIN_TIMEOUT} --foreground --preserve-status -s INT 1 $<TARGET_FILE:kspin-mimo> --antennas 8 --users 8
-              --snr-db 10 --samples 100000 --methods kspin_solve --json)
+      "interrupted: kspin_solve [1-9][0-9]*/5000 channels solved\n.*\"kspin_solve\": \\{\"sum_rate\": [0-9.]+, \"time_s\": [0-9.e-]+, \"channels\": [1-9][0-9]*\\}\\}, \"interrupted\": true\\}"
+      COMMAND ${KSPIN_TIMEOUT} --foreground --preserve-status -s INT 2 $<TARGET_FILE:kspin-mimo> --antennas 8 --users 8
+              --snr-db 10 --samples 5000 --methods kspin_solve --solve-iterations 1000 --json)
   endif()
   # Bad arguments: exit code 2 (or the optional 4th argument: 1 for a file that cannot be read)
   # and a message on stderr (tests/mimo/cli_check.cmake checks both).

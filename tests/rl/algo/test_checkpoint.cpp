@@ -1,19 +1,16 @@
 // Tests for kspin/rl/algo/checkpoint.hpp and state_io.hpp: named, shape-checked records.
 #include "rl/algo/support.hpp"
 #include "support/helpers.hpp"
+#include "support/processes.hpp"
 
 #include <kspin/rl/rl.hpp>
 
 #include <catch2/catch.hpp>
 
-#include <csignal>
 #include <fstream>
 #include <iterator>
 #include <string>
 
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 using namespace kspin;
 using namespace kspin::rl;
@@ -78,27 +75,19 @@ TEST_CASE("a checkpoint on a full file system (RLIMIT_FSIZE, as ulimit -f) is a 
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   };
   const std::string old = bytes_of(path);
-  // In a child (the limit and the ignored SIGXFSZ stay there): 8 MB of records past a 64 KiB
-  // limit. Exit 0: commit() raised a runtime_error naming the file; 1: it did not.
-  const pid_t child = ::fork();
-  REQUIRE(child >= 0);
-  if (child == 0) {
-    std::signal(SIGXFSZ, SIG_IGN);
-    const rlimit limit{64 << 10, 64 << 10};
-    ::setrlimit(RLIMIT_FSIZE, &limit);
+  // 8 MB of records past a 64 KiB limit. Exit 0: commit() raised a runtime_error naming the
+  // checkpoint; 1: it did not.
+  const int code = testing::exit_code_with_file_size_limit(64 << 10, [&] {
     try {
       CheckpointWriter out(path, "test");
       out.write("large", Matrix<double>::Ones(1000, 1000).eval());
       out.commit();
     } catch (const std::runtime_error& error) {
-      ::_exit(std::string(error.what()).find("checkpoint") != std::string::npos ? 0 : 2);
+      return std::string(error.what()).find("checkpoint") != std::string::npos ? 0 : 2;
     }
-    ::_exit(1);
-  }
-  int status = 0;
-  ::waitpid(child, &status, 0);
-  REQUIRE(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 0);
+    return 1;
+  });
+  CHECK(code == 0);
   CHECK(bytes_of(path) == old);  // the old checkpoint, whole
   CHECK_FALSE(std::filesystem::exists(path + ".tmp"));
   CheckpointReader in(path, "test");

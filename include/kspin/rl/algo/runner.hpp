@@ -227,6 +227,15 @@ inline constexpr const char* evaluations_header = "environment_steps,mean_return
 inline constexpr const char* iterations_header =
     "environment_steps,actor_loss,critic_loss,entropy,h_energy,learning_rate\n";
 
+// A divergence message as result.cfg holds it: one line without a comment character (config.hpp's
+// format), never empty (a key needs a value).
+inline std::string one_line_message(std::string message) {
+  for (char& c : message)
+    if (c == '\n' || c == '\r' || c == '#') c = ' ';
+  const std::size_t first = message.find_first_not_of(" \t"), last = message.find_last_not_of(" \t");
+  return first == std::string::npos ? std::string("(no message)") : message.substr(first, last - first + 1);
+}
+
 // A seed that finished in an earlier run, read back from its result.cfg and evaluation log.
 // result.cfg is what write_finished_seed writes: the keys seed, final_return, environment_steps,
 // episodes and seconds (and, for a diverged seed, status = non_finite, diverged_at_steps and
@@ -276,7 +285,7 @@ inline SeedResult read_finished_seed(const SeedFiles& files, std::uint64_t seed)
       if (e.value != to_string(Status::non_finite)) bad("non_finite, the one status a result records");
       result.status = Status::non_finite;
     } else if (e.key == "divergence") {
-      result.divergence = e.value;
+      result.divergence = one_line_message(e.value);  // as written: a '\r' inside reads back as a blank
       has_divergence = true;
     } else {
       fail(at, "unknown key '", e.key, "' in a seed's result (known keys: seed, final_return, environment_steps, ",
@@ -306,10 +315,7 @@ inline void write_finished_seed(const SeedFiles& files, const SeedResult& result
        << "\nenvironment_steps = " << result.environment_steps << "\nepisodes = " << result.episodes
        << "\nseconds = " << result.seconds << "\n";
   if (result.status == Status::non_finite) {
-    std::string message = result.divergence;  // one line, no comment character (config.hpp)
-    for (char& c : message)
-      if (c == '\n' || c == '\r' || c == '#') c = ' ';
-    if (message.find_first_not_of(" \t") == std::string::npos) message = "(no message)";  // a key needs a value
+    const std::string message = one_line_message(result.divergence);
     text << "status = " << to_string(result.status) << "\ndiverged_at_steps = " << result.environment_steps
          << "\ndivergence = " << message << "\n";
   }
