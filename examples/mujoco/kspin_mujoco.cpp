@@ -92,7 +92,7 @@ TrainOptions parse_train(int argc, char** argv) {
                                             [&](const std::string& flag, kspin::cli::ArgumentCursor& arguments) {
                                               return o.choice.parse(flag, arguments);
                                             });
-  o.choice.check();
+  o.choice.check_recordable();
   return o;
 }
 
@@ -153,7 +153,7 @@ EvaluateOptions parse_evaluate(int argc, char** argv) {
       bad_argument("unknown option: " + flag);
     }
   }
-  o.choice.check();
+  o.choice.check_recordable();
   if (o.run.empty()) bad_argument("evaluate needs --run DIR");
   if (o.episodes == 0) bad_argument("evaluate needs --episodes E");
   return o;

@@ -52,13 +52,19 @@ struct TaskChoice {
     return false;
   }
 
-  // The whole choice: one of --task or --model, --body with --model, names config.cfg can hold.
+  // The whole choice: one of --task or --model, and --body with --model.
   void check() const {
     if (task.empty() && model.empty()) kspin::cli::bad_argument("needs --task or --model");
     if (!task.empty() && !model.empty()) kspin::cli::bad_argument("--task and --model exclude each other");
     if (!model.empty() && body.empty())
       kspin::cli::bad_argument("--model needs --body NAME (the body whose forward speed is rewarded)");
     if (model.empty() && !body.empty()) kspin::cli::bad_argument("--body goes with --model");
+  }
+
+  // For the commands that record the choice in <out>/config.cfg or compare it with a record
+  // (train, evaluate): check(), and names config.cfg can hold.
+  void check_recordable() const {
+    check();
     if (model.empty()) return;
     if (!recordable_in_config(recorded_model()))
       kspin::cli::bad_argument("--model: the path '" + recorded_model() +

@@ -22,13 +22,21 @@ TEST_CASE("interrupt: the handler records SIGINT or SIGTERM; the exit code is 12
   CHECK(interrupt_signal() == SIGTERM);
   CHECK(interrupt_exit_code() == 143);
   CHECK(cli::exit_code_of(Status::interrupted) == 143);
-  // the handler put SIGTERM back to its default action: a second one would end the process
+  // the handler put both signals back to their default action: a second one of either kind
+  // would end the process
   CHECK(std::signal(SIGTERM, SIG_DFL) == SIG_DFL);
+  CHECK(std::signal(SIGINT, SIG_DFL) == SIG_DFL);
   clear_interrupt();
   CHECK_FALSE(interrupt_requested());
   CHECK(interrupt_signal() == 0);
 
+  install_interrupt_handler();
   REQUIRE(std::raise(SIGINT) == 0);
+  CHECK(interrupt_signal() == SIGINT);
+  CHECK(interrupt_exit_code() == 130);
+  // a later signal (here with the handler put back) does not replace the first one's number
+  install_interrupt_handler();
+  REQUIRE(std::raise(SIGTERM) == 0);
   CHECK(interrupt_signal() == SIGINT);
   CHECK(interrupt_exit_code() == 130);
   clear_interrupt();

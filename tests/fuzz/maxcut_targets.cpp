@@ -19,10 +19,12 @@ std::istringstream stream_of(std::string_view bytes) { return std::istringstream
 void graph_round_trip(std::string_view bytes, const mc::GraphReadOptions& options) {
   std::istringstream in = stream_of(bytes);
   const mc::Graph graph = mc::parse_graph(in, "fuzz", options);
-  std::ostringstream out;
-  mc::write_gset(out, graph);
-  std::istringstream again(out.str());
-  const mc::Graph back = mc::parse_graph(again, "round trip");
+  const mc::Graph back = own_output([&] {
+    std::ostringstream out;
+    mc::write_gset(out, graph);
+    std::istringstream again(out.str());
+    return mc::parse_graph(again, "round trip");
+  });
   KSPIN_FUZZ_CHECK(back.vertex_count == graph.vertex_count);
   KSPIN_FUZZ_CHECK(back.edges.size() == graph.edges.size());
   for (std::size_t e = 0; e < graph.edges.size(); ++e) {
@@ -43,10 +45,12 @@ void edge_list(std::string_view bytes) {
 void partition(std::string_view bytes) {
   std::istringstream in = stream_of(bytes);
   const mc::Spins spins = mc::parse_partition(in, "fuzz", 16);
-  std::ostringstream out;
-  mc::write_partition(out, spins);
-  std::istringstream again(out.str());
-  KSPIN_FUZZ_CHECK(mc::parse_partition(again, "round trip", 16) == spins);
+  KSPIN_FUZZ_CHECK(own_output([&] {
+                     std::ostringstream out;
+                     mc::write_partition(out, spins);
+                     std::istringstream again(out.str());
+                     return mc::parse_partition(again, "round trip", 16);
+                   }) == spins);
 }
 
 // The problem's terms without zeros, each pair as (min, max), sorted: what a writer keeps.
@@ -81,10 +85,12 @@ void qubo_round_trip(std::string_view bytes, mc::QuboFormat format) {
     }
   }
   if (qubo.offset != 0) return;  // the formats have no constant term: write_qubo refuses it
-  std::ostringstream out;
-  mc::write_qubo(out, qubo, format);
-  std::istringstream again(out.str());
-  const mc::Qubo back = mc::parse_qubo(again, "round trip", mc::QuboReadOptions{format, 1});
+  const mc::Qubo back = own_output([&] {
+    std::ostringstream out;
+    mc::write_qubo(out, qubo, format);
+    std::istringstream again(out.str());
+    return mc::parse_qubo(again, "round trip", mc::QuboReadOptions{format, 1});
+  });
   KSPIN_FUZZ_CHECK(back.variable_count == qubo.variable_count);
   KSPIN_FUZZ_CHECK(back.linear == qubo.linear);
   const std::vector<mc::QuboCoupling> before = normalized(qubo), after = normalized(back);
@@ -103,8 +109,10 @@ void assignment(std::string_view bytes) {
   const mc::Assignment x = mc::parse_assignment(in, "fuzz", 16);
   std::string text;
   for (const std::uint8_t v : x) text += v ? "1\n" : "0\n";
-  std::istringstream again(text);
-  KSPIN_FUZZ_CHECK(mc::parse_assignment(again, "round trip", 16) == x);
+  KSPIN_FUZZ_CHECK(own_output([&] {
+                     std::istringstream again(text);
+                     return mc::parse_assignment(again, "round trip", 16);
+                   }) == x);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cstring>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -52,11 +53,16 @@ void mujoco_task_choice(std::string_view bytes) {
                                      [&](const std::string& flag, cli::ArgumentCursor& arguments) {
                                        return choice.parse(flag, arguments);
                                      });
-  choice.check();
+  choice.check_recordable();
   KSPIN_FUZZ_CHECK(choice.task.empty() != choice.model.empty());
 
   std::istringstream lines(choice.config_lines());
-  const rl::ConfigFile record = rl::parse_config(lines, "config.cfg");
+  rl::ConfigFile record;
+  try {  // a choice check() accepts must make lines that parse
+    record = rl::parse_config(lines, "config.cfg");
+  } catch (const std::invalid_argument&) {
+    KSPIN_FUZZ_CHECK(!"config.cfg's lines for an accepted choice do not parse");
+  }
   KSPIN_FUZZ_CHECK(recorded_value(record, "task") == choice.task);
   if (!choice.task.empty()) {
     KSPIN_FUZZ_CHECK(mj::find_task(choice.task).has_value());
@@ -96,7 +102,11 @@ void mujoco_config(std::string_view bytes) {
   const std::string text = rl::format_config(env);
   std::istringstream again(text);
   mj::MujocoParameters back = mj::make_task(task);
-  rl::apply_config(back, rl::parse_config(again, "round trip"));
+  try {  // what format_config wrote must apply again
+    rl::apply_config(back, rl::parse_config(again, "round trip"));
+  } catch (const std::invalid_argument&) {
+    KSPIN_FUZZ_CHECK(!"format_config's text of valid parameters is refused");
+  }
   KSPIN_FUZZ_CHECK(rl::format_config(back) == text);
 }
 

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include <unistd.h>
@@ -30,7 +31,11 @@ template <class Parameters> void config_round_trip(std::string_view bytes) {
   const std::string text = rl::format_config(parameters);
   std::istringstream again(text);
   Parameters back;
-  rl::apply_config(back, rl::parse_config(again, "round trip"));
+  try {  // what format_config wrote must apply again
+    rl::apply_config(back, rl::parse_config(again, "round trip"));
+  } catch (const std::invalid_argument&) {
+    KSPIN_FUZZ_CHECK(!"format_config's text of valid parameters is refused");
+  }
   KSPIN_FUZZ_CHECK(rl::format_config(back) == text);
 }
 
@@ -148,7 +153,12 @@ void rl_evaluations(std::string_view bytes) {
   std::string text = rl::detail::evaluations_header;
   for (const rl::EvaluationRecord& r : records) text += rl::detail::format_evaluation_row(r);
   write_bytes(again.path, text);
-  const std::vector<rl::EvaluationRecord> back = rl::detail::read_evaluations(again.path);
+  std::vector<rl::EvaluationRecord> back;
+  try {
+    back = rl::detail::read_evaluations(again.path);
+  } catch (const std::invalid_argument&) {
+    KSPIN_FUZZ_CHECK(!"the runner refuses an evaluation log it wrote itself");
+  }
   KSPIN_FUZZ_CHECK(back.size() == records.size());
   std::string text_back = rl::detail::evaluations_header;
   for (const rl::EvaluationRecord& r : back) text_back += rl::detail::format_evaluation_row(r);
@@ -183,7 +193,12 @@ void rl_result(std::string_view bytes) {
   const rl::SeedResult result = rl::detail::read_finished_seed(files, 1);
   KSPIN_FUZZ_CHECK(result.final_evaluation.mean_return == -123.25);
   rl::detail::write_finished_seed(files_again, result);
-  const rl::SeedResult back = rl::detail::read_finished_seed(files_again, 1);
+  rl::SeedResult back;
+  try {
+    back = rl::detail::read_finished_seed(files_again, 1);
+  } catch (const std::invalid_argument&) {
+    KSPIN_FUZZ_CHECK(!"the runner refuses a result.cfg it wrote itself");
+  }
   KSPIN_FUZZ_CHECK(back.environment_steps == result.environment_steps);
   KSPIN_FUZZ_CHECK(back.episodes == result.episodes);
   KSPIN_FUZZ_CHECK(back.status == result.status);

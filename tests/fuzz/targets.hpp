@@ -11,6 +11,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -32,6 +33,17 @@ struct NamedTarget {
 [[noreturn]] inline void finding(const char* condition, const char* file, int line) {
   std::fprintf(stderr, "kspin fuzz finding: %s (%s:%d)\n", condition, file, line);
   std::abort();
+}
+
+// Runs `step`, which writes what a reader gave and reads it back (or recounts what it accepted):
+// a std::invalid_argument there is kspin refusing its own output, a finding, not bad input refused.
+template <class Step> decltype(auto) own_output(Step&& step) {
+  try {
+    return step();
+  } catch (const std::invalid_argument& error) {
+    std::fprintf(stderr, "kspin fuzz finding: kspin refused its own output: %s\n", error.what());
+    std::abort();
+  }
 }
 
 // The targets of each family (maxcut_targets.cpp, tnco_targets.cpp, rl_targets.cpp).

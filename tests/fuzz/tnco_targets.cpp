@@ -22,10 +22,10 @@ bool same_network(const tn::Network& a, const tn::Network& b) {
 template <class Parse, class Format> void network_round_trip(std::string_view bytes, Parse parse, Format format) {
   const tn::Network network = parse(bytes, "fuzz");
   tn::validate(network);
-  const std::string text = format(network);
-  const tn::Network back = parse(text, "round trip");
+  const std::string text = own_output([&] { return format(network); });
+  const tn::Network back = own_output([&] { return parse(text, "round trip"); });
   KSPIN_FUZZ_CHECK(same_network(network, back));
-  KSPIN_FUZZ_CHECK(format(back) == text);
+  KSPIN_FUZZ_CHECK(own_output([&] { return format(back); }) == text);
 }
 
 void einsum(std::string_view bytes) {
@@ -48,12 +48,12 @@ void rlsolver(std::string_view bytes) {
 
 void linear_path(std::string_view bytes) {
   const tn::LinearPath path = tn::parse_linear_path(bytes, "fuzz");
-  KSPIN_FUZZ_CHECK(tn::parse_linear_path(tn::format_path(path), "round trip").steps == path.steps);
+  KSPIN_FUZZ_CHECK(own_output([&] { return tn::parse_linear_path(tn::format_path(path), "round trip"); }).steps == path.steps);
 }
 
 void ssa_path(std::string_view bytes) {
   const tn::SsaPath path = tn::parse_ssa_path(bytes, "fuzz");
-  KSPIN_FUZZ_CHECK(tn::parse_ssa_path(tn::format_path(path), "round trip").steps == path.steps);
+  KSPIN_FUZZ_CHECK(own_output([&] { return tn::parse_ssa_path(tn::format_path(path), "round trip"); }).steps == path.steps);
 }
 
 void qsim(std::string_view bytes) {
@@ -84,10 +84,11 @@ void npy(std::string_view bytes) {
 void sliced_plan(std::string_view bytes) {
   static const tn::Network network = tn::parse_einsum("ab,bcx,cdx,de,ea->ae", {{3, 2}, {2, 4, 2}, {4, 5, 2}, {5, 3}, {3, 3}});
   const tn::SlicedPlan plan = tn::parse_plan_json(bytes, network, "fuzz", tn::PathForm::linear, /*allow_output=*/true);
-  const std::string text = tn::format_plan_json(network, plan);
-  const tn::SlicedPlan back = tn::parse_plan_json(text, network, "round trip", tn::PathForm::linear, true);
+  const tn::SlicedPlan back = own_output([&] {
+    return tn::parse_plan_json(tn::format_plan_json(network, plan), network, "round trip", tn::PathForm::linear, true);
+  });
   KSPIN_FUZZ_CHECK(back.path.steps == plan.path.steps && back.sliced == plan.sliced);
-  const tn::SlicedCost cost = tn::sliced_cost(network, plan);
+  const tn::SlicedCost cost = own_output([&] { return tn::sliced_cost(network, plan); });  // an accepted plan recounts
   KSPIN_FUZZ_CHECK(std::isfinite(cost.log10_flops()) && cost.overhead() >= 1.0 - 1e-12);
   std::uint64_t slices = 1;
   for (const Index i : plan.sliced) slices *= static_cast<std::uint64_t>(network.dimensions[static_cast<std::size_t>(i)]);

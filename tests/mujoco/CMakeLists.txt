@@ -28,7 +28,8 @@ if(KSPIN_BUILD_EXAMPLES)
   # config.cfg records the body: a name it would read back as another one is refused (issue 26)
   kspin_cli_test("mujoco-cli: a body name config.cfg cannot record" 2
     "kspin-mujoco: --body: the name 'tor#so' has '#', a line break or blanks at an end"
-    COMMAND ${mj} info --model ${PROJECT_SOURCE_DIR}/examples/mujoco/models/hopper.xml --body "tor#so")
+    COMMAND ${mj} train --model ${PROJECT_SOURCE_DIR}/examples/mujoco/models/hopper.xml --body "tor#so" --algo ppo
+            --steps 10 --seeds 1)
   kspin_cli_test("mujoco-cli: an unknown config key" 2 "unknown-key.cfg:2: unknown key 'env_gravity'"
     COMMAND ${mj} train --task hopper --algo ppo --steps 10 --seeds 1 --config ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown-key.cfg)
   kspin_cli_test("mujoco-cli: your own model: hopper.xml as a custom task" 0
@@ -60,7 +61,7 @@ if(KSPIN_BUILD_EXAMPLES)
   # exit 143, and the same command continues to the uninterrupted result
   add_test(NAME "mujoco-cli: SIGTERM during training saves the checkpoint; the same command ends as an uninterrupted run"
     COMMAND ${CMAKE_COMMAND} -E env SIGNAL=TERM bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_check.sh ${mj}
-            ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-ppo.cfg ${work}/resume-sigterm 3072
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-ppo.cfg ${work}/resume-sigterm 6144
             --model ${CMAKE_CURRENT_SOURCE_DIR}/data/table.xml --body table)
   if(KSPIN_WITH_MPI)
     add_test(NAME "mujoco-cli: a 2-rank MPI sweep gives the single-process summary"

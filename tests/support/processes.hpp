@@ -21,7 +21,11 @@ template <class Body> int exit_code_with_file_size_limit(std::uint64_t bytes, Bo
     std::signal(SIGXFSZ, SIG_IGN);
     const rlimit limit{static_cast<rlim_t>(bytes), static_cast<rlim_t>(bytes)};
     ::setrlimit(RLIMIT_FSIZE, &limit);
-    ::_exit(body());
+    try {
+      ::_exit(body());
+    } catch (...) {  // never back into the test framework in the child
+      ::_exit(3);
+    }
   }
   int status = 0;
   ::waitpid(child, &status, 0);

@@ -28,9 +28,11 @@ static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_alw
               "a signal handler may only touch a lock-free atomic");
 
 extern "C" inline void kspin_interrupt_handler(int signal_number) {
-  interrupt_signal_number().store(signal_number, std::memory_order_relaxed);
+  int none = 0;  // the first signal is the one recorded
+  interrupt_signal_number().compare_exchange_strong(none, signal_number, std::memory_order_relaxed);
   interrupt_flag().store(true, std::memory_order_relaxed);
-  std::signal(signal_number, SIG_DFL);  // a second Ctrl-C ends the process
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C or SIGTERM ends the process
+  std::signal(SIGTERM, SIG_DFL);
 }
 }  // namespace detail
 

@@ -13,6 +13,7 @@
 #include "kspin/core/interrupt.hpp"
 
 #include <complex>
+#include <csignal>
 #include <cstdint>
 #include <cstdlib>
 #include <stdexcept>
@@ -77,7 +78,8 @@ inline const Session& session() {
 inline int finish(int code) {
 #if KSPIN_WITH_MPI
   const Session& s = session();
-  const bool interrupted = interrupt_requested() && code == interrupt_exit_code();
+  // 130 / 143 also on a rank whose own flag is unset: its status came from another rank's stop
+  const bool interrupted = code == 128 + SIGINT || code == 128 + SIGTERM;
   if (s.active && s.size > 1 && code != 0 && !interrupted) MPI_Abort(MPI_COMM_WORLD, code);
 #endif
   return code;

@@ -271,9 +271,9 @@ void search_worker(const Graph& graph, const AnyAdjacency& adjacency, const MaxC
       shared.cut = cut;
       shared.owner = worker;
       shared.spins = spins;
-      if (better) {
+      if (better) shared.found_at_s = token.elapsed_s();
+      if (better && !token.stop_requested()) {  // no progress hook nor exchange after a stop
         if (exchange) exchange->post(cut, spins);
-        shared.found_at_s = token.elapsed_s();
         [[maybe_unused]] const MaxCutProgress progress{cut + cut_offset, shared.found_at_s, worker};
         bool stop = false;
         ((stop = hooks::step(callbacks, progress) || stop), ...);

@@ -194,7 +194,10 @@ inline Comparison compare_methods(Index antennas, Index users, double snr_db, In
     MethodStats stats;
     double fastest_loop = std::numeric_limits<double>::infinity();
     for (Index pass = 0; pass < timing_repetitions; ++pass) {
-      if (pass > 0 && interrupt_requested()) break;  // the earlier, whole pass stands
+      if (pass > 0 && interrupt_requested()) {  // the earlier, whole pass stands
+        comparison.status = Status::interrupted;
+        break;
+      }
       MethodStats run;
       for (const ComplexMatrix& channel : channels) {
         if (interrupt_requested()) {

@@ -36,7 +36,7 @@
 // b % workers == w, a task every threads-th of those, and adds its slices into the block in the
 // output itself, one after another. The blocks are disjoint, so no task needs an accumulator of
 // its own (the output is held once, not threads + 1 times), and each block is summed in the same
-// order on any number of threads and workers: the values are the same to the last bit.
+// order on every count of threads and workers where this split applies: the same bits.
 #pragma once
 
 #include "kspin/core/callbacks.hpp"
@@ -122,7 +122,8 @@ struct ContractionResult {
   double gflops = 0;                  // real floating-point operations (real_flops_per_multiply_add) per ns
   double permute_seconds = 0;         // thread-seconds in permutations, slice extraction and accumulation
   double product_seconds = 0;         // thread-seconds in the matrix products
-  std::int64_t peak_bytes = 0;        // the most bytes held by the buffer pools and accumulators
+  std::int64_t peak_bytes = 0;        // the most bytes held by the buffer pools and accumulators (by output
+                                      // blocks: the output itself, its one accumulator)
 };
 
 namespace detail {
@@ -951,6 +952,7 @@ ContractionResult<T> contract(const Network& network, const std::vector<std::spa
   if (by_blocks) {  // the tasks add into the output itself
     result.values.assign(static_cast<std::size_t>(program.output_size), T{});
     held_bytes.fetch_add(program.output_size * static_cast<std::int64_t>(sizeof(T)));
+    note_peak();
   }
   std::vector<double> permute_seconds(static_cast<std::size_t>(tasks), 0), product_seconds(static_cast<std::size_t>(tasks), 0);
   std::atomic<std::uint64_t> done{0};

@@ -299,7 +299,7 @@ inline SeedResult read_finished_seed(const SeedFiles& files, std::uint64_t seed)
   require((result.status == Status::non_finite) == has_diverged_at &&
               (result.status == Status::non_finite) == has_divergence,
           where, "status = non_finite, diverged_at_steps and divergence go together");
-  // written with 10 significant digits (write_finished_seed), the log's value with all of them
+  // written with 17 significant digits (10 before 2026-12-25: within 1e-9 of the log's value)
   const double logged = result.final_evaluation.mean_return;
   require(std::abs(final_return - logged) <= 1e-9 * std::max(1.0, std::abs(logged)), where, "final_return ",
           final_return, " is not the last evaluation's return in ", files.evaluations_csv.string(), " (", logged, ")");
@@ -311,7 +311,7 @@ inline SeedResult read_finished_seed(const SeedFiles& files, std::uint64_t seed)
 // read_finished_seed reads back.
 inline void write_finished_seed(const SeedFiles& files, const SeedResult& result) {
   std::ostringstream text;
-  text << std::setprecision(10) << "seed = " << result.seed << "\nfinal_return = " << result.final_evaluation.mean_return
+  text << std::setprecision(17) << "seed = " << result.seed << "\nfinal_return = " << result.final_evaluation.mean_return
        << "\nenvironment_steps = " << result.environment_steps << "\nepisodes = " << result.episodes
        << "\nseconds = " << result.seconds << "\n";
   if (result.status == Status::non_finite) {

@@ -269,7 +269,7 @@ int train_with(const TrainOptions& o, const TrainContext& c, const Env& env, Par
   const auto unfinished = std::count_if(results.begin(), results.end(), [](const rl::SeedResult& r) {
     return r.status == Status::interrupted || r.status == Status::stopped_by_callback;
   });
-  if (kspin::interrupt_requested() && unfinished > 0) {
+  if (unfinished > 0) {  // an interrupt (here or on another rank) stopped seeds before their end
     std::fprintf(stderr, "%s train: interrupted; %lld of %zu seeds finished%s\n", c.program.c_str(),
                  static_cast<long long>(results.size() - static_cast<std::size_t>(unfinished)), results.size(),
                  o.out.empty() ? " (no --out: nothing to resume from)"
