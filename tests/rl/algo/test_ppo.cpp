@@ -238,6 +238,13 @@ TEST_CASE("PPO rejects bad parameters and discrete actions", "[rl][ppo]") {
   p.hidden = {64, 214748364864};  // a typo in a config: refused, not allocated
   REQUIRE_INVALID(p.validate(), "PpoParameters", "hidden[1] must lie in [1, 65536], got 214748364864");
   p = small_ppo();
+  p.environments = 999999999999999999;  // the campaign's rl_config_ppo finding: N T overflowed in validate()
+  REQUIRE_INVALID(p.validate(), "PpoParameters", "environments must lie in [1, 65536], got 999999999999999999");
+  p = small_ppo();
+  p.environments = 4;
+  p.steps_per_environment = Index{1} << 30;
+  REQUIRE_INVALID(p.validate(), "steps_per_environment must lie in [1, 536870912]");
+  p = small_ppo();
   p.h_term.ratio_clip = 0;
   REQUIRE_INVALID(p.validate(), "PpoParameters: h_term: HTermParameters: ratio_clip");
   p = small_ppo();

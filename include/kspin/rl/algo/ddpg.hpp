@@ -57,13 +57,13 @@ struct DdpgParameters {
   double critic_max_grad_norm = 0;     // clip the critic's gradient norm; 0: no clipping (>= 0)
   double actor_max_grad_norm = 0;      // the same for the actor (after adding the H-term)
   // collection (left open by the paper)
-  Index environments = 1;              // copies stepped together, >= 1
+  Index environments = 1;              // copies stepped together, in [1, 65536]
   Index steps_per_iteration = 1000;    // environment steps (over all copies) per train_iteration, >= 1
   Index warmup_steps = 10000;          // uniform random actions for the first steps; no update before, >= 0
   Index updates_per_step = 1;          // gradient updates after each environment step (per copy), >= 1
   double noise_std = 0.1;              // Gaussian exploration std as a fraction of the action half-range, >= 0
   // replay (Table 4: 10^6; PER as in Schaul et al. 2016)
-  Index replay_capacity = 1000000;     // >= 1
+  Index replay_capacity = 1000000;     // in [1, 2^31]
   bool use_per = true;                 // prioritized (true) or uniform replay
   double per_alpha = 0.6;              // >= 0
   double per_beta0 = 0.4;              // in [0, 1], annealed linearly to 1 over per_beta_steps
@@ -98,12 +98,14 @@ struct DdpgParameters {
                     "critic_max_grad_norm must be finite and >= 0 (0: off)");
     detail::require(std::isfinite(actor_max_grad_norm) && actor_max_grad_norm >= 0, where,
                     "actor_max_grad_norm must be finite and >= 0 (0: off)");
-    detail::require(environments >= 1, where, "environments must be >= 1, got ", environments);
+    detail::require(environments >= 1 && environments <= 65536, where, "environments must lie in [1, 65536], got ",
+                    environments);
     detail::require(steps_per_iteration >= 1, where, "steps_per_iteration must be >= 1, got ", steps_per_iteration);
     detail::require(warmup_steps >= 0, where, "warmup_steps must be >= 0, got ", warmup_steps);
     detail::require(updates_per_step >= 1, where, "updates_per_step must be >= 1, got ", updates_per_step);
     detail::require(std::isfinite(noise_std) && noise_std >= 0, where, "noise_std must be finite and >= 0, got ", noise_std);
-    detail::require(replay_capacity >= 1, where, "replay_capacity must be >= 1, got ", replay_capacity);
+    detail::require(replay_capacity >= 1 && replay_capacity <= (Index{1} << 31), where,
+                    "replay_capacity must lie in [1, 2^31], got ", replay_capacity);
     detail::require(std::isfinite(per_alpha) && per_alpha >= 0, where, "per_alpha must be finite and >= 0, got ", per_alpha);
     detail::require(std::isfinite(per_beta0) && per_beta0 >= 0 && per_beta0 <= 1, where,
                     "per_beta0 must lie in [0, 1], got ", per_beta0);

@@ -50,8 +50,8 @@ namespace kspin::rl {
 struct PpoParameters {
   std::vector<Index> hidden{256, 256, 256};   // hidden widths of the actor and of the critic (Table 4)
   Activation activation = Activation::tanh;   // after every hidden layer
-  Index environments = 1;                     // N copies stepped together, >= 1
-  Index steps_per_environment = 2048;         // T steps per copy per rollout, >= 1
+  Index environments = 1;                     // N copies stepped together, in [1, 65536]
+  Index steps_per_environment = 2048;         // T steps per copy per rollout, >= 1; N T <= 2^31
   Index minibatch_size = 32;                  // Table 4; in [1, N T]
   Index epochs = 10;                          // passes over each rollout, >= 1
   double learning_rate = 3e-4;                // Adam step size of both networks (Table 4), > 0
@@ -82,8 +82,12 @@ struct PpoParameters {
   void validate() const {
     constexpr const char* where = "PpoParameters";
     detail::require_layer_widths(where, "hidden", hidden);
-    detail::require(environments >= 1, where, "environments must be >= 1, got ", environments);
-    detail::require(steps_per_environment >= 1, where, "steps_per_environment must be >= 1, got ", steps_per_environment);
+    constexpr Index largest_rollout = Index{1} << 31;  // the rollout's columns: one matrix of them
+    detail::require(environments >= 1 && environments <= 65536, where, "environments must lie in [1, 65536], got ",
+                    environments);
+    detail::require(steps_per_environment >= 1 && steps_per_environment <= largest_rollout / environments, where,
+                    "steps_per_environment must lie in [1, ", largest_rollout / environments,
+                    "] (environments x steps_per_environment at most 2^31), got ", steps_per_environment);
     detail::require(minibatch_size >= 1 && minibatch_size <= rollout_size(), where,
                     "minibatch_size must lie in [1, environments * steps_per_environment = ", rollout_size(), "], got ",
                     minibatch_size);
