@@ -57,12 +57,8 @@ void mujoco_task_choice(std::string_view bytes) {
   KSPIN_FUZZ_CHECK(choice.task.empty() != choice.model.empty());
 
   std::istringstream lines(choice.config_lines());
-  rl::ConfigFile record;
-  try {  // a choice check() accepts must make lines that parse
-    record = rl::parse_config(lines, "config.cfg");
-  } catch (const std::invalid_argument&) {
-    KSPIN_FUZZ_CHECK(!"config.cfg's lines for an accepted choice do not parse");
-  }
+  // a choice check_recordable() accepts makes lines that parse
+  const rl::ConfigFile record = own_output([&] { return rl::parse_config(lines, "config.cfg"); });
   KSPIN_FUZZ_CHECK(recorded_value(record, "task") == choice.task);
   if (!choice.task.empty()) {
     KSPIN_FUZZ_CHECK(mj::find_task(choice.task).has_value());
@@ -102,11 +98,7 @@ void mujoco_config(std::string_view bytes) {
   const std::string text = rl::format_config(env);
   std::istringstream again(text);
   mj::MujocoParameters back = mj::make_task(task);
-  try {  // what format_config wrote must apply again
-    rl::apply_config(back, rl::parse_config(again, "round trip"));
-  } catch (const std::invalid_argument&) {
-    KSPIN_FUZZ_CHECK(!"format_config's text of valid parameters is refused");
-  }
+  own_output([&] { rl::apply_config(back, rl::parse_config(again, "round trip")); });
   KSPIN_FUZZ_CHECK(rl::format_config(back) == text);
 }
 

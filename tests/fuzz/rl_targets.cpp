@@ -31,11 +31,7 @@ template <class Parameters> void config_round_trip(std::string_view bytes) {
   const std::string text = rl::format_config(parameters);
   std::istringstream again(text);
   Parameters back;
-  try {  // what format_config wrote must apply again
-    rl::apply_config(back, rl::parse_config(again, "round trip"));
-  } catch (const std::invalid_argument&) {
-    KSPIN_FUZZ_CHECK(!"format_config's text of valid parameters is refused");
-  }
+  own_output([&] { rl::apply_config(back, rl::parse_config(again, "round trip")); });
   KSPIN_FUZZ_CHECK(rl::format_config(back) == text);
 }
 
@@ -153,12 +149,7 @@ void rl_evaluations(std::string_view bytes) {
   std::string text = rl::detail::evaluations_header;
   for (const rl::EvaluationRecord& r : records) text += rl::detail::format_evaluation_row(r);
   write_bytes(again.path, text);
-  std::vector<rl::EvaluationRecord> back;
-  try {
-    back = rl::detail::read_evaluations(again.path);
-  } catch (const std::invalid_argument&) {
-    KSPIN_FUZZ_CHECK(!"the runner refuses an evaluation log it wrote itself");
-  }
+  const std::vector<rl::EvaluationRecord> back = own_output([&] { return rl::detail::read_evaluations(again.path); });
   KSPIN_FUZZ_CHECK(back.size() == records.size());
   std::string text_back = rl::detail::evaluations_header;
   for (const rl::EvaluationRecord& r : back) text_back += rl::detail::format_evaluation_row(r);
@@ -193,12 +184,7 @@ void rl_result(std::string_view bytes) {
   const rl::SeedResult result = rl::detail::read_finished_seed(files, 1);
   KSPIN_FUZZ_CHECK(result.final_evaluation.mean_return == -123.25);
   rl::detail::write_finished_seed(files_again, result);
-  rl::SeedResult back;
-  try {
-    back = rl::detail::read_finished_seed(files_again, 1);
-  } catch (const std::invalid_argument&) {
-    KSPIN_FUZZ_CHECK(!"the runner refuses a result.cfg it wrote itself");
-  }
+  const rl::SeedResult back = own_output([&] { return rl::detail::read_finished_seed(files_again, 1); });
   KSPIN_FUZZ_CHECK(back.environment_steps == result.environment_steps);
   KSPIN_FUZZ_CHECK(back.episodes == result.episodes);
   KSPIN_FUZZ_CHECK(back.status == result.status);
