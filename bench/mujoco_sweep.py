@@ -158,8 +158,9 @@ def run_cells(args, cells):
             with open(path) as f:
                 if f.read() != text:
                     sys.exit(f"mujoco_sweep.py: {path} is not this sweep's config (remove it or use another --out)")
-    # the H-term's cells first: they cost about twice PPO's, and the longest first ends the pool sooner
-    runs = [train_command(args, task, cell, seed) for task, cell, _, _ in sorted(cells, key=lambda c: c[1] == "ppo")
+    # PPO's cells first (the baseline every comparison needs, and the cheapest), then the H-term's in
+    # task order: the sweep spans several sessions, and a cell is usable once its 10 seeds are done
+    runs = [train_command(args, task, cell, seed) for task, cell, _, _ in sorted(cells, key=lambda c: c[1] != "ppo")
             for seed in range(1, SEEDS + 1)]
     for command in runs:
         print("queued:", " ".join(command), file=sys.stderr, flush=True)
