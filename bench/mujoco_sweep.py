@@ -179,7 +179,25 @@ def run_cells(args, cells):
             log.write(json.dumps(line) + "\n")
 
 
+def summarize_finished(args, task, cell):
+    """Writes a cell's summary.json as soon as all its seeds are finished (result.cfg), so that a
+    sweep still running elsewhere (it spans sessions) can be tabled cell by cell."""
+    folder = os.path.join(args.out, f"{task}-{cell}")
+    if read_finals(args.out, task, cell) is not None:
+        return
+    if not all(os.path.exists(os.path.join(folder, f"seed-{seed}", "result.cfg")) for seed in range(1, SEEDS + 1)):
+        return
+    subprocess.run(summary_command(args, task, cell), check=True, stdout=subprocess.DEVNULL)
+
+
 def table(args):
+    for task in TASKS:
+        for cell, _, _ in cells_of_stage1():
+            summarize_finished(args, task, cell)
+        lam2 = stage2_lambda(args.out, task)
+        if lam2 is not None:
+            for k in STAGE2_K:
+                summarize_finished(args, task, cell_name(lam2, k))
     print(f"Rule (fixed before the runs): {RULE}\n")
     print("| task | cell | lambda | K | seeds | mean | std | IQM | variance vs PPO [95% CI] | mean - PPO [95% CI] | helps "
           "| gaits (wanted) |")
