@@ -79,8 +79,8 @@ if(KSPIN_BUILD_EXAMPLES)
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --method optimal --min-slices 3 --plan ${CMAKE_CURRENT_BINARY_DIR}/ring6.plan
     THEN $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --evaluate ${CMAKE_CURRENT_BINARY_DIR}/ring6.plan
     THEN_REGEX "^log10 F 1.8573 .*, width 1.0; 4 slices \\(c e\\), log10 F per slice 1.2553, overhead 1.500\n$")
-  kspin_cli_test("tnco-cli: with a target the partition search gives half its trials to sliced trials" 0
-    "\"slicing_overhead\": [0-9.]+, \"time_s\": .*\"trials\": 2, \"sliced_trials\": 2, \"status\": \"iteration_limit\""
+  kspin_cli_test("tnco-cli: with a target the partition search gives 80% of its trials to sliced trials" 0
+    "\"slicing_overhead\": [0-9.]+, \"time_s\": .*\"trials\": 1, \"sliced_trials\": 3, \"status\": \"iteration_limit\""
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --method partition --trial-limit 4 --min-slices 3 --json)
   kspin_cli_test("tnco-cli: --memory in bytes of --dtype and --min-slices" 0
     "\"log2_width\": 0.000, .*\"slices\": 64, .*\"max_log2_width\": 3.000"

@@ -312,11 +312,15 @@ TEST_CASE("find_plan with the partition search shares its trials with sliced tri
   budget.trial_limit = 6;
   budget.time_limit_s = 1e9;
   budget.seed = 3;
-  const PlanResult one = find_plan(network, Method::partition, budget, target, {}, Objective::flops);
+  // Shorter walks than the defaults' 4000 levels: what is checked here is how the budget is
+  // shared and that threads do not change the plan, not how low the plan is.
+  SliceFinderParameters finder;
+  finder.slicing_anneal.levels = finder.continuation_anneal.levels = 250;
+  const PlanResult one = find_plan(network, Method::partition, budget, target, finder, Objective::flops);
   budget.threads = 2;
-  const PlanResult two = find_plan(network, Method::partition, budget, target, {}, Objective::flops);
-  CHECK(one.search.trials == 3);  // the other half of the trial limit went to sliced trials
-  CHECK(one.sliced_trials == 3);
+  const PlanResult two = find_plan(network, Method::partition, budget, target, finder, Objective::flops);
+  CHECK(one.sliced_trials == 4);  // sliced_trial_share (0.8) of the trial limit, rounded down
+  CHECK(one.search.trials == 2);  // the rest
   CHECK(meets_target(one.cost, target));
   CHECK(one.cost.total_flops() == sliced_cost(network, one.plan).total_flops());
   CHECK(two.plan.path.steps == one.plan.path.steps);
@@ -324,9 +328,9 @@ TEST_CASE("find_plan with the partition search shares its trials with sliced tri
   CHECK(two.best_sliced_trial == one.best_sliced_trial);
   // Never worse than the search's own path sliced (the same stream as find_plan's).
   Rng stream(mix_seed(budget.seed, 0x511ce));
-  const SlicedPlan searched = anneal_while_slicing(network, one.search.path, target, {}, stream, [] { return false; });
+  const SlicedPlan searched = anneal_while_slicing(network, one.search.path, target, finder, stream, [] { return false; });
   CHECK(one.cost.total_flops() <= sliced_cost(network, searched).total_flops());
-  SliceFinderParameters none;
+  SliceFinderParameters none = finder;
   none.sliced_trial_share = 0;
   budget.threads = 1;
   const PlanResult alone = find_plan(network, Method::partition, budget, target, none, Objective::flops);

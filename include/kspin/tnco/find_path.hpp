@@ -164,8 +164,9 @@ inline SlicedTrials sliced_trials(const Network& network, const Budget& budget, 
 //     anneal_sliced_plan (finder.anneal_rounds rounds, 0 = none).
 // An impossible target throws std::invalid_argument with the reason (check_slice_target) before
 // the search starts. The callbacks see the unsliced search only. The slicing of the search's
-// path and the final annealing come after the search's share of the time (on Sycamore m20
-// about 3.5 s and 1.5 s), the sliced trials take what is left.
+// path comes after the search's share of the time (on Sycamore m20 about 14 s, cut at the time
+// limit), the sliced trials take what is left, and the final annealing's first round (about
+// 1.5 s there) runs after the limit.
 template <class... Callbacks>
 PlanResult find_plan(const Network& network, Method method, const Budget& budget, const SliceTarget& target,
                      const SliceFinderParameters& finder, Objective objective, Callbacks&&... callbacks) {
@@ -193,14 +194,15 @@ PlanResult find_plan(const Network& network, Method method, const Budget& budget
   }
   result.search = find_path(network, method, search_budget, objective, callbacks...);
   Rng rng(mix_seed(budget.seed, 0x511ce));
-  result.plan = anneal_while_slicing(network, result.search.path, target, finder, rng, [] { return false; });
+  // Under a time limit the walk stops at it (its finish still brings the plan within the target).
+  const auto over = [&] { return budget.trial_limit == 0 && clock.elapsed_s() >= budget.time_limit_s; };
+  result.plan = anneal_while_slicing(network, result.search.path, target, finder, rng, over);
   ScaledNumber best = sliced_cost(network, result.plan).total_flops();
   SlicedPlan greedy = slice_and_reconfigure(network, greedy_path(network), target, finder, rng);
   if (const ScaledNumber total = sliced_cost(network, greedy).total_flops(); total < best) {
     result.plan = std::move(greedy);
     best = total;
   }
-  const auto over = [&] { return budget.trial_limit == 0 && clock.elapsed_s() >= budget.time_limit_s; };
   if (trials && (budget.trial_limit == 0 || trial_budget.trial_limit > 0)) {
     if (budget.trial_limit == 0)
       trial_budget.time_limit_s = std::max(1e-3, (budget.time_limit_s - clock.elapsed_s()) * (1 - finder.continuation_share));

@@ -111,9 +111,10 @@ struct SliceFinderParameters {
   // of its levels the tree is annealed on the sliced network with the width above the target as
   // a penalty (width_weight per log2 unit), then one more index is sliced while the width is
   // above the target, or the slices the tree no longer needs are unsliced. The defaults were chosen on Sycamore m20 at width 30 (development runs, bench/README.md):
-  // 1000 levels of 50 sweeps, beta 1 to 15, a penalty of 0.2 per log2 unit, a slice added at
-  // most every 4 levels, and the swap on (about 3.5 s per tree there).
-  LocalAnnealParameters slicing_anneal{.levels = 1000, .sweeps = 50, .beta_start = 1.0, .width_weight = 0.2};
+  // 4000 levels of 50 sweeps (about 14 s per tree there; 1000 levels gave a wider spread of
+  // totals over the trees), beta 1 to 15, a penalty of 0.2 per log2 unit, a slice added at most
+  // every 4 levels, and the swap on.
+  LocalAnnealParameters slicing_anneal{.levels = 4000, .sweeps = 50, .beta_start = 1.0, .width_weight = 0.2};
   Index slice_every = 4;     // levels between two added slices (>= 1)
   // Once the width is met, unslice the slice whose removal widens the least, for the next
   // levels to anneal around (and slice again where they must): a walk over the slice sets.
@@ -124,12 +125,14 @@ struct SliceFinderParameters {
   // left after the search goes to it, the rest to the sliced trials (0 = no continuation, in
   // [0, 1)). Chosen on m20 (development runs, bench/README.md): a share of 0.3 from beta 1
   // (from beta 4 it found nothing).
-  LocalAnnealParameters continuation_anneal{.levels = 1000, .sweeps = 50, .beta_start = 1.0, .width_weight = 0.2};
+  LocalAnnealParameters continuation_anneal{.levels = 4000, .sweeps = 50, .beta_start = 1.0, .width_weight = 0.2};
   double continuation_share = 0.3;
   // find_plan with the partition search: the share of the budget (of its trial limit, else of
   // its time limit) spent on sliced trials, partition trees each sliced by anneal_while_slicing
-  // and scored by their total F, in [0, 1); the search has the rest.
-  double sliced_trial_share = 0.5;
+  // and scored by their total F, in [0, 1); the search has the rest. 0.8: on m20 the starting
+  // tree's unsliced F does not predict its sliced total (bench/README.md), so the unsliced
+  // search's best path is no better a start than a trial's.
+  double sliced_trial_share = 0.8;
 
   void validate() const {
     constexpr const char* where = "SliceFinderParameters";
