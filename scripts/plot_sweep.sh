@@ -27,6 +27,10 @@ for task in hopper halfcheetah; do
 done
 panel() {  # task title
   local t=$1 title=$2
+  if [ ! -s "$scratch/$t-ppo.dat" ] && [ ! -s "$scratch/$t-k16.dat" ]; then  # a sweep still running
+    echo "set title '$title: no cell finished yet'; plot [0:1] [0:1] NaN notitle"
+    return
+  fi
   local plots="'$scratch/$t-k16.dat' using 1:2:3:4:5:6 with xyerrorlines lw 2 lc rgb '#1f77b4' title 'PPO+H, K = 16 (lambda rising)', "
   plots+="'$scratch/$t-labels.dat' using 1:2:(sprintf('{/=9 %s}', stringcolumn(3))) with labels offset 3,0.8 notitle, "
   [ -s "$scratch/$t-k.dat" ] && plots+="'$scratch/$t-k.dat' using 1:2:3:4:5:6 with xyerrorbars pt 9 ps 1.5 lc rgb '#d62728' title 'PPO+H, K = 4 and 64', "
