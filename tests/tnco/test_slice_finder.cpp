@@ -302,12 +302,41 @@ TEST_CASE("find_plan returns a plan within the target, or the unsliced search wh
   CHECK(sliced.cost.total_flops() <= sliced_cost(network, greedy).total_flops());
 }
 
+namespace {
+// A width 4 below greedy's path (and at least the largest input), for find_plan to slice to.
+SliceTarget four_below_greedy(const Network& network) {
+  SliceTarget target;
+  target.max_log2_width = std::max(largest_input(network), contraction_cost(network, greedy_path(network)).log2_width - 4);
+  return target;
+}
+}  // namespace
+
+TEST_CASE("find_plan stops its slicing walks at an interrupt: a plan within the target, status interrupted",
+          "[tnco][slicing]") {
+  Rng rng(14);
+  const Network network = test::random_network(rng, 40, 30, 2, 1);
+  const SliceTarget target = four_below_greedy(network);
+  const Budget budget{.time_limit_s = 1e9, .seed = 5};  // only the interrupt ends it
+  SliceFinderParameters endless;
+  endless.slicing_anneal.levels = endless.continuation_anneal.levels = 100000000;  // hours, were they walked
+  for (const Method method : {Method::random_greedy, Method::partition}) {
+    request_interrupt();
+    const Stopwatch clock;
+    const PlanResult plan = find_plan(network, method, budget, target, endless, Objective::flops);
+    const double seconds = clock.elapsed_s();
+    clear_interrupt();
+    CHECK(seconds < 30);  // one level of each walk, not 10^8
+    CHECK(plan.search.status == Status::interrupted);
+    CHECK(meets_target(plan.cost, target));
+    CHECK(plan.cost.total_flops() == sliced_cost(network, plan.plan).total_flops());
+  }
+}
+
 TEST_CASE("find_plan with the partition search shares its trials with sliced trials, the same plan on 1 and 2 threads",
           "[tnco][slicing]") {
   Rng rng(12);
   const Network network = test::random_network(rng, 24, 20, 2, 1);
-  SliceTarget target;
-  target.max_log2_width = std::max(largest_input(network), contraction_cost(network, greedy_path(network)).log2_width - 4);
+  const SliceTarget target = four_below_greedy(network);
   Budget budget;
   budget.trial_limit = 6;
   budget.time_limit_s = 1e9;

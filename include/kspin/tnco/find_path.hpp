@@ -15,6 +15,7 @@
 
 #include "kspin/core/budget.hpp"
 #include "kspin/core/clock.hpp"
+#include "kspin/core/interrupt.hpp"
 #include "kspin/tnco/common.hpp"
 #include "kspin/tnco/greedy.hpp"
 #include "kspin/tnco/kspin_order.hpp"
@@ -97,7 +98,8 @@ SearchResult find_path(const Network& network, Method method, const Budget& budg
 
 // What find_plan returns: the unsliced search (as find_path returns it) and the sliced plan.
 struct PlanResult {
-  SearchResult search;         // the unsliced search (its share of the budget)
+  SearchResult search;         // the unsliced search (its share of the budget); its status is
+                               // interrupted where an interrupt came at any stage of the call
   SlicedPlan plan;             // meets the target
   SlicedCost cost;             // the plan's cost (total F, per slice, width, overhead)
   std::int64_t sliced_trials = 0;  // sliced partition trials finished
@@ -194,8 +196,11 @@ PlanResult find_plan(const Network& network, Method method, const Budget& budget
   }
   result.search = find_path(network, method, search_budget, objective, callbacks...);
   Rng rng(mix_seed(budget.seed, 0x511ce));
-  // Under a time limit the walk stops at it (its finish still brings the plan within the target).
-  const auto over = [&] { return budget.trial_limit == 0 && clock.elapsed_s() >= budget.time_limit_s; };
+  // The walks stop at the time limit, or at an interrupt (Ctrl-C, kspin/core/interrupt.hpp), at
+  // their next level; their finish still brings the plan within the target.
+  const auto over = [&] {
+    return interrupt_requested() || (budget.trial_limit == 0 && clock.elapsed_s() >= budget.time_limit_s);
+  };
   result.plan = anneal_while_slicing(network, result.search.path, target, finder, rng, over);
   ScaledNumber best = sliced_cost(network, result.plan).total_flops();
   SlicedPlan greedy = slice_and_reconfigure(network, greedy_path(network), target, finder, rng);
@@ -227,10 +232,12 @@ PlanResult find_plan(const Network& network, Method method, const Budget& budget
       }
     } while (trials && budget.trial_limit == 0 && !over());  // a method without trials (greedy, optimal): once
   }
-  if (finder.anneal_rounds > 0) {
-    // Its first round always runs; the others while the time limit allows.
+  if (finder.anneal_rounds > 0 && !interrupt_requested()) {
+    // Its first round always runs (but after an interrupt); the others while the time limit allows.
     result.plan = anneal_sliced_plan(network, std::move(result.plan), target, finder, rng, over);
   }
+  // An interrupt during the slicing ends the run as one during the search does.
+  if (interrupt_requested()) result.search.status = Status::interrupted;
   result.cost = sliced_cost(network, result.plan);
   result.time_s = clock.elapsed_s();
   return result;
