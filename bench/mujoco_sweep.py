@@ -187,29 +187,27 @@ def summarize_finished(args, task, cell):
         return
     if not all(os.path.exists(os.path.join(folder, f"seed-{seed}", "result.cfg")) for seed in range(1, SEEDS + 1)):
         return
-    subprocess.run(summary_command(args, task, cell), check=True, stdout=subprocess.DEVNULL)
+    done = subprocess.run(summary_command(args, task, cell), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    if done.returncode:
+        sys.exit(f"mujoco_sweep.py: summarizing {folder} failed ({done.returncode}): {done.stderr[-2000:]}")
 
 
 def table(args):
-    for task in TASKS:
-        for cell, _, _ in cells_of_stage1():
-            summarize_finished(args, task, cell)
-        lam2 = stage2_lambda(args.out, task)
-        if lam2 is not None:
-            for k in STAGE2_K:
-                summarize_finished(args, task, cell_name(lam2, k))
     print(f"Rule (fixed before the runs): {RULE}\n")
     print("| task | cell | lambda | K | seeds | mean | std | IQM | variance vs PPO [95% CI] | mean - PPO [95% CI] | helps "
           "| gaits (wanted) |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     rows = []
     for task in TASKS:
-        base_line = read_finals(args.out, task, "ppo")
         cells = cells_of_stage1()
+        for cell, _, _ in cells:  # stage 2's lambda needs stage 1's summaries
+            summarize_finished(args, task, cell)
+        base_line = read_finals(args.out, task, "ppo")
         lam2 = stage2_lambda(args.out, task)
         if lam2 is not None:
             cells += [(cell_name(lam2, k), lam2, k) for k in STAGE2_K]
         for cell, lam, k in cells:
+            summarize_finished(args, task, cell)  # a no-op for stage 1's, done above
             line = read_finals(args.out, task, cell)
             if line is None:
                 continue

@@ -74,11 +74,9 @@ TEST_CASE("text io: a writer killed mid-write leaves the old file or the new one
     const pid_t child = ::fork();
     REQUIRE(child >= 0);
     if (child == 0) {
-      try {
+      testing::exit_child_with([&]() -> int {
         for (int k = 0;; ++k) detail::write_text_file(file, k % 2 ? a : b);
-      } catch (...) {  // never back into the test framework in the child
-        ::_exit(3);
-      }
+      });
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(3 + 7 * kill));
     ::kill(child, SIGKILL);
