@@ -20,6 +20,12 @@ and the gait counts; --csv also writes those numbers for scripts/plot_sweep.sh.
 Fixed before any run of the sweep (2026-12-25), not chosen after: the lambdas, K values, tasks,
 seeds (1-10), 1M steps, the configs above, RULE and the choice of stage 2's lambda. A seed whose
 training diverged stays in the statistics (with the final return of its last finite policy).
+
+Added after the first cells (2026-12-25), changing no choice: the issue's "one more cell", the
+recommended lambda = 0.01 at K = 16 that issue 12's study ran (REFERENCE), trained last. Its
+runs did not survive, and the sweep's PPO cells reproduced that study's PPO rows to the digit,
+so this cell checks the study's PPO+H rows too. It is tabled and drawn with the others but is
+not one of the lambdas stage 2 chooses from.
 """
 import argparse
 import concurrent.futures
@@ -41,6 +47,7 @@ TASKS = ("hopper", "halfcheetah")
 LAMBDAS = (2.0 ** -10, 2.0 ** -8, 2.0 ** -6, 2.0 ** -4, 2.0 ** -2)
 STAGE1_K = 16
 STAGE2_K = (4, 64)
+REFERENCE = (0.01, 16)  # issue 12's recommended lambda and K (mujoco-ppo+h.cfg as it is)
 SEEDS = 10
 RESAMPLES = mujoco_study.RESAMPLES
 RULE = ('"helps": the 95% bootstrap CI of the variance change against PPO lies below 0 and the 95% CI '
@@ -54,8 +61,13 @@ def exponent(lam):
     return round(math.log2(lam))
 
 
+def lambda_text(lam):
+    """2^e for the sweep's powers of two, else the value (REFERENCE's 0.01)."""
+    return f"2^{exponent(lam)}" if 2.0 ** exponent(lam) == lam else repr(lam)
+
+
 def cell_name(lam, k):
-    return f"ppo+h-lambda2^{exponent(lam)}-K{k}"
+    return f"ppo+h-lambda{lambda_text(lam)}-K{k}"
 
 
 def config_text(lam, k):
@@ -204,6 +216,7 @@ def table(args):
             summarize_finished(args, task, cell)
         base_line = read_finals(args.out, task, "ppo")
         lam2 = stage2_lambda(args.out, task)
+        cells.append((cell_name(*REFERENCE), *REFERENCE))
         if lam2 is not None:
             cells += [(cell_name(lam2, k), lam2, k) for k in STAGE2_K]
         for cell, lam, k in cells:
@@ -225,7 +238,7 @@ def table(args):
             modes = ", ".join(f"{mode} {count}" for mode, count in sorted(counts.items(), key=lambda kv: -kv[1]))
             diverged = line.get("diverged_seeds", [])
             seeds = f"{len(values)}" + (f" ({len(diverged)} diverged)" if diverged else "")
-            print(f"| {task} | {cell} | {'' if lam is None else f'2^{exponent(lam)}'} "
+            print(f"| {task} | {cell} | {'' if lam is None else lambda_text(lam)} "
                   f"| {'' if k is None else k} | {seeds} | {statistics.fmean(values):.1f} | "
                   f"{mujoco_study.sample_std(values):.1f} | {mujoco_study.iqm(values):.1f} | {variance_text} | {mean_text} | "
                   f"{helps_text} | {modes} ({wanted}: {hits}/{len(values)}) |")
@@ -272,6 +285,7 @@ def main():
             sys.exit(f"mujoco_sweep.py: {task}'s stage 1 is not complete")
         print(f"{task}: stage 2 at lambda 2^{exponent(lam)} by the rule", file=sys.stderr)
         run_cells(args, [(task, cell_name(lam, k), lam, k) for k in STAGE2_K])
+    run_cells(args, [(task, cell_name(*REFERENCE), *REFERENCE) for task in tasks])
 
 
 if __name__ == "__main__":

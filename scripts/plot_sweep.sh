@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Issue 27's figure: mean final return against its seeds' std for every cell of the H-term sweep
 # (bench/mujoco_sweep.py --table --csv FILE), one panel per task, with the 95% bootstrap CIs of
-# both as error bars; PPO is the black square, the K = 16 cells are joined in order of lambda.
+# both as error bars; PPO is the black square, the K = 16 cells (issue 12's lambda = 0.01 among
+# them) are joined in order of lambda.
 #
 #   scripts/plot_sweep.sh SWEEP.csv OUT.png
 # Needs gnuplot (Debian: gnuplot-nox, installed by scripts/install-deps.sh).
@@ -22,8 +23,9 @@ for task in hopper halfcheetah; do
     sort -g | cut -d' ' -f2- > "$scratch/$task-k16.dat"
   awk -F, -v task="$task" 'NR > 1 && $1 == task && $4 != "" && $4 != 16 { print $8, $5, $9, $10, $6, $7, "K=" $4 }' \
     "$csv" > "$scratch/$task-k.dat"
-  awk -F, -v task="$task" 'NR > 1 && $1 == task && $4 == 16 { split($2, a, "lambda2\\^"); split(a[2], b, "-K"); print $8, $5, "2^{" b[1] "}" }' \
-    "$csv" > "$scratch/$task-labels.dat"
+  awk -F, -v task="$task" 'NR > 1 && $1 == task && $4 == 16 {
+      if (split($2, a, "lambda2\\^") == 2) { split(a[2], b, "-K"); label = "2^{" b[1] "}" } else label = $3  # 0.01: the study'"'"'s
+      print $8, $5, label }' "$csv" > "$scratch/$task-labels.dat"
 done
 panel() {  # task title
   local t=$1 title=$2
