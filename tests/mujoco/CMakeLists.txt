@@ -86,8 +86,20 @@ if(KSPIN_BUILD_EXAMPLES)
   endforeach()
 endif()
 
-# The study's combined figure (scripts/plot_mujoco.sh, gnuplot).
+# The H-term sweep's rule, stage 2's choice, its table and --csv (bench/mujoco_sweep.py, issue 27)
+# on made-up cells, and its figure (scripts/plot_sweep.sh) where gnuplot is there.
 find_program(KSPIN_GNUPLOT gnuplot)
+find_program(KSPIN_PYTHON3 python3)
+if(KSPIN_PYTHON3)
+  set(sweep_plot "")
+  if(KSPIN_GNUPLOT)
+    set(sweep_plot ${PROJECT_SOURCE_DIR}/scripts/plot_sweep.sh)
+  endif()
+  add_test(NAME "mujoco-sweep: the rule, stage 2's lambda, the table and the figure of bench/mujoco_sweep.py"
+    COMMAND ${KSPIN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_check.py ${PROJECT_SOURCE_DIR}/bench ${sweep_plot})
+endif()
+
+# The study's combined figure (scripts/plot_mujoco.sh, gnuplot).
 if(KSPIN_GNUPLOT)
   add_test(NAME "mujoco-plot: plot_mujoco.sh draws the 2x3 learning curves, plot_h.sh the H values, plot_filmstrip.sh a gait"
     COMMAND ${CMAKE_COMMAND} -DSCRIPT=${PROJECT_SOURCE_DIR}/scripts/plot_mujoco.sh -DH_SCRIPT=${PROJECT_SOURCE_DIR}/scripts/plot_h.sh
