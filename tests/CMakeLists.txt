@@ -57,13 +57,20 @@ function(kspin_compile_fail_test name source message)
 endfunction()
 
 # A program run: COMMAND's exit code must be <code> and its stdout + stderr match <regex>;
-# optionally a second command THEN (after the first succeeds) must match THEN_REGEX.
+# optionally a second command THEN (after the first succeeds) must match THEN_REGEX. The regexes
+# may hold ';' (PARSE_ARGV keeps it inside its argument; it is escaped again for add_test, which
+# would otherwise split the -D value there and drop the rest of the pattern).
 function(kspin_cli_test name code regex)
-  cmake_parse_arguments(ARG "" "THEN_REGEX" "COMMAND;THEN" ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 3 ARG "" "THEN_REGEX" "COMMAND;THEN")
+  if(ARG_UNPARSED_ARGUMENTS OR regex STREQUAL "" OR (ARG_THEN AND ARG_THEN_REGEX STREQUAL ""))
+    message(FATAL_ERROR "kspin_cli_test(${name}): an empty regex, or arguments it does not take: ${ARG_UNPARSED_ARGUMENTS}")
+  endif()
   string(REPLACE ";" "\\;" command_list "${ARG_COMMAND}")
   string(REPLACE ";" "\\;" then_list "${ARG_THEN}")
+  string(REPLACE ";" "\\;" regex_escaped "${regex}")
+  string(REPLACE ";" "\\;" then_regex_escaped "${ARG_THEN_REGEX}")
   add_test(NAME "${name}" COMMAND ${CMAKE_COMMAND} -DCOMMAND=${command_list} -DEXPECT_CODE=${code}
-           -DEXPECT_REGEX=${regex} -DTHEN=${then_list} -DTHEN_REGEX=${ARG_THEN_REGEX}
+           -DEXPECT_REGEX=${regex_escaped} -DTHEN=${then_list} -DTHEN_REGEX=${then_regex_escaped}
            -P ${PROJECT_SOURCE_DIR}/tests/run_expect.cmake)
 endfunction()
 

@@ -1,6 +1,9 @@
 # Runs COMMAND (a ;-list) and checks its exit code (EXPECT_CODE) and that its stdout + stderr
 # match EXPECT_REGEX. Optional: a second command THEN (run after the first succeeds) with
 # THEN_REGEX, for round trips such as solve --solution, then --evaluate.
+if(EXPECT_REGEX STREQUAL "" OR (NOT THEN STREQUAL "" AND THEN_REGEX STREQUAL ""))
+  message(FATAL_ERROR "run_expect.cmake: an empty EXPECT_REGEX or THEN_REGEX would match any output")
+endif()
 execute_process(COMMAND ${COMMAND} RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
 set(all "${out}${err}")
 if(NOT code STREQUAL "${EXPECT_CODE}")

@@ -39,9 +39,10 @@ kspin_compile_fail_test(problem_without_gradient problem_without_gradient.cpp
 
 # The demo program on its embedded default, and its handling of bad arguments.
 if(KSPIN_BUILD_EXAMPLES)
-  add_test(NAME "demo: runs on the embedded default" COMMAND kspin-demo)
-  set_tests_properties("demo: runs on the embedded default" PROPERTIES
-    PASS_REGULAR_EXPRESSION "ground state by enumeration: H = -4 .*the replica minimization found the maximum cut")
+  # (kspin_cli_test, not PASS_REGULAR_EXPRESSION: that alone would pass a run that prints the
+  # lines and then exits non-zero)
+  kspin_cli_test("demo: runs on the embedded default" 0 "ground state by enumeration: H = -4 .*the replica minimization found the maximum cut"
+    COMMAND $<TARGET_FILE:kspin-demo>)
   kspin_cli_test("demo: rejects a bad argument" 2 "kspin-demo: --replicas must lie in \\[1, 64\\], got 0"
     COMMAND $<TARGET_FILE:kspin-demo> --replicas 0)
   # --help and -h print the usage on stdout and exit 0 (cli::exit_with_usage_on_help), even
@@ -53,9 +54,9 @@ if(KSPIN_BUILD_EXAMPLES)
   kspin_cli_test("tnco-cli: --help prints the usage" 0 "^usage: kspin-tnco"
     COMMAND $<TARGET_FILE:kspin-tnco> --help)
   # The README's snippets (examples/quickstart/), one per family, in the order main.cpp runs them.
-  add_test(NAME "quickstart: the README's snippets run" COMMAND kspin-quickstart)
-  set_tests_properties("quickstart: the README's snippets run" PROPERTIES PASS_REGULAR_EXPRESSION
-    "replica 0 spins: +(1 +-1 +1 +-1|-1 +1 +-1 +1)\n.*max-cut: cut 12 of the Petersen graph \\(time_limit\\)\nqubo: f = 12, x = 1 0 1 0 1 0\ntnco: optimal, F = 64, opt_einsum path \\[\\[0, 1\\], \\[1, 0\\]\\]\ncontract: 81 in 3 slices\nPPO\\+H: 1024 steps, H\\^ of the last segments -?[0-9.e+-]+\nmimo: sum-rate [0-9.]+ bit/s/Hz \\(WMMSE alone [0-9.]+\\)\n$")
+  kspin_cli_test("quickstart: the README's snippets run" 0
+    "replica 0 spins: +(1 +-1 +1 +-1|-1 +1 +-1 +1)\n.*max-cut: cut 12 of the Petersen graph \\(time_limit\\)\nqubo: f = 12, x = 1 0 1 0 1 0\ntnco: optimal, F = 64, opt_einsum path \\[\\[0, 1\\], \\[1, 0\\]\\]\ncontract: 81 in 3 slices\nPPO\\+H: 1024 steps, H\\^ of the last segments -?[0-9.e+-]+\nmimo: sum-rate [0-9.]+ bit/s/Hz \\(WMMSE alone [0-9.]+\\)\n$"
+    COMMAND $<TARGET_FILE:kspin-quickstart>)
   foreach(snippet engine maxcut qubo tnco contract rl mimo)
     add_test(NAME "quickstart: README shows examples/quickstart/${snippet}.cpp verbatim"
       COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md -DNAME=${snippet}

@@ -46,9 +46,12 @@ if(KSPIN_BUILD_EXAMPLES)
             --path ${CMAKE_CURRENT_BINARY_DIR}/k4.path
     THEN $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/k4.txt --evaluate ${CMAKE_CURRENT_BINARY_DIR}/k4.path
     THEN_REGEX "^log10 F 1.8573 \\(opt_einsum's cost: log10 2.1584\\), width 4.0\n$")
+  # (small.qsim's 3-qubit amplitude simplifies to one scalar: line12's keeps pairwise steps)
   kspin_cli_test("tnco-cli: a qsim circuit becomes a simplified amplitude network" 0
-    "qsim amplitude network: [0-9]+ tensors, [0-9]+ indices; simplified to [0-9]+ tensors.*log10 F"
-    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/small.qsim --bitstring 101 --method greedy)
+    "^qsim amplitude network: 164 tensors, 196 indices; simplified to 31 tensors, 61 indices\n.*log10 F 4.0769 .*width 7.0; greedy"
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/line12.qsim --bitstring 010011010110 --method greedy
+    THEN $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/small.qsim --bitstring 101 --method greedy
+    THEN_REGEX "simplified to 1 tensors, 0 indices\n.*F 0 \\(no pairwise step: the network is one tensor\\)")
   kspin_cli_test("tnco-cli: the tensor train's optimum, (N+1) log10 2" 0 "\"log10_flops\": 30.404030"
     COMMAND $<TARGET_FILE:kspin-tnco> --tensor-train 100 --method greedy --json)
   # Cut short, the partition search alone ends above greedy's optimum (log10 F 303.67 at 0.2 s
