@@ -261,6 +261,8 @@ TEST_CASE("callbacks: keep best - early stop - step log - progress line and a us
     const OptimizationResult once = Adam(none).optimize(problem, z);
     CHECK(once.iterations == 0);
     CHECK(z == Vector<double>::Ones(4));
+    Vector<double> g1(4);
+    CHECK(once.value == problem.evaluate_with_gradient(z, g1));  // the value at the start
   }
 }
 

@@ -95,6 +95,9 @@ TEST_CASE("worker pool: an error stops the other tasks at once and the lowest in
     });
   };
   CHECK_THROWS_WITH(many(), "task 2");
+  // A worker may have taken its next index just before the first error: at most one such task
+  // per worker (of the 1000, about 995 would start if the pool went on).
+  CHECK(started_after.load() <= 3);
 }
 
 TEST_CASE("worker pool: request_stop from inside a task is seen by the others", "[core][pool]") {

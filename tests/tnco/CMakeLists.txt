@@ -58,9 +58,12 @@ if(KSPIN_BUILD_EXAMPLES)
   # before find_path kept the better of the two); --method auto must give greedy's 301.3310.
   kspin_cli_test("tnco-cli: auto is never worse than greedy on a tensor train" 0 "^log10 F 301.3310 .*; partition,"
     COMMAND $<TARGET_FILE:kspin-tnco> --tensor-train 1000 --method auto --time-limit 0.2 --quiet)
+  # (ring6's optimum, --method optimal: F = 48; the path written is recounted by --evaluate)
   kspin_cli_test("tnco-cli: the paper's K-spin formulation returns a valid path" 0
-    "\"method\": \"kspin\".*\"trials\": 2, \"status\": \"iteration_limit\""
-    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --method kspin --trial-limit 2 --json)
+    "\"log10_flops\": 1.681241, .*\"flops\": 48, .*\"method\": \"kspin\".*\"trials\": 2, \"status\": \"iteration_limit\""
+    COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --method kspin --trial-limit 2 --path ${CMAKE_CURRENT_BINARY_DIR}/ring6-kspin.path --json
+    THEN $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/ring6.json --evaluate ${CMAKE_CURRENT_BINARY_DIR}/ring6-kspin.path
+    THEN_REGEX "^log10 F 1.6812 .*, width 2.0\n")
   kspin_cli_test("tnco-cli: a malformed einsum file names its line" 2
     "kspin-tnco: kspin: [^\n]*bad.einsum:[0-9]+: "
     COMMAND $<TARGET_FILE:kspin-tnco> ${TNCO_DATA}/bad.einsum)

@@ -9,20 +9,28 @@
 #include <catch2/catch.hpp>
 
 #include <functional>
+#include <limits>
 
 using namespace kspin;
 using namespace kspin::tnco;
 
 namespace {
-// The smallest F over every complete pairwise path (outer products included), by enumeration.
-ScaledNumber brute_force_minimum(const Network& network) {
-  ScaledNumber best = ScaledNumber::power_of_two(100000);
+// The smallest F and, apart, the smallest width (log2 of the largest intermediate) over every
+// complete pairwise path (outer products included), by enumeration.
+struct BruteForce {
+  ScaledNumber flops = ScaledNumber::power_of_two(100000);
+  double log2_width = std::numeric_limits<double>::infinity();
+};
+BruteForce brute_force(const Network& network) {
+  BruteForce best;
   SsaPath path;
   std::vector<Index> alive;
   for (Index i = 0; i < network.tensor_count(); ++i) alive.push_back(i);
   std::function<void()> recurse = [&]() {
     if (alive.size() == 1) {
-      best = std::min(best, contraction_cost(network, path).flops);
+      const ContractionCost cost = contraction_cost(network, path);
+      best.flops = std::min(best.flops, cost.flops);
+      best.log2_width = std::min(best.log2_width, cost.log2_width);
       return;
     }
     for (std::size_t x = 0; x < alive.size(); ++x)
@@ -40,6 +48,7 @@ ScaledNumber brute_force_minimum(const Network& network) {
   recurse();
   return best;
 }
+ScaledNumber brute_force_minimum(const Network& network) { return brute_force(network).flops; }
 
 Network train(Index cores) {  // open chain, bond 2, one open physical leg of 2 per core
   Network network;
@@ -81,8 +90,8 @@ TEST_CASE("the optimal path equals the brute-force minimum on random networks", 
     CHECK(contraction_cost(network, greedy).flops >= minimum);
     // The width objective: no path has a smaller largest intermediate than its optimum.
     const ContractionCost narrow = contraction_cost(network, optimal_path(network, Objective::width));
+    CHECK(narrow.log2_width == Approx(brute_force(network).log2_width).margin(1e-12));
     CHECK(narrow.log2_width <= contraction_cost(network, greedy).log2_width + 1e-12);
-    CHECK(narrow.log2_width <= contraction_cost(network, optimal).log2_width + 1e-12);
   }
 }
 
@@ -128,8 +137,16 @@ TEST_CASE("disconnected networks are joined by outer products at the end", "[tnc
   network.output = {1, 3};
   const SsaPath path = greedy_path(network);
   REQUIRE_NOTHROW(validate_ssa_path(5, path));
-  CHECK(contraction_cost(network, path).flops.to_double() ==
-        Approx(contraction_cost(network, optimal_path(network)).flops.to_double()).epsilon(0.5));
+  REQUIRE(path.steps.size() == 4);
+  // The two contractions first ((T2 T3) -> scalar 5 for 4, (T0 T1) -> {1} 6 for 6), then the
+  // outer products: 5 x 6 -> 7 for 3, 7 x T4 for 15; F = 28 by hand. The optimum, 27, folds
+  // the scalar into T0 before T1 (2 instead of 3): greedy joins components only at the end.
+  CHECK(path.steps[0] == PathStep{2, 3});
+  CHECK(path.steps[1] == PathStep{0, 1});
+  CHECK(path.steps[2] == PathStep{5, 6});
+  CHECK(path.steps[3] == PathStep{7, 4});
+  CHECK(contraction_cost(network, path).flops.to_double() == 28.0);
+  CHECK(contraction_cost(network, optimal_path(network)).flops.to_double() == 27.0);
 }
 
 TEST_CASE("greedy reaches the train's optimum far past double's range", "[tnco][greedy]") {

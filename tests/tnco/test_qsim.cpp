@@ -9,6 +9,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -237,6 +238,8 @@ TEST_CASE("qsim: a five-qubit brickwork keeps rank-4 tensors and fuses repeated 
   for (std::size_t basis = 0; basis < state.size(); basis += 5) {
     const NetworkWithValues net = qsim_amplitude_network(circuit, qsim_test_bits(basis, 5));
     CHECK(std::abs(qsim_test_contract_in_order(net) - state[basis]) < 1e-10);
+    // the two-qubit gates stay rank-4 tensors (the single-qubit ones rank 2, the ends rank 1)
+    CHECK(std::any_of(net.network.tensors.begin(), net.network.tensors.end(), [](const auto& t) { return t.size() == 4; }));
     for (const bool merge : {false, true}) {
       const SimplifiedNetwork simple = simplify(net.network, net.values, SimplifyOptions{merge});
       CHECK(simple.report.fusions >= 1);

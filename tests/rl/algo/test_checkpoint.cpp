@@ -138,17 +138,19 @@ TEST_CASE("a checkpoint of another kind, shape or length is refused", "[rl][chec
   }
   // truncated files (a kill can not make one, but a disk can)
   const std::uintmax_t size = std::filesystem::file_size(path);
-  for (const std::uintmax_t keep : {std::uintmax_t{5}, size / 2, size - 4}) {
+  // (longest first: resize_file to more bytes than the file has pads it with zeros)
+  for (const std::uintmax_t keep : {size - 4, size / 2, std::uintmax_t{5}}) {
     std::filesystem::resize_file(path, keep);
-    REQUIRE_THROWS_AS(
-        [&] {
-          CheckpointReader in(path, "ppo Pendulum-v1");
-          std::int64_t steps = 0;
-          in.read("weights", w, 4);
-          in.read("steps", steps);
-          in.finish();
-        }(),
-        std::invalid_argument);
+    // 5 bytes leave only part of the header: "found 'kspin'" where the kind and version should be
+    const char* expected = keep == 5 ? "not a checkpoint of this kind and version" : "truncated";
+    const auto read_all = [&] {
+      CheckpointReader in(path, "ppo Pendulum-v1");
+      std::int64_t steps = 0;
+      in.read("weights", w, 4);
+      in.read("steps", steps);
+      in.finish();
+    };
+    REQUIRE_INVALID(read_all(), path, expected);
   }
   REQUIRE_RUNTIME_ERROR(CheckpointReader((dir.path / "missing.bin").string(), "x"), "cannot open the checkpoint");
   // a checkpoint that cannot be created is an I/O failure too

@@ -46,7 +46,10 @@ TEST_CASE("format_config writes every field back in a form apply_config reads", 
   CHECK(q.learning_rate == p.learning_rate);
   CHECK(q.hidden == p.hidden);
   CHECK(q.h_term.buffer.reward_normalization == RewardNormalization::running_standardize);
+  CHECK_FALSE(q.clip_value_loss);
   CHECK(text.find("segment_reward_normalization = running_standardize\n") != std::string::npos);
+  CHECK(text.find("clip_value_loss = false\n") != std::string::npos);
+  CHECK(format_config(q) != format_config(PpoParameters{}));
 }
 
 TEST_CASE("malformed config files name the file, the line and the key", "[rl][config]") {

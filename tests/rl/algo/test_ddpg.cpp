@@ -244,7 +244,7 @@ TEST_CASE("DdpgParameters validate names the field and round-trip through config
   changed.use_per = false;
   changed.h_term.enabled = true;
   changed.h_term.lambda = 0.3;
-  changed.h_term.correction = OffPolicyCorrection::clipped_importance;
+  changed.h_term.correction = OffPolicyCorrection::none;  // not the default (clipped_importance)
   changed.h_term.buffer.selection = SegmentSelection::highest_return;
   changed.h_term.buffer.reward_normalization = RewardNormalization::min_max;
   changed.h_term.buffer.cross_episode_ends = true;
@@ -257,8 +257,20 @@ TEST_CASE("DdpgParameters validate names the field and round-trip through config
   DdpgParameters reloaded;
   apply_config(reloaded, parse_config(in, "roundtrip.cfg"));
   CHECK(format_config(reloaded) == text);
-  CHECK(reloaded.h_term.correction == OffPolicyCorrection::clipped_importance);
+  CHECK(format_config(reloaded) != format_config(DdpgParameters{}));
+  // each changed field, one by one (a format_config that wrote a wrong value would also round-trip)
   CHECK(reloaded.actor_hidden == changed.actor_hidden);
+  CHECK(reloaded.critic_hidden.empty());
+  CHECK(reloaded.hidden_activation == Activation::tanh);
+  CHECK(reloaded.gamma == 0.97);
+  CHECK_FALSE(reloaded.use_per);
+  CHECK(reloaded.h_term.enabled);
+  CHECK(reloaded.h_term.lambda == 0.3);
+  CHECK(reloaded.h_term.correction == OffPolicyCorrection::none);
+  CHECK(reloaded.h_term.buffer.selection == SegmentSelection::highest_return);
+  CHECK(reloaded.h_term.buffer.reward_normalization == RewardNormalization::min_max);
+  CHECK(reloaded.h_term.buffer.cross_episode_ends);
+  CHECK(reloaded.warmup_steps == 17);
 
   // a config in bench/configs/pendulum-ddpg.cfg's form (tests read no file outside tests/; the
   // key lists are pinned in test_config.cpp)

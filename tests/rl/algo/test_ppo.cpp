@@ -84,6 +84,16 @@ TEST_CASE("the clipped value loss's gradient matches finite differences", "[rl][
     prepare_off_policy_minibatch(t);
     rl::detail::critic_loss_and_gradient(t);
     const Vector<double> analytic = t.critic_gradient;
+    // Both branches are taken: a sample whose clipped error is the larger and whose value left
+    // the clip range has no gradient (d = 0), the others have one.
+    Index flat = 0;
+    for (Index b = 0; b < p.minibatch_size; ++b) flat += t.mb_d_values(0, b) == 0;
+    if (clip) {
+      CHECK(flat > 0);
+      CHECK(flat < p.minibatch_size);
+    } else {
+      CHECK(flat == 0);
+    }
     const double h = 1e-6;
     for (Index i = 0; i < t.critic.parameters.size(); ++i) {
       const double saved = t.critic.parameters[i];

@@ -5,7 +5,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <limits>
+#include <utility>
+#include <vector>
 
 using namespace kspin;
 using namespace kspin::rl;
@@ -53,15 +56,23 @@ static_assert(!HasEnvironmentSpec<NotAnEnvironment>);
 static_assert(Environment<user_walk::WalkParameters>);  // the seeded reset comes from kspin::rl
 
 TEST_CASE("an environment from another namespace gets the seeded reset and vector stepping", "[rl][env][vector]") {
+  // Each copy's walk (its positions over 100 steps) and the episodes that ended.
   auto run = [](std::uint64_t seed) {
     VectorEnvironment<user_walk::WalkParameters> env = make_vector_environment(user_walk::WalkParameters{}, 2);
     reset(env, seed);
     const Matrix<double> actions = Matrix<double>::Zero(1, 2);
-    for (int t = 0; t < 100; ++t) step(env, actions);
-    return env.finished.size();
+    std::array<std::vector<double>, 2> walks;
+    for (int t = 0; t < 100; ++t) {
+      step(env, actions);
+      for (Index c = 0; c < 2; ++c) walks[static_cast<std::size_t>(c)].push_back(env.observations(0, c));
+    }
+    return std::make_pair(walks, env.finished.size());
   };
-  CHECK(run(5) == run(5));
-  CHECK(run(5) > 0);
+  const auto five = run(5);
+  CHECK(five == run(5));               // same seed, same walks
+  CHECK(five.first != run(6).first);   // the seed reaches the copies' generators
+  CHECK(five.first[0] != five.first[1]);  // and each copy draws its own stream
+  CHECK(five.second > 0);
 }
 
 TEST_CASE("the episode clock counts steps, truncates at the limit and refuses a step after the end", "[rl][env]") {
@@ -80,7 +91,8 @@ TEST_CASE("the episode clock counts steps, truncates at the limit and refuses a 
                     Catch::Contains("observation must have 4 entries, got 3"));
   Vector<double> not_finite = action;
   not_finite[1] = std::numeric_limits<double>::quiet_NaN();
-  CHECK_THROWS_AS(require_step_input(clock, not_finite, 2, 3, observation.size(), "step (Test)"), std::invalid_argument);
+  CHECK_THROWS_WITH(require_step_input(clock, not_finite, 2, 3, observation.size(), "step (Test)"),
+                    Catch::Contains("step (Test)") && Catch::Contains("action contains NaN or Inf"));
 
   // a limit of 3 steps: steps 1 and 2 run on, step 3 is truncated and stops the clock
   for (Index t = 1; t <= 3; ++t) {
@@ -108,8 +120,10 @@ TEST_CASE("a discrete action is an integer index in range", "[rl][env]") {
   CHECK(discrete_action(Vector<double>::Constant(1, 2.0), 3, "step (Test)") == 2);
   CHECK_THROWS_WITH(discrete_action(Vector<double>::Constant(1, 3.0), 3, "step (Test)"),
                     Catch::Contains("action[0] must be an integer in [0, 3)"));
-  CHECK_THROWS_AS(discrete_action(Vector<double>::Constant(1, -1.0), 3, "step (Test)"), std::invalid_argument);
-  CHECK_THROWS_AS(discrete_action(Vector<double>::Constant(1, 0.5), 3, "step (Test)"), std::invalid_argument);
+  CHECK_THROWS_WITH(discrete_action(Vector<double>::Constant(1, -1.0), 3, "step (Test)"),
+                    Catch::Contains("action[0] must be an integer in [0, 3)"));
+  CHECK_THROWS_WITH(discrete_action(Vector<double>::Constant(1, 0.5), 3, "step (Test)"),
+                    Catch::Contains("action[0] must be an integer in [0, 3)"));
 }
 
 TEST_CASE("a vector environment steps copies seeded like single ones", "[rl][env][vector]") {
