@@ -22,10 +22,23 @@ if(KSPIN_UNITY_TESTS)
   set_target_properties(kspin_fuzz_replay PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 endif()
 
+# Each file's outcome (parsed, or refused with a part of the message) is expected.txt's.
 foreach(target IN LISTS kspin_fuzz_target_names)
   add_test(NAME "fuzz-corpus: ${target}"
-           COMMAND kspin_fuzz_replay ${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
+           COMMAND kspin_fuzz_replay --expect ${CMAKE_CURRENT_SOURCE_DIR}/expected.txt ${target}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
 endforeach()
+# The expectations are checked: a file refused where expected.txt says parsed fails, as does a
+# file without a line there.
+set(fuzz_scratch ${CMAKE_CURRENT_BINARY_DIR}/expect-check)
+file(MAKE_DIRECTORY ${fuzz_scratch})
+file(WRITE ${fuzz_scratch}/wrong.txt "gset/nan-weight.txt parsed\n")
+kspin_cli_test("fuzz-corpus: a file whose outcome is not the manifest's fails" 1
+  "nan-weight.txt: refused \\(kspin: fuzz:2: weight 'nan' is not a finite number\\), but .*wrong.txt expects parsed"
+  COMMAND $<TARGET_FILE:kspin_fuzz_replay> --expect ${fuzz_scratch}/wrong.txt gset ${CMAKE_CURRENT_SOURCE_DIR}/corpus/gset/nan-weight.txt)
+kspin_cli_test("fuzz-corpus: a file without a line in the manifest fails" 1
+  "wrong.txt has no line for gset/valid-path.txt \\(it was parsed\\)"
+  COMMAND $<TARGET_FILE:kspin_fuzz_replay> --expect ${fuzz_scratch}/wrong.txt gset ${CMAKE_CURRENT_SOURCE_DIR}/corpus/gset/valid-path.txt)
 
 option(KSPIN_FUZZ "Build the libFuzzer binary kspin_fuzz (clang: -fsanitize=fuzzer,address,undefined)" OFF)
 if(KSPIN_FUZZ)

@@ -55,7 +55,8 @@ if(KSPIN_BUILD_EXAMPLES)
     PROPERTIES COST 500)  # one of the longest: started early
   # every episode of the table ends in a full contact buffer: the resumed run counts each event once
   add_test(NAME "mujoco-cli: a killed and resumed run reports the simulation failures of an uninterrupted one"
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_check.sh ${mj} ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-ppo.cfg
+    COMMAND ${CMAKE_COMMAND} -E env MIN_FAILURES=1
+            bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_check.sh ${mj} ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-ppo.cfg
             ${work}/resume-failures 3072 --model ${CMAKE_CURRENT_SOURCE_DIR}/data/table.xml --body table)
   # SIGTERM instead of SIGKILL (issue 26): the run stops after its iteration with its checkpoint,
   # exit 143, and the same command continues to the uninterrupted result

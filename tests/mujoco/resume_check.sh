@@ -7,7 +7,9 @@
 # The kill waits for the checkpoint instead of a fixed time, so a loaded machine (ctest -j, a
 # sanitized build) only makes the test slower, never makes it fail. With SIGNAL=TERM (or INT) in
 # the environment the run gets that signal instead of SIGKILL: it must stop after its iteration,
-# save its checkpoint, say it was interrupted and exit with 143 (130).
+# save its checkpoint, say it was interrupted and exit with 143 (130). With MIN_FAILURES=N the
+# uninterrupted run must also count at least N simulation failures (else equal counts could both
+# be 0 and show nothing).
 set -u
 program=$1 config=$2 work=$3 steps=$4
 shift 4
@@ -50,3 +52,5 @@ for field in '"final_returns": \[[^]]*\]' '"simulation_failures": [0-9]*'; do
   [[ -n $a && $a == "$b" ]] || fail "resumed run: ${a:-nothing}; uninterrupted run: ${b:-nothing}"
   echo "resumed run and uninterrupted run agree: $a"
 done
+failures=$(grep -o '"simulation_failures": [0-9]*' <<< "$whole" | grep -o '[0-9]*$')
+((${failures:-0} >= ${MIN_FAILURES:-0})) || fail "the uninterrupted run counts ${failures:-no} simulation failures, fewer than ${MIN_FAILURES}"

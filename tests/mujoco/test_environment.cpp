@@ -10,6 +10,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -207,13 +208,32 @@ TEST_CASE("mujoco env: observations are the documented parts of the state", "[mu
     // step until the feet touch the floor (cfrc_ext is zero in the air)
     for (int t = 0; t < 100 && state.simulation.get()->ncon == 0; ++t) REQUIRE_FALSE(mj::step(p, state, action, observation).terminated);
     const mjData* d = state.simulation.get();
-    CHECK(observation[0] == d->qpos[2]);
-    CHECK(observation[22] == d->qvel[0]);
-    CHECK(observation[45] == d->cinert[0]);
-    CHECK(observation[45 + 140] == d->cvel[0]);
-    CHECK(observation[45 + 140 + 84] == d->qfrc_actuator[0]);
-    CHECK(observation[45 + 140 + 84 + 23 + 6 * 13 + 5] == d->cfrc_ext[6 * 13 + 5]);
-    CHECK(observation.tail(84).cwiseAbs().maxCoeff() > 0);  // contact forces are real in v4
+    // Each block whole, at its offset (a shifted block fails), and none of them all zeros (so
+    // the comparison is not 0 == 0): qpos[2:] 22, qvel 23, cinert 14 x 10, cvel 14 x 6,
+    // qfrc_actuator 23, cfrc_ext 14 x 6 (contact forces are real in v4).
+    struct Block {
+      const char* name;
+      Index offset;
+      const mjtNum* values;
+      Index size;
+    };
+    const Block blocks[] = {{"qpos[2:]", 0, d->qpos + 2, 22}, {"qvel", 22, d->qvel, 23},          {"cinert", 45, d->cinert, 140},
+                            {"cvel", 185, d->cvel, 84},       {"qfrc_actuator", 269, d->qfrc_actuator, 23}, {"cfrc_ext", 292, d->cfrc_ext, 84}};
+    Index end = 0;
+    for (const Block& block : blocks) {
+      INFO(block.name);
+      CHECK(block.offset == end);
+      end = block.offset + block.size;
+      Index differing = 0;
+      double largest = 0;
+      for (Index k = 0; k < block.size; ++k) {
+        differing += observation[block.offset + k] != block.values[k];
+        largest = std::max(largest, std::abs(block.values[k]));
+      }
+      CHECK(differing == 0);
+      CHECK(largest > 0);
+    }
+    CHECK(end == 376);
   }
   SECTION("ant with contact forces: the cost and the 84 clipped entries") {
     mj::MujocoParameters p = mj::make_task(Task::ant);

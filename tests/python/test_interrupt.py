@@ -86,22 +86,29 @@ def test_sigint_stops_a_search_with_keyboard_interrupt(name):
 
 
 def test_a_search_releases_the_gil():
-    # While one thread searches for 0.5 s, another one runs Python code.
-    ticks = 0
-    done = threading.Event()
+    # While one thread searches for 0.5 s, another one runs Python code: as many ticks as beside a
+    # time.sleep(0.5) of the main thread, measured just before on the same load.
+    def ticks_during(work):
+        ticks = 0
+        done = threading.Event()
 
-    def count():
-        nonlocal ticks
-        while not done.is_set():
-            ticks += 1
+        def count():
+            nonlocal ticks
+            while not done.is_set():
+                ticks += 1
 
-    counter = threading.Thread(target=count)
-    counter.start()
-    start = time.monotonic()
-    maxcut.solve(nx.petersen_graph(), time_limit=0.5)
-    elapsed = time.monotonic() - start
-    done.set()
-    counter.join()
+        counter = threading.Thread(target=count)
+        counter.start()
+        start = time.monotonic()
+        work()
+        elapsed = time.monotonic() - start
+        done.set()
+        counter.join()
+        return ticks, elapsed
+
+    baseline, _ = ticks_during(lambda: time.sleep(0.5))
+    ticks, elapsed = ticks_during(lambda: maxcut.solve(nx.petersen_graph(), time_limit=0.5))
     assert elapsed >= 0.5
-    # Held by the search, the GIL would leave the counter the switch interval (5 ms) per 50 ms poll.
-    assert ticks > 100000, ticks
+    # Held by the search, the GIL would leave the counter the switch interval (5 ms) per 50 ms
+    # poll, about a tenth of the baseline; released, about all of it (less where the cores are busy).
+    assert ticks > 0.25 * baseline, (ticks, baseline)

@@ -288,7 +288,7 @@ def test_errors_name_the_field():
         tnco.plan(["ab", "bc"], "ac", sizes, memory_limit=64, dtype="int8")
     with pytest.raises(ValueError, match="max_log2_width must be >= 0"):
         tnco.plan(["ab", "bc"], "ac", sizes, max_width=-1)
-    with pytest.raises(ValueError, match="kspin: "):  # an input tensor is above the target: no plan
+    with pytest.raises(ValueError, match=r"input tensor 0 has log2 size .*, above the target width 1\.0"):  # no plan
         tnco.plan(["ab", "bc"], "ac", sizes, max_width=1)
     with pytest.raises(TypeError, match="unexpected keyword argument 'optimise'"):
         tnco.plan(["ab", "bc"], "ac", sizes, optimise="greedy")
@@ -322,9 +322,17 @@ def test_contract_equals_numpy_einsum_with_and_without_slicing(seed, dtype):
     whole = tnco.contract(equation, *arrays, trials=4)
     assert whole.dtype == np.dtype(dtype) and whole.shape == expected.shape
     np.testing.assert_allclose(whole, expected, rtol=tolerance, atol=tolerance * np.abs(expected).max())
-    # Sliced: every intermediate of one slice within 2^3 elements (at least the largest input's).
-    largest_input = max(math.log2(math.prod(shape)) for shape in shapes)
-    sliced = tnco.contract(equation, *arrays, max_width=max(3.0, largest_input), threads=2, trials=4)
+    # Sliced: every intermediate of one slice within the largest input (the tightest target
+    # allowed). Seed 3's unsliced plan is wider than that (width 6 against 5.75), so it must
+    # slice; seeds 0-2's are narrower than their inputs, so their plans need not.
+    width = max(math.log2(math.prod(shape)) for shape in shapes)
+    terms, output = equation.split("->")
+    sizes = {label: n for term, shape in zip(terms.split(","), shapes) for label, n in zip(term, shape)}
+    planned = tnco.plan(terms.split(","), output, sizes, max_width=width, trials=4)
+    assert planned.width <= width + 1e-9
+    if seed == 3:
+        assert planned.slices > 1
+    sliced = tnco.contract(equation, *arrays, max_width=width, threads=2, trials=4)
     np.testing.assert_allclose(sliced, expected, rtol=tolerance, atol=tolerance * np.abs(expected).max())
 
 
@@ -351,7 +359,7 @@ def test_contract_errors_name_the_problem():
         tnco.contract(3, a)
     with pytest.raises(TypeError, match="contracts float32, float64, complex64, complex128"):
         tnco.contract("ij->", np.array([["x", "y"]]))
-    with pytest.raises(ValueError):  # the equation has 2 terms, 1 operand: the library's message
+    with pytest.raises(ValueError, match="the equation has 2 terms but 1 shapes are given"):  # the library's message
         tnco.contract("ij,jk->ik", a)
     with pytest.raises(ValueError, match="give max_width or memory_limit, not both"):
         tnco.contract("ij,jk->ik", a, a.T, max_width=3, memory_limit=64)
