@@ -18,6 +18,14 @@ TEST_CASE("MRT ZF MMSE give every user P / M", "[mimo][baselines]") {
   // MRT points each user's beam along its own channel.
   const ComplexMatrix mrt = mrt_beamformer(s, budget);
   for (Index m = 0; m < 4; ++m) CHECK(std::abs(s.col(m).dot(mrt.col(m))) == Approx(s.col(m).norm() * mrt.col(m).norm()));
+  // MMSE is the regularized inverse, here in its N x N form (S S^H + (M sigma^2 / P) I)^-1 S (the
+  // library solves the M x M form S (S^H S + ...)^-1), each column scaled to P / M.
+  const double regularization = 4.0 * budget.noise_variance / budget.power;
+  ComplexMatrix transmit_gram = s * s.adjoint();
+  transmit_gram.diagonal().array() += regularization;
+  ComplexMatrix expected = transmit_gram.inverse() * s;
+  for (Index m = 0; m < 4; ++m) expected.col(m) *= std::sqrt(budget.power / 4.0) / expected.col(m).norm();
+  CHECK((mmse_beamformer(s, budget) - expected).norm() < 1e-10 * expected.norm());
 }
 
 TEST_CASE("ZF and ZF-WF null the interference", "[mimo][baselines]") {
@@ -39,6 +47,17 @@ TEST_CASE("ZF and ZF-WF null the interference", "[mimo][baselines]") {
     }
     // Water-filling is the best power split over the ZF directions.
     CHECK(sum_rate(s, zf_water_filling_beamformer(s, budget)) >= sum_rate(s, zf_beamformer(s, budget)) - 1e-12);
+    // Its powers are water_filling's over the noise levels sigma^2 |d_m|^2 of the ZF directions
+    // d_m, the columns of the pseudo-inverse of S^H (computed here by a rank-revealing QR).
+    const ComplexMatrix directions = s.adjoint().completeOrthogonalDecomposition().pseudoInverse();
+    Vector<double> noise_levels(4);
+    for (Index m = 0; m < 4; ++m) noise_levels[m] = budget.noise_variance * directions.col(m).squaredNorm();
+    const Vector<double> powers = water_filling(noise_levels, budget.power);
+    const ComplexMatrix wf = zf_water_filling_beamformer(s, budget);
+    for (Index m = 0; m < 4; ++m) {
+      CHECK(wf.col(m).squaredNorm() == Approx(powers[m]).margin(1e-12));
+      if (powers[m] > 0) CHECK(std::abs(wf.col(m).dot(directions.col(m))) == Approx(wf.col(m).norm() * directions.col(m).norm()));
+    }
   }
 }
 

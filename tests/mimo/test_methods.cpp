@@ -49,8 +49,20 @@ TEST_CASE("compare_methods runs every method on the same seeded channels", "[mim
     CHECK(first.methods.at(name).worst_power_ratio <= 1.0);
   }
   CHECK(first.methods.at("wmmse").sum_rate > first.methods.at("mmse").sum_rate);
-  CHECK(first.methods.at("kspin_solve").sum_rate >= first.methods.at("wmmse").sum_rate);
+  CHECK(first.methods.at("kspin_solve").sum_rate >= first.methods.at("wmmse").sum_rate);  // keep-best from WMMSE
   CHECK(training_seed(5) != 5);
+  // The channels are random_channel's draws from Rng(seed), the same for every method: MMSE's
+  // entry is the mean of its sum-rates on them, and another seed gives other channels.
+  Rng rng(5);
+  const LinkBudget budget = LinkBudget::from_snr_db(10.0);
+  double mmse = 0;
+  for (int c = 0; c < 3; ++c) {
+    const ComplexMatrix channel = random_channel(3, 3, rng);
+    mmse += sum_rate(channel, mmse_beamformer(channel, budget), budget.noise_variance) / 3.0;
+  }
+  CHECK(first.methods.at("mmse").sum_rate == Approx(mmse).epsilon(1e-12));
+  const Comparison other = compare_methods(3, 3, 10.0, 3, 6, {"mmse"}, quick_methods_settings());
+  CHECK(other.methods.at("mmse").sum_rate != first.methods.at("mmse").sum_rate);
   REQUIRE_INVALID(compare_methods(3, 3, 10.0, 0, 5, methods, quick_methods_settings()), "compare_methods", "samples");
   REQUIRE_INVALID(compare_methods(3, 3, 10.0, 1, 5, {"bogus"}, quick_methods_settings()), "unknown method 'bogus'");
 }
