@@ -310,32 +310,70 @@ TEST_CASE("mujoco env: an unhealthy state terminates (with v4's healthy reward),
 }
 
 TEST_CASE("mujoco env: reset noise has the documented distribution (uniform; normal qvel for halfcheetah and ant)", "[mujoco]") {
-  for (Task task : {Task::hopper, Task::half_cheetah}) {
+  // Every coordinate of qpos (around qpos0) and of qvel, over 4000 resets: uniform U(-s, s) within
+  // s with variance s^2 / 3, or normal s N(0, 1) with variance s^2 and about 31.7% of its draws
+  // beyond s (which tells it from a uniform of the same variance). Ant's free-joint quaternion
+  // (qpos[3:7]) gets the noise too, but mj_forward then normalizes it in qpos, as in Gymnasium,
+  // which calls the same mj_forward: it is checked to be a unit quaternion instead.
+  for (Task task : {Task::hopper, Task::half_cheetah, Task::ant}) {
     INFO(mj::task_name(task));
     const mj::MujocoParameters p = mj::make_task(task);
     const mjModel* m = p.model.get();
+    const bool normal_velocity = task != Task::hopper;
+    CHECK((p.velocity_noise == mj::VelocityNoise::normal) == normal_velocity);
     mj::MujocoState state;
     Vector<double> observation(mj::spec(p).observation_size);
     rl::reset(p, state, 11, rl::OutVector<double>(observation));
     const int n = 4000;
-    double qpos_sum = 0, qpos_squares = 0, qvel_sum = 0, qvel_squares = 0, qpos_max = 0;
+    Vector<double> qpos_sum = Vector<double>::Zero(m->nq), qpos_squares = Vector<double>::Zero(m->nq);
+    Vector<double> qvel_sum = Vector<double>::Zero(m->nv), qvel_squares = Vector<double>::Zero(m->nv);
+    double qpos_max = 0, qvel_max = 0, worst_unit = 0;
+    std::int64_t beyond = 0;
+    const bool free_root = m->njnt > 0 && m->jnt_type[0] == mjJNT_FREE;
+    CHECK(free_root == (task == Task::ant));
+    const auto quaternion = [&](int i) { return free_root && i >= 3 && i < 7; };
     for (int k = 0; k < n; ++k) {
       mj::reset(p, state, rl::OutVector<double>(observation));
       const mjData* d = state.simulation.get();
-      const double dq = d->qpos[3] - m->qpos0[3], dv = d->qvel[3];
-      qpos_sum += dq;
-      qpos_squares += dq * dq;
-      qpos_max = std::max(qpos_max, std::abs(dq));
-      qvel_sum += dv;
-      qvel_squares += dv * dv;
+      if (free_root)
+        worst_unit = std::max(worst_unit, std::abs(std::sqrt(d->qpos[3] * d->qpos[3] + d->qpos[4] * d->qpos[4] +
+                                                             d->qpos[5] * d->qpos[5] + d->qpos[6] * d->qpos[6]) - 1));
+      for (int i = 0; i < m->nq; ++i) {
+        if (quaternion(i)) continue;
+        const double dq = d->qpos[i] - m->qpos0[i];
+        qpos_sum[i] += dq;
+        qpos_squares[i] += dq * dq;
+        qpos_max = std::max(qpos_max, std::abs(dq));
+      }
+      for (int i = 0; i < m->nv; ++i) {
+        const double dv = d->qvel[i];
+        qvel_sum[i] += dv;
+        qvel_squares[i] += dv * dv;
+        qvel_max = std::max(qvel_max, std::abs(dv));
+        beyond += std::abs(dv) > p.reset_noise_scale;
+      }
     }
     const double s = p.reset_noise_scale;
     CHECK(qpos_max <= s);
-    CHECK(qpos_sum / n == Approx(0).margin(4 * s / std::sqrt(3.0 * n)));
-    CHECK(qpos_squares / n == Approx(s * s / 3).epsilon(0.08));  // U(-s, s): variance s^2 / 3
-    const double velocity_variance = task == Task::half_cheetah ? s * s : s * s / 3;
-    CHECK(qvel_sum / n == Approx(0).margin(4 * std::sqrt(velocity_variance / n)));
-    CHECK(qvel_squares / n == Approx(velocity_variance).epsilon(0.08));
+    CHECK(worst_unit < 1e-12);
+    for (int i = 0; i < m->nq; ++i) {
+      if (quaternion(i)) continue;
+      CHECK(qpos_sum[i] / n == Approx(0).margin(4 * s / std::sqrt(3.0 * n)));
+      CHECK(qpos_squares[i] / n == Approx(s * s / 3).epsilon(0.08));
+    }
+    const double velocity_variance = normal_velocity ? s * s : s * s / 3;
+    for (int i = 0; i < m->nv; ++i) {
+      CHECK(qvel_sum[i] / n == Approx(0).margin(4 * std::sqrt(velocity_variance / n)));
+      CHECK(qvel_squares[i] / n == Approx(velocity_variance).epsilon(0.1));
+    }
+    const double share_beyond = static_cast<double>(beyond) / (static_cast<double>(n) * m->nv);
+    if (normal_velocity) {
+      CHECK(share_beyond == Approx(0.3173).margin(0.02));
+      CHECK(qvel_max > 2.5 * s);
+    } else {
+      CHECK(share_beyond == 0.0);
+      CHECK(qvel_max <= s);
+    }
   }
 }
 
