@@ -9,7 +9,8 @@
 # OUT/logs/<target>.log; the table (target, executions, seconds, coverage edges, findings) in
 # OUT/table.md. A target whose log already ends its run ("Done") is
 # skipped; an interrupted one runs again from its corpus.
-# A finding is fixed by saving its input under tests/fuzz/corpus/<target>/, which ctest replays.
+# A finding is fixed by saving its input under tests/fuzz/corpus/<target>/, which ctest replays, and
+# its outcome in tests/fuzz/expected.txt (kspin_fuzz_replay --print TARGET FILE gives the line).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=1800

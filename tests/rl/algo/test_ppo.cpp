@@ -107,6 +107,25 @@ TEST_CASE("the clipped value loss's gradient matches finite differences", "[rl][
   }
 }
 
+TEST_CASE("a truncated last step bootstraps from the critic's value of its final observation", "[rl][ppo]") {
+  // ReachTarget truncates after 20 steps; a rollout of exactly 20 leaves the truncated step's final
+  // observation in env.final_observations, so V(final observation) can be recomputed here.
+  PpoParameters p = small_ppo();
+  p.steps_per_environment = 20;
+  p.normalize_observations = false;  // the critic sees the raw observation
+  PpoTrainer<Env, double> t = make_ppo_trainer<double>(Env{}, p, 5);
+  rl::detail::collect_rollout(t);
+  for (Index c = 0; c < 2; ++c) {
+    REQUIRE(t.truncated(19, c));
+    REQUIRE_FALSE(t.terminated(19, c));
+    const Vector<double> final_observation = t.env.final_observations.col(c);
+    CHECK(final_observation != t.env.observations.col(c));  // the next episode has started
+    MlpWorkspace<double> ws;
+    const Matrix<double> input = final_observation;
+    CHECK(t.next_values(19, c) == forward(t.critic, ws, input)(0, 0));
+  }
+}
+
 TEST_CASE("a rollout stores what the policy did and bootstraps truncated episodes", "[rl][ppo]") {
   PpoParameters p = small_ppo();
   p.steps_per_environment = 30;  // ReachTarget truncates after 20 steps
