@@ -13,7 +13,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -144,6 +146,49 @@ TEST_CASE("kspin order: the engine's energy is the literal Hamiltonian on every 
                                 << " literal " << expected);
           break;
         }
+      }
+    }
+  }
+}
+
+TEST_CASE("kspin order: original-graph weights are each adjacent pair's cost, from the network itself", "[tnco][kspin]") {
+  // Every step j has the N original tensors as spins j N + u; a pair (u, v) of tensors that share
+  // an index is a pair of every step, its log2 cost l = the log2 size of the union of their
+  // indices, its weight l / max l (log2_flops) or 2^(l - max l) (relative_flops); no other pairs.
+  Rng rng(21);
+  for (int trial = 0; trial < 6; ++trial) {
+    const Network network = hyper_network(rng, 4 + trial % 3, 2, trial % 2, trial % 2);
+    const Index n = network.tensor_count();
+    std::map<std::pair<Index, Index>, double> log2_cost;
+    for (Index u = 0; u < n; ++u)
+      for (Index v = u + 1; v < n; ++v) {
+        std::vector<Index> a = network.tensors[static_cast<std::size_t>(u)], b = network.tensors[static_cast<std::size_t>(v)];
+        std::sort(a.begin(), a.end());
+        std::sort(b.begin(), b.end());
+        std::vector<Index> shared, joined;
+        std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(shared));
+        if (shared.empty()) continue;
+        std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(joined));
+        double l = 0;
+        for (const Index i : joined) l += std::log2(static_cast<double>(network.dimensions[static_cast<std::size_t>(i)]));
+        log2_cost[{u, v}] = l;
+      }
+    REQUIRE_FALSE(log2_cost.empty());
+    double top = 0;
+    for (const auto& [pair, l] : log2_cost) top = std::max(top, l);
+    for (const KSpinCostScale scale : {KSpinCostScale::log2_flops, KSpinCostScale::relative_flops}) {
+      KSpinOrderParameters p;
+      p.cost_scale = scale;
+      const KSpinOrderModel model = kspin_order_model(network, p);
+      REQUIRE(model.step_count() == n - 1);
+      CHECK(model.pairs.size() == log2_cost.size() * static_cast<std::size_t>(n - 1));
+      for (const KSpinOrderModel::Pair& pair : model.pairs) {
+        const Index step = pair.a / n, u = pair.a % n, v = pair.b % n;
+        CHECK(pair.b / n == step);
+        const auto found = log2_cost.find({u, v});
+        REQUIRE(found != log2_cost.end());
+        const double expected = scale == KSpinCostScale::log2_flops ? found->second / top : std::exp2(found->second - top);
+        CHECK(pair.weight == Approx(expected).epsilon(1e-12));
       }
     }
   }
