@@ -60,6 +60,32 @@ TEST_CASE("the training objective is Eq. 28 of the unrolled iterates", "[mimo][l
     learned_beamform(model, s, work);
     const std::vector<ComplexMatrix>& trace = work.trace;
     REQUIRE(trace.size() == 3);
+    // Each iterate from the one before by the step written out densely (a general LU solve of
+    // (D G + mu I) X~ = diag(v u), not the library's Hermitian form): receivers u_m = A_mm / T_m,
+    // weights v_m = T_m / I_m, D = diag(v_m |u_m|^2), mu = e^{theta_mu,k} sigma^2 tr D / P, then
+    // Y = X~ + beta_k (X~ - X^k) scaled to tr(Y^H G Y) = P (A = G X, T and I of Eq. 23).
+    const ComplexMatrix gram = s.adjoint() * s;
+    for (std::size_t k = 0; k + 1 < trace.size(); ++k) {
+      const ComplexMatrix& x = trace[k];
+      const ComplexMatrix a = gram * x;
+      ComplexMatrix d = ComplexMatrix::Zero(3, 3), target = ComplexMatrix::Zero(3, 3);
+      for (Index m = 0; m < 3; ++m) {
+        double interference = budget.noise_variance;
+        for (Index i = 0; i < 3; ++i)
+          if (i != m) interference += std::norm(a(m, i));
+        const double total = interference + std::norm(a(m, m));
+        const Complex u = a(m, m) / total;
+        const double v = total / interference;
+        d(m, m) = v * std::norm(u);
+        target(m, m) = v * u;
+      }
+      const double mu = std::exp(model.log_mu_scale[static_cast<Index>(k)]) * budget.noise_variance * d.trace().real() / budget.power;
+      const ComplexMatrix step = (d * gram + mu * ComplexMatrix::Identity(3, 3)).partialPivLu().solve(target);
+      const ComplexMatrix y = step + model.extrapolation[static_cast<Index>(k)] * (step - x);
+      const double power = (y.adjoint() * gram * y).trace().real();
+      const ComplexMatrix next = std::sqrt(budget.power / power) * y;
+      CHECK((trace[k + 1] - next).norm() < 1e-9 * next.norm());
+    }
     for (std::size_t k = 1; k < trace.size(); ++k) {
       const ComplexMatrix w = s * trace[k];
       CHECK(transmit_power(w) == Approx(budget.power));
