@@ -9,6 +9,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 
@@ -287,6 +289,7 @@ TEST_CASE("DdpgParameters validate names the field and round-trip through config
 TEST_CASE("a truncated episode is stored as non-terminal with its final observation", "[rl][ddpg]") {
   PendulumParameters env;
   env.max_episode_steps = 5;
+  env.float32_observations = false;  // exact observations: the steps are recomputed from them below
   DdpgParameters p = tiny_parameters(false);
   p.environments = 1;
   p.warmup_steps = 1000;  // collection only
@@ -302,6 +305,21 @@ TEST_CASE("a truncated episode is stored as non-terminal with its final observat
     CHECK(t.replay.terminated[i] == 0.0);
     const bool boundary = i % 5 == 4;
     CHECK((t.replay.next_observations.col(i) == t.replay.observations.col(i + 1)) == !boundary);
+  }
+  // Every stored next observation, the truncated steps' included, is Pendulum's step (its
+  // equations written out) from the stored observation under the stored action: the final
+  // observation of the episode, not the next episode's first.
+  for (Index i = 0; i < 12; ++i) {
+    const double theta = std::atan2(t.replay.observations(1, i), t.replay.observations(0, i));
+    const double u = std::clamp(t.replay.actions(0, i), -env.max_torque, env.max_torque);
+    const double theta_dot = std::clamp(
+        t.replay.observations(2, i) +
+            (3.0 * env.gravity / (2.0 * env.length) * std::sin(theta) + 3.0 / (env.mass * env.length * env.length) * u) * env.dt,
+        -env.max_speed, env.max_speed);
+    const double next_theta = theta + theta_dot * env.dt;
+    CHECK(t.replay.next_observations(0, i) == Approx(std::cos(next_theta)).margin(1e-12));
+    CHECK(t.replay.next_observations(1, i) == Approx(std::sin(next_theta)).margin(1e-12));
+    CHECK(t.replay.next_observations(2, i) == Approx(theta_dot).margin(1e-12));
   }
   CHECK(t.updates == 0);
 }
