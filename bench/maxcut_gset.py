@@ -35,9 +35,9 @@ ABLATIONS = [
     ("(a) relaxed K-spin replicas only, K = 8", ["--polish", "none", "--no-reduce"]),
     ("(b) relaxed replicas only, K = 1 (no coupling)", ["--polish", "none", "--replicas", "1", "--no-reduce"]),
     ("(c) (a) + 1-flip local search", ["--polish", "local", "--no-reduce"]),
-    ("(d) (c) + tabu search: the default solver", []),
+    ("(d) (c) + tabu search + the degree <= 2 kernelization: the default solver", []),
     ("(e) (d) from random starts instead of K-spin replicas", ["--start", "random"]),
-    ("(f) (d) without the degree <= 2 kernelization", ["--no-reduce"]),
+    ("(f) (d) without the kernelization: (c) + tabu search alone", ["--no-reduce"]),
     ("(g) plain BLS with the paper's settings, no pool, no kernel", ["--bls-paper", "--restart-after", "0", "--no-reduce"]),
 ]
 

@@ -36,7 +36,7 @@ TASKS = tuple(mujoco_study.SEEDS)  # the study's tasks, in its table's order
 STUDY_STEPS = 1000000
 
 
-def config_copy(variant, directory, segment_length=None):
+def config_copy(task, variant, directory, segment_length=None):
     """The study's config for `variant` with one one-episode evaluation (and, where given, this
     segment_length; nothing else changed)."""
     _, name = mujoco_study.VARIANTS[variant]
@@ -46,7 +46,8 @@ def config_copy(variant, directory, segment_length=None):
     lines = [line for line in original if line.split("=")[0].strip() not in replaced]
     if segment_length and not any(line.split("=")[0].strip() == "segment_length" for line in original):
         raise RuntimeError(f"{name} has no segment_length line to replace")
-    path = os.path.join(directory, variant + (f"-K{segment_length}" if segment_length else "") + ".cfg")
+    # one file per run (task included): two jobs never write a config another one is reading
+    path = os.path.join(directory, f"{task}-{variant}" + (f"-K{segment_length}" if segment_length else "") + ".cfg")
     with open(path, "w") as f:
         f.writelines(lines)
         f.write("\nevaluations = 1\nevaluation_episodes = 1\n")
@@ -59,7 +60,7 @@ def measure(binary, task, variant, steps, directory, segment_length=None):
     algo, _ = mujoco_study.VARIANTS[variant]
     out = os.path.join(directory, f"{task}-{variant}" + (f"-K{segment_length}" if segment_length else ""))
     command = [binary, "train", "--task", task, "--algo", algo, "--seeds", "1", "--steps", str(steps),
-               "--config", config_copy(variant, directory, segment_length), "--out", out, "--checkpoint-every", "100000",
+               "--config", config_copy(task, variant, directory, segment_length), "--out", out, "--checkpoint-every", "100000",
                "--json"]
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:

@@ -96,13 +96,19 @@ def bootstrap(values, statistic, rng):
 
 
 def variance_change(base, other, rng):
-    """100 (var(other) / var(base) - 1) and its bootstrap CI (the two samples resampled apart)."""
+    """100 (var(other) / var(base) - 1) and its bootstrap CI (the two samples resampled apart).
+    A resample of `base` with no spread gives +inf where `other`'s has some (a rise without bound,
+    kept in the percentiles: with 3 baseline seeds that is about 1 draw in 9) and is undefined
+    only where neither has any (0/0, dropped)."""
     def change(b, o):
         vb = statistics.variance(b) if len(b) > 1 else 0.0
-        return float("nan") if vb == 0 else 100.0 * ((statistics.variance(o) if len(o) > 1 else 0.0) / vb - 1.0)
+        vo = statistics.variance(o) if len(o) > 1 else 0.0
+        if vb == 0:
+            return float("nan") if vo == 0 else float("inf")
+        return 100.0 * (vo / vb - 1.0)
     point = change(base, other)
-    # NaN (a resample of `base` with no spread) is dropped *before* sorting: NaN compares false
-    # both ways, so a list holding it does not sort and its percentiles are garbage.
+    # NaN (0/0) is dropped *before* sorting: NaN compares false both ways, so a list holding it
+    # does not sort and its percentiles are garbage. +inf sorts last, as it should.
     draws = [change([rng.choice(base) for _ in base], [rng.choice(other) for _ in other]) for _ in range(RESAMPLES)]
     draws = sorted(d for d in draws if d == d)
     if not draws:

@@ -7,8 +7,8 @@ swept on Hopper and HalfCheetah, 10 seeds a cell, against PPO's 10 seeds; resuma
 
 Stage 1 trains, for each task, PPO (bench/configs/mujoco-ppo.cfg) and PPO+H at every lambda of
 LAMBDAS with K = 16 (bench/configs/mujoco-ppo+h.cfg, kspin's recommended corrections, with only
-`h_lambda` changed). Stage 2, once a task's stage 1 is complete, picks that task's lambda by RULE
-below and trains K = 4 and K = 64 at it (only `segment_length` changed; K = 16 is stage 1's
+`h_lambda` changed). Stage 2, once stage 1 is complete (one run trains the stage 1 of every task
+it is given first), picks each task's lambda by RULE below and trains K = 4 and K = 64 at it (only `segment_length` changed; K = 16 is stage 1's
 cell). Each cell is `kspin-mujoco train --json` into <out>/<task>-<cell>/, one seed per run,
 --jobs runs at a time, so that killing the sweep and running the same command again continues
 where it stopped (finished seeds are read back, the others resume from their checkpoints). Each
