@@ -5,8 +5,9 @@
                                 [--times 10,60] [--long-time 300] [--seed N]
 
 DIR defaults to ../shared/data/sycamore next to the repository. Every run's JSON line is appended
-to FILE (default bench/tnco-runs.jsonl); a run already in FILE is not repeated, so a killed run
-resumes where it stopped. Tables:
+to FILE (default bench/tnco-runs.jsonl); a run already in FILE with the same binary (its SHA-256)
+and arguments is not repeated, so a killed run resumes where it stopped, and another build runs
+everything again instead of reprinting an older one's numbers. Tables:
   train     tensor trains and rings, N = 100..20000, greedy (one thread)
   sycamore  the RLSolver lists m12..m20 and cotengra's m20 JSON: greedy, random-greedy and the
             partition search at each --times limit, one thread
@@ -14,6 +15,7 @@ resumes where it stopped. Tables:
 Costs are log10 F (no factor 2) and log2 of the largest intermediate.
 """
 import argparse
+import hashlib
 import json
 import math
 import os
@@ -44,12 +46,23 @@ LISTS = ["n53_m12", "n53_m14", "n53_m16", "n53_m18", "n53_m20"]
 JSON_M20 = "sycamore_n53_m20_s0_e0_pABCDCDAB"
 
 
+def binary_identity(binary):
+    """The first 16 hex digits of the binary's SHA-256: the build that made a record."""
+    digest = hashlib.sha256()
+    with open(binary, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()[:16]
+
+
 class Runs:
-    """The runs of --out, keyed by their command line; new ones are appended as they finish."""
+    """The runs of --out, keyed by the binary's identity and the command line (records written
+    before the identity was part of the key match no build); new ones are appended as they finish."""
 
     def __init__(self, path):
         self.path = path
         self.done = {}
+        self.identities = {}
         if os.path.exists(path):
             with open(path) as f:
                 for line in f:
@@ -58,7 +71,9 @@ class Runs:
                         self.done[record["key"]] = record["result"]
 
     def get(self, binary, arguments):
-        key = " ".join(arguments)
+        if binary not in self.identities:
+            self.identities[binary] = binary_identity(binary)
+        key = self.identities[binary] + " " + " ".join(arguments)
         if key not in self.done:
             print(f"running kspin-tnco {key}", file=sys.stderr, flush=True)
             out = subprocess.run([binary] + arguments + ["--json", "--quiet"], check=True, capture_output=True, text=True).stdout
