@@ -24,6 +24,9 @@ import os
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from binary_identity import binary_identity  # noqa: E402
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 # Best-known cuts as quoted in issue 3. BLS (Benlic & Hao 2013) reached all of them except G55
 # (10294) and G70 (9541); 10299 and 9595 are later improvements from the literature.
@@ -84,6 +87,7 @@ def side_by_side(args, name, path, seconds):
         raise RuntimeError(f"kspin-maxcut failed on {name}: {err}")
     result = json.loads(out.strip().splitlines()[-1])
     row = {"instance": name, "n": result["n"], "m": result["m"], "seconds": seconds, "seed": args.seed,
+           "binary": binary_identity(args.binary),
            "kspin_cut": result["cut"], "kspin_time_to_best_s": result["time_to_best_s"]}
     if mqlib:
         out, err = mqlib.communicate()
@@ -106,7 +110,8 @@ def whole_gset(args):
             for line in f:
                 if line.strip():
                     row = json.loads(line)
-                    if row["seconds"] == args.time and row["seed"] == args.seed and ("mqlib_cut" in row or not args.mqlib):
+                    if (row["seconds"] == args.time and row["seed"] == args.seed and ("mqlib_cut" in row or not args.mqlib)
+                            and row.get("binary") == binary_identity(args.binary)):  # the same build only
                         done[row["instance"]] = row
     mq = bool(args.mqlib)
     header = "| instance | n | BLS | best known |" + (" MQLib BURER2002 |" if mq else "") + " kspin | "

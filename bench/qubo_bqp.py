@@ -27,6 +27,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from binary_identity import binary_identity  # noqa: E402
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 SIZES = ["bqp50", "bqp100", "bqp250", "bqp500", "bqp1000"]
 PALUBECKIS = ([f"p3000.{k}" for k in range(1, 6)] + [f"p4000.{k}" for k in range(1, 6)] +
@@ -113,6 +116,7 @@ def run_instance(args, name, path, mqlib_path):
         raise RuntimeError(f"kspin-maxcut failed on {name}: {err}")
     result = json.loads(out.strip().splitlines()[-1])
     row = {"instance": name, "n": result["n"], "couplings": result["couplings"], "seconds": args.time, "seed": args.seed,
+           "binary": binary_identity(args.binary),
            "kspin": result["objective"], "kspin_time_to_best_s": result["time_to_best_s"],
            "kspin_path": result.get("path"), "kspin_start": result.get("start")}
     if "best_known" in result:
@@ -158,7 +162,8 @@ def main():
         with open(args.out) as f:
             for line in f:
                 row = json.loads(line)
-                if row["seconds"] == args.time and row["seed"] == args.seed and all(h in row for h in (args.heuristics if args.mqlib else [])):
+                if (row["seconds"] == args.time and row["seed"] == args.seed and all(h in row for h in (args.heuristics if args.mqlib else []))
+                        and row.get("binary") == binary_identity(args.binary)):  # the same build only
                     done[row["instance"]] = row
                     if "best_known" in row:
                         best[row["instance"]] = row["best_known"]

@@ -15,12 +15,14 @@ everything again instead of reprinting an older one's numbers. Tables:
 Costs are log10 F (no factor 2) and log2 of the largest intermediate.
 """
 import argparse
-import hashlib
 import json
 import math
 import os
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from binary_identity import binary_identity  # noqa: E402
 
 LOG2 = math.log10(2.0)
 # The issue's measurements (opt_einsum 3.x, cotengra from source, no KaHyPar), log10 F.
@@ -46,15 +48,6 @@ LISTS = ["n53_m12", "n53_m14", "n53_m16", "n53_m18", "n53_m20"]
 JSON_M20 = "sycamore_n53_m20_s0_e0_pABCDCDAB"
 
 
-def binary_identity(binary):
-    """The first 16 hex digits of the binary's SHA-256: the build that made a record."""
-    digest = hashlib.sha256()
-    with open(binary, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()[:16]
-
-
 class Runs:
     """The runs of --out, keyed by the binary's identity and the command line (records written
     before the identity was part of the key match no build); new ones are appended as they finish."""
@@ -62,7 +55,6 @@ class Runs:
     def __init__(self, path):
         self.path = path
         self.done = {}
-        self.identities = {}
         if os.path.exists(path):
             with open(path) as f:
                 for line in f:
@@ -71,9 +63,7 @@ class Runs:
                         self.done[record["key"]] = record["result"]
 
     def get(self, binary, arguments):
-        if binary not in self.identities:
-            self.identities[binary] = binary_identity(binary)
-        key = self.identities[binary] + " " + " ".join(arguments)
+        key = binary_identity(binary) + " " + " ".join(arguments)
         if key not in self.done:
             print(f"running kspin-tnco {key}", file=sys.stderr, flush=True)
             out = subprocess.run([binary] + arguments + ["--json", "--quiet"], check=True, capture_output=True, text=True).stdout
