@@ -118,10 +118,17 @@ def variance_change(base, other, rng):
 
 def gaits(binary, task, out, episodes):
     path = os.path.join(out, "gait.json")
+    summary = os.path.join(out, "summary.json")
+    seeds = None
+    if os.path.exists(summary):
+        with open(summary) as f:
+            seeds = json.load(f).get("seeds")
     if os.path.exists(path):
         with open(path) as f:
-            if json.load(f).get("episodes") != episodes:  # labels from another episode count
-                os.remove(path)
+            labels = json.load(f)
+        # labels from another episode count, or of fewer (or other) seeds than the summary's
+        if labels.get("episodes") != episodes or (seeds is not None and sum(labels.get("gait_counts", {}).values()) != seeds):
+            os.remove(path)
     if not os.path.exists(path):
         subprocess.run([binary, "evaluate", "--task", task, "--run", out, "--episodes", str(episodes), "--gait", "--json"],
                        check=True, stdout=subprocess.DEVNULL)
