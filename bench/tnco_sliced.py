@@ -8,8 +8,11 @@
 Two queues run at the same time, each pinned to its own core (taskset), nothing else on the
 machine: core 0 runs kspin-tnco (--threads 1, --time-limit kspin-seconds, one run per cell and
 seed), core 1 runs bench/tnco_sliced_cotengra.py (cotengra's hyper-optimizer with slicing, one
-process, cotengra-seconds). Each finished run is one JSON file in --out, so a second call
-resumes where the first stopped; --table-only prints the markdown table of what is there.
+process, cotengra-seconds). Each finished run is one JSON file in --out, named by its cell, seed
+and seconds (and kspin's by its binary's SHA-256), so a second call with the same settings and
+build resumes where the first stopped, and one with others runs again; --table-only prints the
+markdown table of what is there for these settings. (Directories written before 2026-12-25 name
+their files by cell and seed only.)
 
 The cells: cotengra's m20 JSON at widths 27, 29, 30 and 32; RLSolver's m20 list at 27, 30 and
 32 (kspin only: the list is the same network as the JSON, numbered otherwise); the m12-m18 lists
@@ -27,6 +30,9 @@ import os
 import subprocess
 import sys
 import threading
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from binary_identity import binary_identity  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(HERE, "..", "..", "shared", "data", "sycamore")
@@ -59,6 +65,17 @@ def key(name, width):
     return name.replace(" ", "-") + "-w%d" % width
 
 
+# A result's file names its settings and, for kspin, the binary (its SHA-256): a rerun with other
+# seconds or another build runs again instead of tabling an older result under the new header.
+def kspin_file(args, name, width, seed):
+    return os.path.join(args.out, "kspin-%s-s%d-%gs-%s.json" % (key(name, width), seed, args.kspin_seconds,
+                                                                 binary_identity(args.binary)))
+
+
+def cotengra_file(args, name, width, mode):
+    return os.path.join(args.out, "cotengra-%s-%s-%gs.json" % (key(name, width), mode, args.cotengra_seconds))
+
+
 def read(path):
     if not os.path.exists(path):
         return None
@@ -67,14 +84,14 @@ def read(path):
 
 
 def table(args, seeds):
-    rows = ["| network | width | kspin %d s, seed | log10 F total | slices | log10 F per slice | overhead vs kspin unsliced | "
-            "cotengra %d s (mode, trials) | log10 F total | slices | overhead vs kspin unsliced |" % (args.kspin_seconds, args.cotengra_seconds),
+    rows = ["| network | width | kspin %g s, seed | log10 F total | slices | log10 F per slice | overhead vs kspin unsliced | "
+            "cotengra %g s (mode, trials) | log10 F total | slices | overhead vs kspin unsliced |" % (args.kspin_seconds, args.cotengra_seconds),
             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, _, width, cot in cells() + [("m20 JSON", JSON, 30, "reconf")]:
         base = UNSLICED[name]
         modes = ["both"] if cot is True else (["reconf"] if cot == "reconf" else [])
-        kspin = [] if cot == "reconf" else [(s, read(os.path.join(args.out, "kspin-%s-s%d.json" % (key(name, width), s)))) for s in seeds]
-        cotengra = [(m, read(os.path.join(args.out, "cotengra-%s-%s.json" % (key(name, width), m)))) for m in modes]
+        kspin = [] if cot == "reconf" else [(s, read(kspin_file(args, name, width, s))) for s in seeds]
+        cotengra = [(m, read(cotengra_file(args, name, width, m))) for m in modes]
         for k in range(max(len(kspin), len(cotengra))):
             cells_k = ["", "", "", "", ""]
             if k < len(kspin) and kspin[k][1]:
@@ -107,7 +124,7 @@ def main():
         kspin_jobs, cotengra_jobs = [], []
         for seed in seeds:
             for name, f, width, _ in cells():
-                kspin_jobs.append((os.path.join(args.out, "kspin-%s-s%d.json" % (key(name, width), seed)),
+                kspin_jobs.append((kspin_file(args, name, width, seed),
                                    ["taskset", "-c", "0", args.binary, os.path.join(DATA, f), "--time-limit", str(args.kspin_seconds),
                                     "--threads", "1", "--seed", str(seed), "--max-width", str(width), "--json", "--quiet"]))
         script = os.path.join(HERE, "tnco_sliced_cotengra.py")
@@ -115,7 +132,7 @@ def main():
             if not cot:
                 continue
             mode = "reconf" if cot == "reconf" else "both"
-            out = os.path.join(args.out, "cotengra-%s-%s.json" % (key(name, width), mode))
+            out = cotengra_file(args, name, width, mode)
             cotengra_jobs.append((out, ["taskset", "-c", "1", sys.executable, script, os.path.join(DATA, f), "--max-width", str(width),
                                         "--time", str(args.cotengra_seconds), "--seed", "1", "--mode", mode]))
         env_ok = "PYTHONHASHSEED" in os.environ
