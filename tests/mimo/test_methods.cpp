@@ -79,6 +79,14 @@ TEST_CASE("compare_methods: a missing model file is an I/O error, a wrong-size o
   settings.load_model = path;
   REQUIRE_INVALID(compare_methods(3, 3, 10.0, 1, 1, methods, settings), "is for N = 2, M = 2, not N = 3, M = 3");
   REQUIRE_INVALID(compare_methods(2, 2, 20.0, 1, 1, methods, settings), "is for P = 10");
-  CHECK(compare_methods(2, 2, 10.0, 1, 1, methods, settings).methods.count("kspin_learned") == 1);
+  // The loaded model is the saved one: its entry is that model's sum-rate on Rng(1)'s channel.
+  const LinkBudget budget = LinkBudget::from_snr_db(10.0);
+  Rng rng(1);
+  const ComplexMatrix channel = random_channel(2, 2, rng);
+  const LearnedBeamformer saved = LearnedBeamformer::untrained(2, 2, budget, 2);
+  const double expected = sum_rate(channel, learned_beamform(saved, channel).beamformer, budget.noise_variance);
+  const Comparison loaded = compare_methods(2, 2, 10.0, 1, 1, methods, settings);
+  REQUIRE(loaded.methods.count("kspin_learned") == 1);
+  CHECK(loaded.methods.at("kspin_learned").sum_rate == Approx(expected).epsilon(1e-12));
   std::remove(path.c_str());
 }
