@@ -83,14 +83,15 @@ TEST_CASE("the optimal path equals the brute-force minimum on random networks", 
     }
     const SsaPath optimal = optimal_path(network);
     REQUIRE_NOTHROW(validate_ssa_path(network.tensor_count(), optimal));
-    const ScaledNumber minimum = brute_force_minimum(network);
+    const BruteForce exact = brute_force(network);  // one enumeration for both minima
+    const ScaledNumber minimum = exact.flops;
     CHECK(contraction_cost(network, optimal).flops.to_double() == Approx(minimum.to_double()).epsilon(1e-12));
     // Greedy is valid and never below the optimum.
     const SsaPath greedy = greedy_path(network);
     CHECK(contraction_cost(network, greedy).flops >= minimum);
     // The width objective: no path has a smaller largest intermediate than its optimum.
     const ContractionCost narrow = contraction_cost(network, optimal_path(network, Objective::width));
-    CHECK(narrow.log2_width == Approx(brute_force(network).log2_width).margin(1e-12));
+    CHECK(narrow.log2_width == Approx(exact.log2_width).margin(1e-12));
     CHECK(narrow.log2_width <= contraction_cost(network, greedy).log2_width + 1e-12);
   }
 }
