@@ -26,15 +26,15 @@ if(KSPIN_BUILD_EXAMPLES)
     "\n\\{\"antennas\": 4, \"users\": 4, \"snr_db\": 10, \"samples\": 3, \"methods\": \\{\"mrt\": \\{\"sum_rate\": [0-9.e+-]+, \"time_s\": [0-9.e+-]+, \"channels\": 3\\}, \"zf\": .*\"mmse\": .*\"zf_wf\": .*\"wmmse\": .*${mimo_slsqp_json}\"kspin_solve\": .*\"kspin_learned\": \\{\"sum_rate\": [0-9.e+-]+, \"time_s\": [0-9.e+-]+, \"channels\": 3\\}\\}, \"interrupted\": false\\}\n$"
     COMMAND $<TARGET_FILE:kspin-mimo> --antennas 4 --users 4 --snr-db 10 --samples 3 --seed 2 --train-iterations 2
             --train-channels 4 --solve-iterations 20 --json)
-  # Trained parameters saved by one run and loaded by the next (the file is checked on load).
+  # A saved model for the size check below; model_round_trip.cmake saves and loads its own.
   set(mimo_model ${CMAKE_CURRENT_BINARY_DIR}/kspin_mimo_model.txt)
   add_test(NAME "mimo: kspin-mimo saves a trained model" COMMAND kspin-mimo --antennas 3 --users 3 --snr-db 10
            --samples 2 --methods kspin_learned --train-iterations 2 --train-channels 4 --steps 2 --save-model ${mimo_model})
-  kspin_cli_test("mimo: kspin-mimo loads the saved model" 0 "\"kspin_learned\": \\{\"sum_rate\": [0-9.]+"
-    COMMAND $<TARGET_FILE:kspin-mimo> --antennas 3 --users 3 --snr-db 10 --samples 2 --methods mmse,kspin_learned
-            --load-model ${mimo_model} --json)
   set_tests_properties("mimo: kspin-mimo saves a trained model" PROPERTIES FIXTURES_SETUP mimo_model)
-  set_tests_properties("mimo: kspin-mimo loads the saved model" PROPERTIES FIXTURES_REQUIRED mimo_model)
+  add_test(NAME "mimo: kspin-mimo loads the saved model: the same sum-rate"
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:kspin-mimo>
+                   -DMODEL=${CMAKE_CURRENT_BINARY_DIR}/kspin_mimo_round_trip.txt
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/model_round_trip.cmake)
   # Ctrl-C (SIGINT after 2 s of a comparison of about a minute; its channels are drawn in
   # milliseconds, so the signal lands among the solves): the figures over the channels solved so
   # far, "interrupted": true, exit 130 (timeout --foreground: one signal, see tests/maxcut).
