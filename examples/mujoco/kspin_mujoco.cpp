@@ -435,10 +435,9 @@ int run_info(const InfoOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
-    std::cout << usage;
-    return 0;
-  }
+  // --help or -h anywhere (`kspin-mujoco train --help` too) prints the usage and exits 0, before any
+  // other argument is checked, as in the other programs
+  for (int i = 1; i < argc; ++i) kspin::cli::exit_with_usage_on_help(argv[i], usage);
   // parse first (a bad argument prints the usage), then run (its errors print the message only)
   std::function<int()> job;
   const int parsed = kspin::cli::run_program("kspin-mujoco", usage, [&] {

@@ -159,10 +159,9 @@ int run_train(const TrainOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
-    std::cout << usage;
-    return 0;
-  }
+  // --help or -h anywhere (`kspin-rl train --help` too) prints the usage and exits 0, before any
+  // other argument is checked, as in the other programs
+  for (int i = 1; i < argc; ++i) kspin::cli::exit_with_usage_on_help(argv[i], usage);
   return kspin::mpi::finish(kspin::cli::run_program("kspin-rl", usage, [&] {
     if (argc < 2) bad_argument("missing command");
     const std::string command = argv[1];

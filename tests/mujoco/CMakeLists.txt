@@ -15,6 +15,8 @@ if(KSPIN_BUILD_EXAMPLES)
     COMMAND ${mj} info --task hopper --json)
   kspin_cli_test("mujoco-cli: an unknown task" 2 "kspin-mujoco: --task must be swimmer, hopper"
     COMMAND ${mj} info --task crawler)
+  kspin_cli_test("mujoco-cli: train -h prints the usage, before a bad option" 0 "^usage: kspin-mujoco train "
+    COMMAND ${mj} train --task crawler -h)
   kspin_cli_test("mujoco-cli: an unknown algorithm" 2 "kspin-mujoco: --algo must be ppo, ppo\\+h, ddpg or ddpg\\+h"
     COMMAND ${mj} train --task hopper --algo sac --steps 10 --seeds 1)
   kspin_cli_test("mujoco-cli: --model without --body" 2 "kspin-mujoco: --model needs --body"

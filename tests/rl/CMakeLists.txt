@@ -39,6 +39,9 @@ if(KSPIN_BUILD_EXAMPLES)
     COMMAND $<TARGET_FILE:kspin-rl> toy --problem blackmailer --gamma 1.5)
   kspin_cli_test("rl-cli: kspin-rl rejects an unknown command" 2 "kspin-rl: unknown command 'fly'"
     COMMAND $<TARGET_FILE:kspin-rl> fly)
+  # --help after the command prints the usage too (it was "unknown option: --help", exit 2)
+  kspin_cli_test("rl-cli: kspin-rl train --help prints the usage" 0 "^usage: kspin-rl toy .*kspin-rl train "
+    COMMAND $<TARGET_FILE:kspin-rl> train --env pendulum --help)
   # train: the benchmark's PPO configuration for a few rollouts, over 2 seeds in 2 threads
   # (stdout, with the JSON line, comes before stderr, with the progress, in what is matched)
   set(pendulum_ppo ${PROJECT_SOURCE_DIR}/bench/configs/pendulum-ppo.cfg)
