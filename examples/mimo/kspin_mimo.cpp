@@ -57,6 +57,7 @@ Options parse(int argc, char** argv) {
   options.settings.training.training_channels = 64;
   options.settings.training.iterations = 30;
   bool antennas = false, users = false, snr = false, samples = false;
+  std::string training_flag;  // the last training option given (a loaded model skips the training)
   for (cli::ArgumentCursor cursor(argc, argv); !cursor.done();) {
     const std::string flag = cursor.next();
     if (flag == "--help" || flag == "-h") {
@@ -64,6 +65,8 @@ Options parse(int argc, char** argv) {
       return options;
     }
     if (!cli::ArgumentCursor::is_flag(flag)) cli::bad_argument("unexpected argument '" + flag + "'");
+    if (flag == "--steps" || flag == "--train-channels" || flag == "--train-iterations" || flag == "--warmup")
+      training_flag = flag;
     if (flag == "--json") {
       options.json = true;
     } else if (flag == "--antennas") {
@@ -108,6 +111,8 @@ Options parse(int argc, char** argv) {
   if (!users) cli::bad_argument("--users is required");
   if (!snr) cli::bad_argument("--snr-db is required");
   if (!samples) cli::bad_argument("--samples is required");
+  if (options.settings.load_model && !training_flag.empty())
+    cli::bad_argument(training_flag + " sets the training, which --load-model skips (the file brings its trained model)");
   for (const std::string& method : options.methods) {
     if ((method == "zf" || method == "zf_wf") && options.users > options.antennas) {
       cli::bad_argument("method " + method + " needs --users <= --antennas");

@@ -57,12 +57,13 @@ inline Model load_model_xml(std::string_view xml, const std::string& name) {
   return detail::own_model(model);
 }
 
-// Loads an MJCF file (its includes and meshes relative to it). A missing file or a model MuJoCo
-// refuses raises std::invalid_argument (bad input: kspin-mujoco exits with 2).
+// Loads an MJCF file (its includes and meshes relative to it). A missing file raises
+// std::runtime_error (kspin-mujoco exits with 1, as for any file it cannot open); a model MuJoCo
+// refuses, std::invalid_argument (bad input: exit 2).
 inline Model load_model_file(const std::string& path) {
   install_handlers();
   std::error_code ignored;
-  kspin::detail::require(std::filesystem::is_regular_file(path, ignored), path, "no such model file");
+  if (!std::filesystem::is_regular_file(path, ignored)) kspin::detail::fail_io(path, "no such model file");
   char error[1000] = "";
   mjModel* model = nullptr;
   {

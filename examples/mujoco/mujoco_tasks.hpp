@@ -42,7 +42,7 @@ struct MujocoParameters {
   Task task = Task::hopper;
   Model model;                         // compiled model, shared by all copies (read only)
   std::string name;                    // spec name, e.g. "Hopper-v4"
-  Index frame_skip = 4;                // mj_step calls per environment step, >= 1
+  Index frame_skip = 4;                // mj_step calls per environment step, in [1, 10000]
   double forward_reward_weight = 1.0;  // times the forward velocity
   double ctrl_cost_weight = 1e-3;      // times sum(action^2)
   double healthy_reward = 1.0;         // per step (v4: also on the terminating step)
@@ -222,7 +222,8 @@ inline Model task_model(Task task) {
 inline void MujocoParameters::validate() const {
   constexpr const char* where = "MujocoParameters";
   kspin::detail::require(model != nullptr, where, "model is not set (use make_task or make_custom_task)");
-  kspin::detail::require(frame_skip >= 1, where, "frame_skip must be >= 1, got ", frame_skip);
+  kspin::detail::require(frame_skip >= 1 && frame_skip <= 10000, where, "frame_skip must lie in [1, 10000], got ",
+                         frame_skip);
   for (double value : {forward_reward_weight, ctrl_cost_weight, healthy_reward, contact_cost_weight, reset_noise_scale})
     kspin::detail::require(std::isfinite(value), where, "reward weights and reset_noise_scale must be finite");
   kspin::detail::require(ctrl_cost_weight >= 0 && contact_cost_weight >= 0, where, "cost weights must be >= 0");
@@ -313,9 +314,17 @@ inline MujocoParameters make_custom_task(Model model, const std::string& body, c
     kspin::detail::fail(name, "the model has no body named '", body, "' (bodies: ", known.empty() ? "none" : known, ")");
   }
   kspin::detail::require(model->nu >= 1, name, "the model has no actuators");
-  for (int a = 0; a < model->nu; ++a)
+  // MuJoCo 2.2 compiles a negative or NaN timestep and a NaN ctrlrange without a word; the
+  // environment's dt and its action bounds (the actor's tanh scale) need them finite and ordered
+  kspin::detail::require(std::isfinite(model->opt.timestep) && model->opt.timestep > 0, name,
+                         "the model's timestep must be finite and > 0, got ", model->opt.timestep);
+  for (int a = 0; a < model->nu; ++a) {
     kspin::detail::require(model->actuator_ctrllimited[a] != 0, name, "actuator ", a,
                            " is not ctrllimited; give every actuator a ctrlrange (and ctrllimited=\"true\")");
+    const double low = model->actuator_ctrlrange[2 * a], high = model->actuator_ctrlrange[2 * a + 1];
+    kspin::detail::require(std::isfinite(low) && std::isfinite(high) && low < high && high - low < 1e300, name,
+                           "actuator ", a, "'s ctrlrange must be finite with low < high, got [", low, ", ", high, "]");
+  }
   detail::apply_defaults(definition(Task::custom), p);
   // the root's x/y: a free joint's first two coordinates, or leading slide joints along x and y
   if (model->njnt >= 1 && model->jnt_type[0] == mjJNT_FREE) {

@@ -31,6 +31,19 @@ TEST_CASE("cli: reals must be finite and in range", "[core][cli]") {
   REQUIRE_INVALID(cli::parse_real("--x", "inf", 0.0, 1e300), "--x must lie in");
   REQUIRE_INVALID(cli::parse_real("--x", "1e999", 0.0, 1.0), "--x must lie in");
   REQUIRE_INVALID(cli::parse_real("--x", "2", 0.0, 1.0), "--x must lie in [0, 1], got 2");
+  // Decimal only, nothing around it (a CLI probe's finding: stod read "0x10" as 16 and " 1" as 1)
+  REQUIRE_INVALID(cli::parse_real("--x", "0x10", 0.0, 100.0), "--x needs a number, got '0x10'");
+  REQUIRE_INVALID(cli::parse_real("--x", " 1", 0.0, 100.0), "--x needs a number, got ' 1'");
+  REQUIRE_INVALID(cli::parse_real("--x", "1 ", 0.0, 100.0), "--x needs a number, got '1 '");
+  REQUIRE_INVALID(cli::parse_real("--x", "+", 0.0, 100.0), "--x needs a number, got '+'");
+  REQUIRE_INVALID(cli::parse_real("--x", "+-1", -5.0, 100.0), "--x needs a number, got '+-1'");
+  CHECK(cli::parse_real("--x", "+2.5", 0.0, 100.0) == 2.5);
+  CHECK(cli::parse_real("--x", "-2.5e1", -100.0, 100.0) == -25.0);
+  CHECK(cli::parse_real("--x", ".5", 0.0, 1.0) == 0.5);
+  // A subnormal or an underflow is a tiny number in range, not an overflow
+  CHECK(cli::parse_real("--x", "4.9e-324", 0.0, 1.0) == 4.9e-324);
+  CHECK(cli::parse_real("--x", "1e-400", 0.0, 1.0) == 0.0);
+  REQUIRE_INVALID(cli::parse_real("--x", "-1e999", -1.0, 1.0), "--x must lie in [-1, 1], got -1e999");
 }
 
 TEST_CASE("cli: the argument cursor hands out flags and their values", "[core][cli]") {

@@ -23,6 +23,10 @@ TEST_CASE("bad graphs throw std::invalid_argument naming the edge", "[graph][err
   REQUIRE_INVALID(symmetric_adjacency(3, {{2, 2, 1.0}}), "edges[0]", "self-loop");
   REQUIRE_INVALID(symmetric_adjacency(3, {{0, 1, 1.0}, {1, 2, 1.0}, {1, 0, 1.0}}), "edges[2]", "duplicates edges[0]");
   REQUIRE_INVALID(symmetric_adjacency(3, {{0, 1, std::nan("")}}), "edges[0]", "NaN");
+  // Finite weights whose sum overflows (a CLI probe's finding: kspin-maxcut printed "cut inf")
+  REQUIRE_INVALID(symmetric_adjacency(3, {{0, 1, 6e306}, {1, 2, -6e306}}), "symmetric_adjacency",
+                  "the weights' absolute sum exceeds 1e307 at edges[1]");
+  CHECK(symmetric_adjacency(3, {{0, 1, 5e306}, {1, 2, -5e306}}).nonZeros() == 4);
 }
 
 TEST_CASE("spectral_radius_estimate reports its iterations and convergence", "[graph]") {

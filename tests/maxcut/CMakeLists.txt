@@ -38,6 +38,12 @@ if(KSPIN_BUILD_EXAMPLES)
   kspin_cli_test("maxcut-cli: a malformed file names its line" 2
     "kspin-maxcut: kspin: [^\n]*malformed.txt:4: vertex id 'x' is not an integer"
     COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/malformed.txt)
+  # Finite weights whose sum overflows: refused, both to solve and to evaluate (it printed "cut inf")
+  kspin_cli_test("maxcut-cli: weights whose sum overflows are refused" 2
+    "kspin-maxcut: kspin: symmetric_adjacency: the weights' absolute sum exceeds 1e307 at edges\\[0\\]"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/overflowing-weights.txt --time-limit 0.1)
+  kspin_cli_test("maxcut-cli: --evaluate refuses weights whose sum overflows" 2 "the weights' absolute sum exceeds 1e307"
+    COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/overflowing-weights.txt --evaluate ${MAXCUT_DATA}/short.partition)
   kspin_cli_test("maxcut-cli: a partition of the wrong size is rejected" 2
     "short.partition: has 3 spins, the graph has 10 vertices"
     COMMAND $<TARGET_FILE:kspin-maxcut> ${MAXCUT_DATA}/petersen.txt --evaluate ${MAXCUT_DATA}/short.partition)

@@ -172,6 +172,13 @@ TEST_CASE("QUBO problems, assignments and reductions are validated with a messag
   bad = qubo;
   bad.linear[1] = std::numeric_limits<double>::quiet_NaN();
   REQUIRE_INVALID(validate_qubo(bad), "linear[1] must be finite");
+  bad = qubo;  // finite, but f(x) would overflow (kspin-maxcut --evaluate printed "objective -inf")
+  bad.linear[0] = -1.7e308;
+  bad.linear[1] = -1.7e308;
+  REQUIRE_INVALID(validate_qubo(bad), "Qubo", "the coefficients' absolute sum exceeds 1e307");
+  bad = qubo;
+  bad.couplings[0].weight = 2e307;
+  REQUIRE_INVALID(solve_qubo(bad, Budget{}), "absolute sum exceeds 1e307");
   bad = qubo;
   bad.couplings[0].weight = std::numeric_limits<double>::infinity();
   REQUIRE_INVALID(solve_qubo(bad, Budget{}), "couplings[0] has a weight that is not finite");

@@ -107,6 +107,10 @@ TEST_CASE("bad QUBO files are refused with the file, the line and the reason", "
   using F = QuboFormat;
   // qbsolv
   REQUIRE_INVALID(parse_text("", F::qbsolv), "test.txt", "empty file");
+  // finite numbers whose sum overflows, refused on reading (kspin-maxcut --evaluate printed -inf)
+  REQUIRE_INVALID(parse_text("p qubo 0 2 2 0\n0 0 -1.7e308\n1 1 -1.7e308\n", F::qbsolv), "test.txt",
+                  "the coefficients' absolute sum exceeds 1e307");
+  CHECK(parse_text("p qubo 0 2 0 1\n0 1 2.5e300\n", F::qbsolv).couplings.size() == 1);
   REQUIRE_INVALID(parse_text("c x\n0 0 1\n", F::qbsolv), "test.txt:2", "p qubo 0 maxNodes nNodes nCouplers");
   REQUIRE_INVALID(parse_text("p qubo 0 3 1\n", F::qbsolv), "test.txt:1", "p qubo 0 maxNodes");
   REQUIRE_INVALID(parse_text("p qubo 0 x 1 0\n", F::qbsolv), "test.txt:1", "maxNodes must be an integer", "'x'");

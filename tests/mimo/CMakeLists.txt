@@ -73,6 +73,18 @@ if(KSPIN_BUILD_EXAMPLES)
   kspin_mimo_cli_error("a model for another size" "--antennas 4 --users 4 --snr-db 10 --samples 1 --methods kspin_learned --load-model ${mimo_model}"
                        "is for N = 3, M = 3, not N = 4, M = 4")
   set_tests_properties("mimo: kspin-mimo rejects a model for another size" PROPERTIES FIXTURES_REQUIRED mimo_model)
+  # Model options that would do nothing (a CLI probe's finding: they were ignored without a word)
+  kspin_mimo_cli_error("--save-model without kspin_learned"
+                       "--antennas 3 --users 3 --snr-db 10 --samples 1 --methods mmse --save-model ${CMAKE_CURRENT_BINARY_DIR}/unused.txt"
+                       "load_model and save_model apply to kspin_learned, which methods leave out")
+  kspin_mimo_cli_error("--load-model with --save-model"
+                       "--antennas 3 --users 3 --snr-db 10 --samples 1 --methods kspin_learned --load-model ${mimo_model} --save-model ${CMAKE_CURRENT_BINARY_DIR}/copy.txt"
+                       "load_model and save_model exclude each other")
+  kspin_mimo_cli_error("--steps with --load-model"
+                       "--antennas 3 --users 3 --snr-db 10 --samples 1 --methods kspin_learned --load-model ${mimo_model} --steps 6"
+                       "--steps sets the training, which --load-model skips")
+  set_tests_properties("mimo: kspin-mimo rejects --load-model with --save-model" "mimo: kspin-mimo rejects --steps with --load-model"
+                       PROPERTIES FIXTURES_REQUIRED mimo_model)
   if(NOT KSPIN_WITH_NLOPT)
     kspin_mimo_cli_error("slsqp without NLopt" "--antennas 4 --users 4 --snr-db 10 --samples 2 --methods mrt,slsqp"
                          "slsqp needs kspin built with NLopt \\(KSPIN_WITH_NLOPT\\)")

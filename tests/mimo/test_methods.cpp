@@ -88,5 +88,12 @@ TEST_CASE("compare_methods: a missing model file is an I/O error, a wrong-size o
   const Comparison loaded = compare_methods(2, 2, 10.0, 1, 1, methods, settings);
   REQUIRE(loaded.methods.count("kspin_learned") == 1);
   CHECK(loaded.methods.at("kspin_learned").sum_rate == Approx(expected).epsilon(1e-12));
+  // A model option that would do nothing is refused (a CLI probe's finding: it was ignored)
+  REQUIRE_INVALID(compare_methods(2, 2, 10.0, 1, 1, {"mmse"}, settings), "compare_methods",
+                  "load_model and save_model apply to kspin_learned, which methods leave out");
+  settings.save_model = methods_test_path("model_copy.txt");
+  REQUIRE_INVALID(compare_methods(2, 2, 10.0, 1, 1, methods, settings), "load_model and save_model exclude each other");
+  settings.load_model.reset();
+  REQUIRE_INVALID(compare_methods(2, 2, 10.0, 1, 1, {"mrt", "zf"}, settings), "apply to kspin_learned");
   std::remove(path.c_str());
 }

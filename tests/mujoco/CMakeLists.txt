@@ -21,7 +21,7 @@ if(KSPIN_BUILD_EXAMPLES)
     COMMAND ${mj} train --task hopper --algo sac --steps 10 --seeds 1)
   kspin_cli_test("mujoco-cli: --model without --body" 2 "kspin-mujoco: --model needs --body"
     COMMAND ${mj} info --model ${PROJECT_SOURCE_DIR}/examples/mujoco/models/hopper.xml)
-  kspin_cli_test("mujoco-cli: a missing model file" 2 "kspin-mujoco: kspin: ${work}/none.xml: no such model file"
+  kspin_cli_test("mujoco-cli: a missing model file" 1 "kspin-mujoco: kspin: ${work}/none.xml: no such model file"
     COMMAND ${mj} info --model ${work}/none.xml --body torso)
   kspin_cli_test("mujoco-cli: a malformed model file" 2 "kspin-mujoco: kspin: .*malformed.xml: MuJoCo cannot load the model: .*XML"
     COMMAND ${mj} info --model ${CMAKE_CURRENT_SOURCE_DIR}/data/malformed.xml --body torso)

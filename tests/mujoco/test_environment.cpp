@@ -495,7 +495,9 @@ TEST_CASE("mujoco env: bad actions are refused naming the step; nothing is simul
   REQUIRE_INVALID(mj::step(p, fresh, Vector<double>::Zero(3), observation), "call reset first");
   mj::MujocoParameters bad = p;
   bad.frame_skip = 0;
-  REQUIRE_INVALID(bad.validate(), "MujocoParameters", "frame_skip must be >= 1");
+  REQUIRE_INVALID(bad.validate(), "MujocoParameters", "frame_skip must lie in [1, 10000]");
+  bad.frame_skip = Index{1} << 40;  // a CLI probe's finding: one step ran for ever, deaf to SIGTERM
+  REQUIRE_INVALID(bad.validate(), "frame_skip must lie in [1, 10000], got 1099511627776");
   bad = mj::make_task(Task::walker2d);  // healthy z in (0.8, 2)
   bad.healthy_z_low = 3;
   REQUIRE_INVALID(bad.validate(), "healthy_z_low must be < healthy_z_high");
@@ -584,7 +586,7 @@ TEST_CASE("mujoco env: models from memory and from files; malformed ones are bad
   REQUIRE_INVALID(mj::load_model_xml("<mujoco><worldbody><body></mujoco>", "broken.xml"), "broken.xml",
                   "MuJoCo cannot load the model");
   REQUIRE_INVALID(mj::load_model_xml("", "empty.xml"), "empty.xml", "empty");
-  REQUIRE_INVALID(mj::load_model_file("/nonexistent/robot.xml"), "/nonexistent/robot.xml", "no such model file");
+  REQUIRE_RUNTIME_ERROR(mj::load_model_file("/nonexistent/robot.xml"), "/nonexistent/robot.xml", "no such model file");
   const std::filesystem::path file = std::filesystem::temp_directory_path() / "kspin-test-robot.xml";
   {
     std::ofstream out(file);
@@ -639,6 +641,20 @@ TEST_CASE("mujoco env: the generic forward-locomotion task on a model of one's o
   const mj::Model passive = mj::load_model_xml(
       "<mujoco><worldbody><body name=\"b\"><freejoint/><geom size=\"0.1\"/></body></worldbody></mujoco>", "passive.xml");
   REQUIRE_INVALID(mj::make_custom_task(passive, "b", "custom:passive"), "no actuators");
+  // MuJoCo compiles these without a word (a CLI probe trained on timestep -1 and printed a return)
+  const auto with = [](const std::string& from, const std::string& to) {
+    std::string xml = robot_xml;
+    xml.replace(xml.find(from), from.size(), to);
+    return mj::load_model_xml(xml, "edited.xml");
+  };
+  REQUIRE_INVALID(mj::make_custom_task(with("timestep=\"0.005\"", "timestep=\"-1\""), "base", "custom:robot"),
+                  "custom:robot", "the model's timestep must be finite and > 0, got -1");
+  REQUIRE_INVALID(mj::make_custom_task(with("timestep=\"0.005\"", "timestep=\"nan\""), "base", "custom:robot"),
+                  "timestep must be finite and > 0");
+  REQUIRE_INVALID(mj::make_custom_task(with("ctrlrange=\"-1 1\"", "ctrlrange=\"nan 1\""), "base", "custom:robot"),
+                  "actuator 0's ctrlrange must be finite with low < high");
+  REQUIRE_INVALID(mj::make_custom_task(with("ctrlrange=\"-1 1\"", "ctrlrange=\"-1e308 1e308\""), "base", "custom:robot"),
+                  "actuator 0's ctrlrange must be finite with low < high");
 }
 
 TEST_CASE("mujoco env: env_ config keys set the task's parameters", "[mujoco]") {
@@ -649,7 +665,7 @@ TEST_CASE("mujoco env: env_ config keys set the task's parameters", "[mujoco]") 
   CHECK(p.clip_actions);
   CHECK(p.frame_skip == 2);
   std::istringstream bad("env_frame_skip = 0\n");
-  REQUIRE_INVALID(rl::apply_config(p, rl::parse_config(bad, "bad.cfg")), "bad.cfg", "frame_skip must be >= 1");
+  REQUIRE_INVALID(rl::apply_config(p, rl::parse_config(bad, "bad.cfg")), "bad.cfg", "frame_skip must lie in [1, 10000]");
   // clipped actions: the control cost uses the clipped value
   mj::MujocoState state;
   Vector<double> observation(11), action = Vector<double>::Constant(3, 3.0);

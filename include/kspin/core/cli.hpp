@@ -58,17 +58,15 @@ inline std::uint64_t parse_seed(std::string_view flag, std::string_view text) {
 // "<flag> needs a number, got '<text>'" or "<flag> must lie in [low, high], got <text>".
 inline double parse_real(std::string_view flag, std::string_view text, double low, double high) {
   const std::string copy(text);
+  // A decimal number (an optional sign, digits, exponent) and nothing else: from_chars takes no
+  // blanks and no hex, unlike stod, which read " 1" as 1 and "0x10" as 16
+  const char* first = copy.data() + (copy.size() > 1 && copy[0] == '+' && copy[1] != '-' ? 1 : 0);
+  const char* last = copy.data() + copy.size();
   double value = 0;
-  std::size_t used = 0;
-  try {
-    value = std::stod(copy, &used);
-  } catch (const std::out_of_range&) {
-    used = copy.size();
-    value = HUGE_VAL;
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (copy.empty() || used != copy.size()) bad_argument(std::string(flag) + " needs a number, got '" + copy + "'");
+  const std::from_chars_result read = std::from_chars(first, last, value, std::chars_format::general);
+  if (copy.empty() || read.ptr != last || (read.ec != std::errc{} && read.ec != std::errc::result_out_of_range))
+    bad_argument(std::string(flag) + " needs a number, got '" + copy + "'");
+  if (read.ec == std::errc::result_out_of_range) value = std::strtod(copy.c_str(), nullptr);  // +-HUGE_VAL or tiny
   if (!std::isfinite(value) || value < low || value > high) {
     std::ostringstream message;
     message << flag << " must lie in [" << low << ", " << high << "], got " << copy;

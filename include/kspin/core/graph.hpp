@@ -24,18 +24,26 @@ struct WeightedEdge {
 };
 
 // Checks an edge list: vertex_count >= 1, every id in [0, vertex_count), no self-loop, no
-// duplicate edge (in either orientation), no NaN/Inf weight. Throws std::invalid_argument whose
-// message (prefixed by `where`) names the offending edge by its position in `edges`. O(m log m)
+// duplicate edge (in either orientation), no NaN/Inf weight, and the weights' absolute sum at
+// most max_total_weight (so that cuts, fields and doubled gains stay finite). Throws
+// std::invalid_argument whose message (prefixed by `where`) names the offending edge by its
+// position in `edges`. O(m log m)
 // time and 24 bytes of scratch per edge, nothing per vertex pair: dense graphs are checked too.
+inline constexpr double max_total_weight = 1e307;  // 4 x 1e307 < DBL_MAX = 1.8e308
+
 inline void validate_edges(Index vertex_count, const std::vector<WeightedEdge>& edges,
                            const char* where = "symmetric_adjacency") {
   detail::require(vertex_count >= 1, where, "vertex_count must be >= 1 (the graph is empty)");
+  double total = 0;  // sum |w|; finite while every partial sum is (each term is checked first)
   for (std::size_t e = 0; e < edges.size(); ++e) {
     const WeightedEdge& edge = edges[e];
     detail::require(edge.u >= 0 && edge.u < vertex_count && edge.v >= 0 && edge.v < vertex_count,
                     where, "edges[", e, "] has a vertex id outside [0, vertex_count)");
     detail::require(edge.u != edge.v, where, "edges[", e, "] is a self-loop");
     detail::require(std::isfinite(edge.weight), where, "edges[", e, "] has a NaN or Inf weight");
+    total += std::abs(edge.weight);
+    detail::require(total <= max_total_weight, where, "the weights' absolute sum exceeds 1e307 at edges[", e,
+                    "] (a cut would overflow; scale the weights down)");
   }
   std::vector<std::pair<Index, Index>> keys;
   keys.reserve(edges.size());

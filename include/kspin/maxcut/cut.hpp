@@ -79,7 +79,10 @@ inline void require_spins(const Spins& spins, Index vertex_count, const char* wh
   for (std::size_t i = 0; i < spins.size(); ++i)
     detail::require(spins[i] == 1 || spins[i] == -1, where, "spins[", i, "] must be -1 or +1");
 }
+// The graph as validate_graph checks it (so that a sum cannot overflow or count an edge twice),
+// and the spins; O(m log m), for the one-off recounts below.
 inline void require_partition(const Graph& graph, const Spins& spins, const char* where) {
+  validate_graph(graph);
   require_spins(spins, graph.vertex_count, where);
 }
 }  // namespace detail

@@ -52,13 +52,25 @@ namespace detail {
 
 __extension__ typedef __int128 ExactSum;  // GCC's and Clang's 128-bit integer
 
+// |offset| + sum |a_i| + sum |w_ij| (non-finite weights left out: validate_qubo names them)
+inline double absolute_sum(const Qubo& qubo) {
+  double total = std::abs(qubo.offset);
+  for (const double a : qubo.linear) total += std::abs(a);
+  for (const QuboCoupling& q : qubo.couplings) total += std::isfinite(q.weight) ? std::abs(q.weight) : 0.0;
+  return total;
+}
+inline constexpr const char* overflowing_sum_message =
+    "the coefficients' absolute sum exceeds 1e307 (f(x) would overflow; scale them down)";
+
 // Integers up to 2^53 are exact in a double.
 inline bool is_exact_integer(double value) { return value == std::round(value) && std::abs(value) <= 9007199254740992.0; }
 
 }  // namespace detail
 
 // Throws std::invalid_argument naming the problem: a variable count < 1, linear of another size,
-// a coupling with an id out of range or i == j, a pair listed twice, a NaN or infinite number.
+// a coupling with an id out of range or i == j, a pair listed twice, a NaN or infinite number,
+// coefficients whose absolute sum exceeds max_total_weight (1e307: f(x) or the Max-Cut reduction's
+// weights would overflow).
 inline void validate_qubo(const Qubo& qubo) {
   constexpr const char* where = "Qubo";
   detail::require(qubo.variable_count >= 1, where, "variable_count must be >= 1, got ", qubo.variable_count);
@@ -70,6 +82,7 @@ inline void validate_qubo(const Qubo& qubo) {
   detail::require(std::isfinite(qubo.offset), where, "offset must be finite");
   for (std::size_t i = 0; i < qubo.linear.size(); ++i)
     detail::require(std::isfinite(qubo.linear[i]), where, "linear[", i, "] must be finite");
+  detail::require(detail::absolute_sum(qubo) <= max_total_weight, where, detail::overflowing_sum_message);
   std::vector<std::pair<Index, Index>> pairs;
   pairs.reserve(qubo.couplings.size());
   for (std::size_t c = 0; c < qubo.couplings.size(); ++c) {

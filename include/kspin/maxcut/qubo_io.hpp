@@ -301,26 +301,29 @@ inline Qubo parse_coo(std::istream& in, std::string_view source) {
 
 // Every problem of an OR-Library file, in order.
 inline std::vector<Qubo> parse_orlib_problems(std::istream& in, std::string_view source) {
-  return detail::parse_matrix_problems(in, source, /*orlib=*/true, 0);
+  std::vector<Qubo> problems = detail::parse_matrix_problems(in, source, /*orlib=*/true, 0);
+  for (const Qubo& qubo : problems)
+    detail::require(detail::absolute_sum(qubo) <= max_total_weight, source, detail::overflowing_sum_message);
+  return problems;
 }
 
 // Reads one problem from `in`; `source` names it in error messages ("bqp50.txt:17: ..."). The
 // problem's sense is default_sense(options.format); set qubo.sense to change it.
 inline Qubo parse_qubo(std::istream& in, std::string_view source, const QuboReadOptions& options = {}) {
   options.validate();
+  detail::require(options.format == QuboFormat::orlib || options.problem == 1, "QuboReadOptions",
+                  "problem must be 1 for a single-problem format");
+  Qubo qubo;
   switch (options.format) {
-    case QuboFormat::orlib: return std::move(detail::parse_matrix_problems(in, source, true, options.problem).front());
-    case QuboFormat::mqlib:
-      detail::require(options.problem == 1, "QuboReadOptions", "problem must be 1 for a single-problem format");
-      return std::move(detail::parse_matrix_problems(in, source, false, 1).front());
-    case QuboFormat::qbsolv:
-      detail::require(options.problem == 1, "QuboReadOptions", "problem must be 1 for a single-problem format");
-      return detail::parse_qbsolv(in, source);
-    case QuboFormat::coo:
-      detail::require(options.problem == 1, "QuboReadOptions", "problem must be 1 for a single-problem format");
-      return detail::parse_coo(in, source);
+    case QuboFormat::orlib: qubo = std::move(detail::parse_matrix_problems(in, source, true, options.problem).front()); break;
+    case QuboFormat::mqlib: qubo = std::move(detail::parse_matrix_problems(in, source, false, 1).front()); break;
+    case QuboFormat::qbsolv: qubo = detail::parse_qbsolv(in, source); break;
+    case QuboFormat::coo: qubo = detail::parse_coo(in, source); break;
+    default: detail::fail("parse_qubo", "unknown format");
   }
-  detail::fail("parse_qubo", "unknown format");
+  // Each number is finite, their sum need not be: refused here, not by the first solve or write
+  detail::require(detail::absolute_sum(qubo) <= max_total_weight, source, detail::overflowing_sum_message);
+  return qubo;
 }
 
 // parse_qubo on the file at `path`; std::runtime_error when it cannot be opened or read.

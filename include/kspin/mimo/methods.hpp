@@ -144,8 +144,8 @@ constexpr std::uint64_t training_seed(std::uint64_t seed) { return mix_seed(seed
 // method whose pass over the channels takes under `repeat_below_seconds` is run
 // `timing_repetitions` times and its fastest pass reported (a preempted call on a shared machine
 // would otherwise dominate the mean of microsecond-scale methods).
-// Errors: bad sizes or settings, an unknown method, a loaded model for another N, M or P:
-// std::invalid_argument; a model file that cannot be read or written: std::runtime_error.
+// Errors: bad sizes or settings, an unknown method, a loaded model for another N, M or P, a
+// load_model or save_model without kspin_learned or both at once: std::invalid_argument; a model file that cannot be read or written: std::runtime_error.
 inline Comparison compare_methods(Index antennas, Index users, double snr_db, Index samples, std::uint64_t seed,
                                   const std::vector<std::string>& methods, MethodSettings settings,
                                   Index timing_repetitions = 1, double repeat_below_seconds = 1.0) {
@@ -157,6 +157,12 @@ inline Comparison compare_methods(Index antennas, Index users, double snr_db, In
   detail::require(!methods.empty(), where, "methods must not be empty");
   for (const std::string& name : methods) detail::require_method(name, where);
   settings.validate();
+  const bool learned = std::find(methods.begin(), methods.end(), "kspin_learned") != methods.end();
+  // Either would otherwise be ignored without a word
+  detail::require(learned || (!settings.load_model && !settings.save_model), where,
+                  "load_model and save_model apply to kspin_learned, which methods leave out");
+  detail::require(!settings.load_model || !settings.save_model, where,
+                  "load_model and save_model exclude each other (a loaded model is not trained again)");
   const LinkBudget budget = LinkBudget::from_snr_db(snr_db);
   Rng rng(seed);
   std::vector<ComplexMatrix> channels;
@@ -164,7 +170,6 @@ inline Comparison compare_methods(Index antennas, Index users, double snr_db, In
   for (Index c = 0; c < samples; ++c) channels.push_back(random_channel(antennas, users, rng));
 
   Comparison comparison;
-  const bool learned = std::find(methods.begin(), methods.end(), "kspin_learned") != methods.end();
   LearnedBeamformer model;
   if (learned) {
     if (settings.load_model) {

@@ -230,6 +230,13 @@ TEST_CASE("DdpgParameters validate names the field and round-trip through config
   REQUIRE_INVALID(broken([](DdpgParameters& p) { p.per_alpha = -1; }).validate(), "per_alpha");
   REQUIRE_INVALID(broken([](DdpgParameters& p) { p.critic_hidden = {4, 0}; }).validate(), "critic_hidden[1]");
   REQUIRE_INVALID(broken([](DdpgParameters& p) { p.noise_std = -0.1; }).validate(), "noise_std");
+  // upper bounds on one iteration's work and memory
+  REQUIRE_INVALID(broken([](DdpgParameters& p) { p.batch_size = (Index{1} << 20) + 1; }).validate(),
+                  "batch_size must lie in [1, 2^20], got 1048577");
+  REQUIRE_INVALID(broken([](DdpgParameters& p) { p.updates_per_step = 10001; }).validate(),
+                  "updates_per_step must lie in [1, 10000], got 10001");
+  REQUIRE_INVALID(broken([](DdpgParameters& p) { p.steps_per_iteration = (Index{1} << 31) + 1; }).validate(),
+                  "steps_per_iteration must lie in [1, 2^31]");
   // the nested structs' own validate(), rethrown with the field path (as PPO does)
   REQUIRE_INVALID(broken([](DdpgParameters& p) { p.h_term.lambda = -1; }).validate(),
                   "DdpgParameters: h_term: HTermParameters: lambda");

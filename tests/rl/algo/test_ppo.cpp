@@ -279,5 +279,10 @@ TEST_CASE("PPO rejects bad parameters and discrete actions", "[rl][ppo]") {
   p = small_ppo();
   p.learning_rate = std::nan("");
   REQUIRE_INVALID(p.validate(), "learning_rate");
+  p = small_ppo();
+  p.epochs = Index{1} << 40;  // a CLI probe's finding: one iteration ran for ever, deaf to SIGTERM
+  REQUIRE_INVALID(p.validate(), "PpoParameters", "epochs must lie in [1, 10000], got 1099511627776");
+  p.epochs = 10000;
+  p.validate();
   REQUIRE_INVALID(make_ppo_trainer(ShortestPathParameters{}, small_ppo(), 1), "continuous");
 }

@@ -453,4 +453,19 @@ TEST_CASE("RunParameters::validate names the field", "[rl][runner]") {
   run = {};
   run.threads = 0;
   REQUIRE_INVALID(run.validate(), "threads");
+  // Upper bounds (a CLI probe's finding: --seeds 100000000 ended in std::bad_alloc)
+  run = {};
+  run.seeds = (Index{1} << 20) + 1;
+  REQUIRE_INVALID(run.validate(), "RunParameters", "seeds must lie in [1, 2^20], got 1048577");
+  run.seeds = Index{1} << 20;
+  run.validate();
+  run = {};
+  run.threads = 4097;
+  REQUIRE_INVALID(run.validate(), "threads must lie in [1, 4096], got 4097");
+  run = {};
+  run.evaluation_episodes = Index{1} << 40;
+  REQUIRE_INVALID(run.validate(), "evaluation_episodes must lie in [1, 2^20]");
+  run = {};
+  run.evaluations = Index{1} << 40;
+  REQUIRE_INVALID(run.validate(), "evaluations must lie in [1, 2^20]");
 }

@@ -53,14 +53,14 @@ struct DdpgParameters {
   double critic_learning_rate = 5e-4;  // Adam, > 0
   double gamma = 0.995;                // discount, in (0, 1]
   double tau = 1e-3;                   // target update rate, in (0, 1]
-  Index batch_size = 64;               // minibatch, >= 1
+  Index batch_size = 64;               // minibatch, in [1, 2^20]
   double critic_max_grad_norm = 0;     // clip the critic's gradient norm; 0: no clipping (>= 0)
   double actor_max_grad_norm = 0;      // the same for the actor (after adding the H-term)
   // collection (left open by the paper)
   Index environments = 1;              // copies stepped together, in [1, 65536]
-  Index steps_per_iteration = 1000;    // environment steps (over all copies) per train_iteration, >= 1
+  Index steps_per_iteration = 1000;    // environment steps (over all copies) per train_iteration, in [1, 2^31]
   Index warmup_steps = 10000;          // uniform random actions for the first steps; no update before, >= 0
-  Index updates_per_step = 1;          // gradient updates after each environment step (per copy), >= 1
+  Index updates_per_step = 1;          // gradient updates after each environment step (per copy), in [1, 10000]
   double noise_std = 0.1;              // Gaussian exploration std as a fraction of the action half-range, >= 0
   // replay (Table 4: 10^6; PER as in Schaul et al. 2016)
   Index replay_capacity = 1000000;     // in [1, 2^31]
@@ -93,16 +93,21 @@ struct DdpgParameters {
                     "critic_learning_rate must be finite and > 0, got ", critic_learning_rate);
     detail::require(std::isfinite(gamma) && gamma > 0 && gamma <= 1, where, "gamma must lie in (0, 1], got ", gamma);
     detail::require(std::isfinite(tau) && tau > 0 && tau <= 1, where, "tau must lie in (0, 1], got ", tau);
-    detail::require(batch_size >= 1, where, "batch_size must be >= 1, got ", batch_size);
+    // Upper bounds on each iteration's work and memory, so that a typo cannot make one iteration
+    // endless or allocate without bound
+    detail::require(batch_size >= 1 && batch_size <= (Index{1} << 20), where, "batch_size must lie in [1, 2^20], got ",
+                    batch_size);
     detail::require(std::isfinite(critic_max_grad_norm) && critic_max_grad_norm >= 0, where,
                     "critic_max_grad_norm must be finite and >= 0 (0: off)");
     detail::require(std::isfinite(actor_max_grad_norm) && actor_max_grad_norm >= 0, where,
                     "actor_max_grad_norm must be finite and >= 0 (0: off)");
     detail::require(environments >= 1 && environments <= 65536, where, "environments must lie in [1, 65536], got ",
                     environments);
-    detail::require(steps_per_iteration >= 1, where, "steps_per_iteration must be >= 1, got ", steps_per_iteration);
+    detail::require(steps_per_iteration >= 1 && steps_per_iteration <= (Index{1} << 31), where,
+                    "steps_per_iteration must lie in [1, 2^31], got ", steps_per_iteration);
     detail::require(warmup_steps >= 0, where, "warmup_steps must be >= 0, got ", warmup_steps);
-    detail::require(updates_per_step >= 1, where, "updates_per_step must be >= 1, got ", updates_per_step);
+    detail::require(updates_per_step >= 1 && updates_per_step <= 10000, where,
+                    "updates_per_step must lie in [1, 10000], got ", updates_per_step);
     detail::require(std::isfinite(noise_std) && noise_std >= 0, where, "noise_std must be finite and >= 0, got ", noise_std);
     detail::require(replay_capacity >= 1 && replay_capacity <= (Index{1} << 31), where,
                     "replay_capacity must lie in [1, 2^31], got ", replay_capacity);

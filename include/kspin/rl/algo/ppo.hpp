@@ -53,7 +53,7 @@ struct PpoParameters {
   Index environments = 1;                     // N copies stepped together, in [1, 65536]
   Index steps_per_environment = 2048;         // T steps per copy per rollout, >= 1; N T <= 2^31
   Index minibatch_size = 32;                  // Table 4; in [1, N T]
-  Index epochs = 10;                          // passes over each rollout, >= 1
+  Index epochs = 10;                          // passes over each rollout, in [1, 10000]
   double learning_rate = 3e-4;                // Adam step size of both networks (Table 4), > 0
   bool anneal_learning_rate = true;           // linearly to 0 over total_steps
   Index total_steps = 1000000;                // environment steps of the whole run (sets the annealing; the
@@ -91,7 +91,8 @@ struct PpoParameters {
     detail::require(minibatch_size >= 1 && minibatch_size <= rollout_size(), where,
                     "minibatch_size must lie in [1, environments * steps_per_environment = ", rollout_size(), "], got ",
                     minibatch_size);
-    detail::require(epochs >= 1, where, "epochs must be >= 1, got ", epochs);
+    // An upper bound on each iteration's work, so that a typo cannot make one iteration endless
+    detail::require(epochs >= 1 && epochs <= 10000, where, "epochs must lie in [1, 10000], got ", epochs);
     detail::require(std::isfinite(learning_rate) && learning_rate > 0, where, "learning_rate must be finite and > 0");
     detail::require(total_steps >= 1, where, "total_steps must be >= 1, got ", total_steps);
     detail::require(std::isfinite(adam_epsilon) && adam_epsilon > 0, where, "adam_epsilon must be finite and > 0");

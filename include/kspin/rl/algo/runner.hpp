@@ -87,21 +87,26 @@ namespace kspin::rl {
 
 struct RunParameters {
   Index steps = 100000;               // environment steps per seed (the last iteration may overshoot), >= 1
-  Index seeds = 1;                    // S seeds: first_seed, first_seed + 1, ..., >= 1
+  Index seeds = 1;                    // S seeds: first_seed, first_seed + 1, ..., in [1, 2^20]
   Index first_seed = 1;               // >= 0
-  Index threads = 1;                  // seeds trained at once, >= 1
-  Index evaluation_episodes = 10;     // deterministic episodes per evaluation, >= 1
-  Index evaluations = 10;             // evenly spaced over the run; the last gives the final return, >= 1
+  Index threads = 1;                  // seeds trained at once, in [1, 4096]
+  Index evaluation_episodes = 10;     // deterministic episodes per evaluation, in [1, 2^20]
+  Index evaluations = 10;             // evenly spaced over the run; the last gives the final return, in [1, 2^20]
   double checkpoint_interval_s = 30;  // between checkpoints (with an output directory); 0: every iteration
 
   void validate() const {
     constexpr const char* where = "RunParameters";
     detail::require(steps >= 1, where, "steps must be >= 1, got ", steps);
-    detail::require(seeds >= 1, where, "seeds must be >= 1, got ", seeds);
+    // Upper bounds where a count sizes the run's memory (a result per seed, a thread per thread)
+    // or one evaluation's work, so that a typo is refused instead of exhausting memory or time
+    constexpr Index largest_count = Index{1} << 20;
+    detail::require(seeds >= 1 && seeds <= largest_count, where, "seeds must lie in [1, 2^20], got ", seeds);
     detail::require(first_seed >= 0, where, "first_seed must be >= 0, got ", first_seed);
-    detail::require(threads >= 1, where, "threads must be >= 1, got ", threads);
-    detail::require(evaluation_episodes >= 1, where, "evaluation_episodes must be >= 1, got ", evaluation_episodes);
-    detail::require(evaluations >= 1, where, "evaluations must be >= 1, got ", evaluations);
+    detail::require(threads >= 1 && threads <= 4096, where, "threads must lie in [1, 4096], got ", threads);
+    detail::require(evaluation_episodes >= 1 && evaluation_episodes <= largest_count, where,
+                    "evaluation_episodes must lie in [1, 2^20], got ", evaluation_episodes);
+    detail::require(evaluations >= 1 && evaluations <= largest_count, where, "evaluations must lie in [1, 2^20], got ",
+                    evaluations);
     detail::require(std::isfinite(checkpoint_interval_s) && checkpoint_interval_s >= 0, where,
                     "checkpoint_interval_s must be finite and >= 0");
   }
