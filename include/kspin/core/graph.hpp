@@ -23,13 +23,15 @@ struct WeightedEdge {
   double weight = 1.0;
 };
 
+// The largest absolute weight sum validate_edges accepts: 4 x 1e307 < DBL_MAX = 1.8e308, so
+// cuts, fields and doubled gains stay finite.
+inline constexpr double max_total_weight = 1e307;
+
 // Checks an edge list: vertex_count >= 1, every id in [0, vertex_count), no self-loop, no
 // duplicate edge (in either orientation), no NaN/Inf weight, and the weights' absolute sum at
-// most max_total_weight (so that cuts, fields and doubled gains stay finite). Throws
-// std::invalid_argument whose message (prefixed by `where`) names the offending edge by its
-// position in `edges`. O(m log m)
-// time and 24 bytes of scratch per edge, nothing per vertex pair: dense graphs are checked too.
-inline constexpr double max_total_weight = 1e307;  // 4 x 1e307 < DBL_MAX = 1.8e308
+// most max_total_weight. Throws std::invalid_argument whose message (prefixed by `where`) names
+// the offending edge by its position in `edges`. O(m log m) time and 24 bytes of scratch per
+// edge, nothing per vertex pair: dense graphs are checked too.
 
 inline void validate_edges(Index vertex_count, const std::vector<WeightedEdge>& edges,
                            const char* where = "symmetric_adjacency") {

@@ -59,8 +59,11 @@ inline double absolute_sum(const Qubo& qubo) {
   for (const QuboCoupling& q : qubo.couplings) total += std::isfinite(q.weight) ? std::abs(q.weight) : 0.0;
   return total;
 }
-inline constexpr const char* overflowing_sum_message =
-    "the coefficients' absolute sum exceeds 1e307 (f(x) would overflow; scale them down)";
+// The one check of that sum against max_total_weight, for validate_qubo and the readers
+inline void require_bounded_sum(const Qubo& qubo, std::string_view where) {
+  require(absolute_sum(qubo) <= max_total_weight, where,
+          "the coefficients' absolute sum exceeds 1e307 (f(x) would overflow; scale them down)");
+}
 
 // Integers up to 2^53 are exact in a double.
 inline bool is_exact_integer(double value) { return value == std::round(value) && std::abs(value) <= 9007199254740992.0; }
@@ -82,7 +85,7 @@ inline void validate_qubo(const Qubo& qubo) {
   detail::require(std::isfinite(qubo.offset), where, "offset must be finite");
   for (std::size_t i = 0; i < qubo.linear.size(); ++i)
     detail::require(std::isfinite(qubo.linear[i]), where, "linear[", i, "] must be finite");
-  detail::require(detail::absolute_sum(qubo) <= max_total_weight, where, detail::overflowing_sum_message);
+  detail::require_bounded_sum(qubo, where);
   std::vector<std::pair<Index, Index>> pairs;
   pairs.reserve(qubo.couplings.size());
   for (std::size_t c = 0; c < qubo.couplings.size(); ++c) {

@@ -302,8 +302,7 @@ inline Qubo parse_coo(std::istream& in, std::string_view source) {
 // Every problem of an OR-Library file, in order.
 inline std::vector<Qubo> parse_orlib_problems(std::istream& in, std::string_view source) {
   std::vector<Qubo> problems = detail::parse_matrix_problems(in, source, /*orlib=*/true, 0);
-  for (const Qubo& qubo : problems)
-    detail::require(detail::absolute_sum(qubo) <= max_total_weight, source, detail::overflowing_sum_message);
+  for (const Qubo& qubo : problems) detail::require_bounded_sum(qubo, source);
   return problems;
 }
 
@@ -322,7 +321,7 @@ inline Qubo parse_qubo(std::istream& in, std::string_view source, const QuboRead
     default: detail::fail("parse_qubo", "unknown format");
   }
   // Each number is finite, their sum need not be: refused here, not by the first solve or write
-  detail::require(detail::absolute_sum(qubo) <= max_total_weight, source, detail::overflowing_sum_message);
+  detail::require_bounded_sum(qubo, source);
   return qubo;
 }
 

@@ -145,7 +145,8 @@ constexpr std::uint64_t training_seed(std::uint64_t seed) { return mix_seed(seed
 // `timing_repetitions` times and its fastest pass reported (a preempted call on a shared machine
 // would otherwise dominate the mean of microsecond-scale methods).
 // Errors: bad sizes or settings, an unknown method, a loaded model for another N, M or P, a
-// load_model or save_model without kspin_learned or both at once: std::invalid_argument; a model file that cannot be read or written: std::runtime_error.
+// load_model or save_model without kspin_learned or both at once: std::invalid_argument; a model
+// file that cannot be read or written: std::runtime_error.
 inline Comparison compare_methods(Index antennas, Index users, double snr_db, Index samples, std::uint64_t seed,
                                   const std::vector<std::string>& methods, MethodSettings settings,
                                   Index timing_repetitions = 1, double repeat_below_seconds = 1.0) {
